@@ -1,0 +1,365 @@
+"""The event-driven engine's driver: one plain-Python loop over frames calling kernels.
+
+A :class:`Simulation` holds the state at a frame boundary (all particles at the same
+time, inside the box) and everything accumulated so far.  That is the whole state:
+a checkpoint written at a frame boundary and resumed gives bit-identical results.
+
+External accelerations (e.g. self-gravity) enter as half kicks at frame boundaries
+around the event-driven drift of each frame (kick-drift-kick).  Velocity
+perturbations are applied to the state between frames with
+:meth:`Simulation.perturb_velocities`.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numba import njit
+
+from ringsim.config import TWO_PI, RunConfig
+from ringsim.kernels.boundary import advance_offset, minimal_image, wrap_state
+from ringsim.kernels.frame import DIAG_MAX_OVERLAP, N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.neighbours import STATUS_OK
+from ringsim.kernels.restitution import law_parameters
+from ringsim.kernels.sampling import N_LOC, sample_local
+
+Acceleration = Callable[[float, np.ndarray], np.ndarray]
+
+
+@njit(cache=True)
+def _place_without_overlap(candidates, radius, lx, ly):
+    """Random sequential placement: accept candidates that overlap nobody placed so far.
+
+    Parameters
+    ----------
+    candidates : ndarray, shape (M, 3)
+        Uniform random positions in the (vertically extended) box [r].
+
+    Returns
+    -------
+    positions : ndarray, shape (N, 3), and the number placed (< N if M ran out).
+    """
+    n = radius.shape[0]
+    rmax = radius.max()
+    cell = 2.0 * rmax
+    ncx = max(1, int(lx / cell))
+    ncy = max(1, int(ly / cell))
+    zmin = candidates[:, 2].min()
+    ncz = max(1, int((candidates[:, 2].max() - zmin) / cell) + 1)
+    head = np.full(ncx * ncy * ncz, -1, dtype=np.int64)
+    nxt = np.full(n, -1, dtype=np.int64)
+    out = np.empty((n, 3))
+    placed = 0
+    for k in range(candidates.shape[0]):
+        if placed == n:
+            break
+        x, y, z = candidates[k, 0], candidates[k, 1], candidates[k, 2]
+        ix = min(int((x + 0.5 * lx) / lx * ncx), ncx - 1)
+        iy = min(int((y + 0.5 * ly) / ly * ncy), ncy - 1)
+        iz = min(int((z - zmin) / cell), ncz - 1)
+        ok = True
+        for ddx in range(-1, 2):
+            for ddy in range(-1, 2):
+                for ddz in range(-1, 2):
+                    jz = iz + ddz
+                    if jz < 0 or jz >= ncz:
+                        continue
+                    jx = (ix + ddx) % ncx
+                    jy = (iy + ddy) % ncy
+                    j = head[(jx * ncy + jy) * ncz + jz]
+                    while j >= 0:
+                        dx = minimal_image(out[j, 0] - x, lx)
+                        dy = minimal_image(out[j, 1] - y, ly)
+                        dz = out[j, 2] - z
+                        s = radius[j] + radius[placed]
+                        if dx * dx + dy * dy + dz * dz < s * s:
+                            ok = False
+                        j = nxt[j]
+        if ok:
+            out[placed, 0] = x
+            out[placed, 1] = y
+            out[placed, 2] = z
+            c = (ix * ncy + iy) * ncz + iz
+            nxt[placed] = head[c]
+            head[c] = placed
+            placed += 1
+    return out, placed
+
+
+def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Uniform, overlap-free positions and shear flow plus Gaussian random velocities.
+
+    The layer is spread vertically so that its volume filling factor is
+    ``cfg.init_filling``; it settles within a few orbits.
+
+    Returns
+    -------
+    state : ndarray, shape (N, 6)  [r, r Omega]
+    radius : ndarray, shape (N,)   [r]
+    mass : ndarray, shape (N,)     [mass of an r = 1 particle]
+    """
+    box = cfg.box
+    rng = np.random.default_rng(cfg.seed)
+    lx, ly = box.box_size
+    radius = np.ones(box.n)
+    mass = radius**3
+    volume = (4.0 / 3.0) * math.pi * float(np.sum(radius**3))
+    hz = max(volume / (lx * ly * cfg.init_filling), 4.0 * radius.max())
+    positions = np.empty((0, 3))
+    placed = 0
+    while placed < box.n:
+        m = 4 * box.n
+        cand = rng.uniform(size=(m, 3)) - 0.5
+        cand *= np.array([lx, ly, hz])
+        cand = np.concatenate([positions[:placed], cand])
+        positions, placed = _place_without_overlap(cand, radius, lx, ly)
+        hz *= 1.2  # should not be needed at the default filling factor
+    state = np.empty((box.n, 6))
+    state[:, :3] = positions
+    state[:, 3:] = rng.normal(scale=cfg.init_dispersion, size=(box.n, 3))
+    state[:, 4] += -1.5 * state[:, 0]
+    return state, radius, mass
+
+
+class Simulation:
+    """A running shearing-box simulation (see module docstring).
+
+    Parameters
+    ----------
+    cfg : RunConfig
+    state, radius, mass : ndarrays, optional
+        Initial state; default :func:`initial_state`.
+    acceleration : callable, optional
+        ``acceleration(t, state) -> (N, 3)`` external acceleration [r Omega^2],
+        applied as kicks at frame boundaries.
+    """
+
+    #: initial neighbour-list capacity per particle (grown automatically)
+    INITIAL_CAPACITY = 48
+
+    def __init__(
+        self,
+        cfg: RunConfig,
+        state: np.ndarray | None = None,
+        radius: np.ndarray | None = None,
+        mass: np.ndarray | None = None,
+        acceleration: Acceleration | None = None,
+    ) -> None:
+        self.cfg = cfg
+        if state is None:
+            state, radius, mass = initial_state(cfg)
+        self.state = np.ascontiguousarray(state, dtype=np.float64)
+        self.radius = np.ascontiguousarray(radius, dtype=np.float64)
+        self.mass = np.ascontiguousarray(mass, dtype=np.float64)
+        self.lx, self.ly = cfg.box.box_size
+        self.tau = float(np.sum(math.pi * self.radius**2) / (self.lx * self.ly))
+        self.law_id, self.law_params = law_parameters(
+            cfg.box.law, cfg.box.vc_ratio, cfg.box.epsilon, cfg.box.amplitude, self.lx
+        )
+        self.acceleration = acceleration
+        self.frame = 0  # frames done
+        self.offset = 0.0  # shear offset at the current time, in [0, Ly)
+        self.diag = np.zeros(N_DIAG)
+        self.loc: list[np.ndarray] = []  # per finished interval, (n_zones, N_LOC)
+        self.coll: list[np.ndarray] = []  # per finished interval, (n_zones, N_COLL)
+        self.samples: list[int] = []  # frame-end samples per finished interval
+        self._loc = np.zeros((cfg.n_zones, N_LOC))
+        self._coll = np.zeros((cfg.n_zones, N_COLL))
+        self._samples = 0
+        self._capacity = self.INITIAL_CAPACITY
+        self._alloc_lists()
+        self.wall_time = 0.0
+        wrap_state(self.state, self.lx, self.ly, self.offset)
+
+    def _alloc_lists(self) -> None:
+        n = self.state.shape[0]
+        self._nb = np.empty((n, self._capacity), dtype=np.int64)
+        self._nbimg = np.empty((n, self._capacity), dtype=np.int64)
+        self._nbcount = np.zeros(n, dtype=np.int64)
+
+    @property
+    def time(self) -> float:
+        """Simulated time [1/Omega]."""
+        return self.frame * self.cfg.frame_length
+
+    @property
+    def orbits(self) -> float:
+        return self.time / TWO_PI
+
+    @property
+    def n_intervals(self) -> int:
+        return len(self.loc)
+
+    def _kick(self, dt: float) -> None:
+        if self.acceleration is not None:
+            acc = self.acceleration(self.time, self.state)
+            self.state[:, 3:] += dt * acc
+
+    def step_frame(self) -> None:
+        """Advance by one frame (kick - event-driven drift - kick), then sample."""
+        h = self.cfg.frame_length
+        self._kick(0.5 * h)
+        while True:
+            saved = (self.state.copy(), self._coll.copy(), self.diag.copy())
+            status = advance_frame(
+                self.state,
+                self.radius,
+                self.mass,
+                self.lx,
+                self.ly,
+                self.cfg.box.omegaz,
+                self.offset,
+                h,
+                self.law_id,
+                self.law_params,
+                self._nb,
+                self._nbimg,
+                self._nbcount,
+                self._coll,
+                self.diag,
+            )
+            if status == STATUS_OK:
+                break
+            # neighbour lists too short: redo the frame with twice the capacity
+            self.state, self._coll, self.diag = saved
+            self._capacity *= 2
+            self._alloc_lists()
+        self.frame += 1
+        self.offset = advance_offset(self.offset, self.lx, self.ly, h)
+        wrap_state(self.state, self.lx, self.ly, self.offset)
+        self._kick(0.5 * h)
+        if not np.all(np.isfinite(self.state)):
+            raise FloatingPointError(
+                f"non-finite particle state at t = {self.orbits:.4f} orbits; run stopped"
+            )
+        sample_local(self.state, self.radius, self.mass, self.lx, self._loc)
+        self._samples += 1
+        if self.frame % self.cfg.frames_per_interval == 0:
+            self.loc.append(self._loc)
+            self.coll.append(self._coll)
+            self.samples.append(self._samples)
+            self._loc = np.zeros_like(self._loc)
+            self._coll = np.zeros_like(self._coll)
+            self._samples = 0
+
+    def run_intervals(
+        self,
+        n_intervals: int,
+        progress: Callable[[Simulation], None] | None = None,
+        checkpoint: Callable[[Simulation], None] | None = None,
+    ) -> None:
+        """Advance by ``n_intervals`` collection intervals.
+
+        ``progress`` and ``checkpoint`` are called after every interval; they decide
+        themselves how often to act.
+        """
+        fpi = self.cfg.frames_per_interval
+        for _ in range(n_intervals):
+            t0 = time.perf_counter()
+            for _ in range(fpi):
+                self.step_frame()
+            self.wall_time += time.perf_counter() - t0
+            if progress is not None:
+                progress(self)
+            if checkpoint is not None:
+                checkpoint(self)
+
+    def perturb_velocities(self, func: Callable[[np.ndarray], np.ndarray]) -> None:
+        """Replace velocities by ``func(state) -> (N, 3)`` at the current frame boundary."""
+        self.state[:, 3:] = func(self.state.copy())
+
+    # ---- diagnostics -------------------------------------------------------------
+    @property
+    def n_impacts(self) -> int:
+        return int(self.diag[2])
+
+    @property
+    def max_overlap_depth(self) -> float:
+        return float(max(self.diag[DIAG_MAX_OVERLAP], self.diag[8]))
+
+    def diagnostics(self) -> dict[str, float]:
+        names = [
+            "overlap_pairs",
+            "max_overlap_depth_frames",
+            "n_impacts",
+            "stale_events",
+            "root_iterations",
+            "rechecks",
+            "list_extensions",
+            "predictions",
+            "max_impact_depth",
+        ]
+        return {k: float(v) for k, v in zip(names, self.diag)}
+
+    # ---- checkpointing -----------------------------------------------------------
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Everything needed to resume exactly (arrays only)."""
+        n_z = self.cfg.n_zones
+        return {
+            "state": self.state,
+            "radius": self.radius,
+            "mass": self.mass,
+            "frame": np.array(self.frame),
+            "offset": np.array(self.offset),
+            "diag": self.diag,
+            "loc": np.array(self.loc).reshape(-1, n_z, N_LOC),
+            "coll": np.array(self.coll).reshape(-1, n_z, N_COLL),
+            "samples": np.array(self.samples, dtype=np.int64),
+            "cur_loc": self._loc,
+            "cur_coll": self._coll,
+            "cur_samples": np.array(self._samples),
+            "capacity": np.array(self._capacity),
+            "wall_time": np.array(self.wall_time),
+        }
+
+    @classmethod
+    def from_snapshot(
+        cls, cfg: RunConfig, snap: dict[str, np.ndarray], acceleration: Acceleration | None = None
+    ) -> Simulation:
+        sim = cls.__new__(cls)
+        sim.cfg = cfg
+        sim.state = np.array(snap["state"], dtype=np.float64)
+        sim.radius = np.array(snap["radius"], dtype=np.float64)
+        sim.mass = np.array(snap["mass"], dtype=np.float64)
+        sim.lx, sim.ly = cfg.box.box_size
+        sim.tau = float(np.sum(math.pi * sim.radius**2) / (sim.lx * sim.ly))
+        sim.law_id, sim.law_params = law_parameters(
+            cfg.box.law, cfg.box.vc_ratio, cfg.box.epsilon, cfg.box.amplitude, sim.lx
+        )
+        sim.acceleration = acceleration
+        sim.frame = int(snap["frame"])
+        sim.offset = float(snap["offset"])
+        sim.diag = np.array(snap["diag"], dtype=np.float64)
+        sim.loc = [np.array(a) for a in snap["loc"]]
+        sim.coll = [np.array(a) for a in snap["coll"]]
+        sim.samples = [int(k) for k in snap["samples"]]
+        sim._loc = np.array(snap["cur_loc"])
+        sim._coll = np.array(snap["cur_coll"])
+        sim._samples = int(snap["cur_samples"])
+        sim._capacity = int(snap["capacity"])
+        sim._alloc_lists()
+        sim.wall_time = float(snap["wall_time"])
+        return sim
+
+
+def print_progress_every(seconds: float = 10.0, stream=sys.stderr) -> Callable[[Simulation], None]:
+    """A progress callback printing orbit, impacts and speed at most every ``seconds``."""
+    last = [time.perf_counter()]
+
+    def report(sim: Simulation) -> None:
+        now = time.perf_counter()
+        if now - last[0] >= seconds:
+            last[0] = now
+            rate = sim.n_impacts / max(sim.wall_time, 1e-9)
+            print(
+                f"[ringsim] t = {sim.orbits:8.2f} orbits  impacts = {sim.n_impacts:,}  "
+                f"({rate:,.0f}/s)  overlaps = {int(sim.diag[0])}",
+                file=stream,
+                flush=True,
+            )
+
+    return report

@@ -1,0 +1,77 @@
+"""Sheared-periodic boundary geometry: the one place that knows about images.
+
+A particle at (x, y, z) with velocity (u, v, w) has images at
+(x + n Lx, y + m Ly - n * offset(t), z) with velocity (u, v - 1.5 n Lx, w), where
+offset(t) = 1.5 Omega Lx t (mod Ly) is the shear offset.  Every image is itself a
+solution of Hill's equations, so pair predictions across the boundary use the
+image's state directly.  Everybody else asks this module for image shifts.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def shear_speed(lx):
+    """Velocity jump 1.5 Omega Lx between the two radial edges [r Omega]."""
+    return 1.5 * lx
+
+
+@njit(cache=True, inline="always")
+def advance_offset(offset, lx, ly, dt):
+    """Shear offset after time ``dt``, reduced to [0, Ly)."""
+    off = (offset + shear_speed(lx) * dt) % ly
+    if off < 0.0:
+        off += ly
+    return off
+
+
+@njit(cache=True, inline="always")
+def minimal_image(d, length):
+    """Periodic difference reduced to [-length/2, length/2)."""
+    return d - length * math.floor(d / length + 0.5)
+
+
+@njit(cache=True, inline="always")
+def image_shift(n, lx, offset):
+    """Shift (dx, dy, dv) of the radial image ``n`` (n = -1, 0, 1) at a given shear offset.
+
+    Returns
+    -------
+    (dx, dy, dv) : floats
+        Add to x, y and the azimuthal velocity of a particle to get its image.
+    """
+    return n * lx, -n * offset, -n * shear_speed(lx)
+
+
+@njit(cache=True)
+def wrap_state(state, lx, ly, offset):
+    """Put every particle back into the box at a time whose shear offset is ``offset``.
+
+    A particle leaving at x >= Lx/2 re-enters as its n = -1 image, one leaving at
+    x < -Lx/2 as its n = +1 image; y is then reduced to [-Ly/2, Ly/2).
+
+    Parameters
+    ----------
+    state : ndarray, shape (N, 6)
+        Positions and velocities [r, r Omega], modified in place.
+    """
+    half = 0.5 * lx
+    for i in range(state.shape[0]):
+        n = 0
+        if state[i, 0] >= half:
+            n = -1
+        elif state[i, 0] < -half:
+            n = 1
+        if n != 0:
+            dx, dy, dv = image_shift(n, lx, offset)
+            state[i, 0] += dx
+            state[i, 1] += dy
+            state[i, 4] += dv
+        state[i, 1] = minimal_image(state[i, 1], ly)
+        # guard against x == Lx/2 after rounding
+        if state[i, 0] >= half:
+            state[i, 0] -= lx

@@ -1,0 +1,103 @@
+"""Contact-time prediction on the exact relative Hill motion.
+
+The separation R = r2 - r1 of two particles (or of a particle and an image) obeys
+Hill's equations itself, so R(s) is known in closed form.  The first root of
+|R(s)| = sigma is found by *conservative advancement*: the distance d = |R| satisfies
+
+    d'' = (|R'|^2 - d'^2) / d + (R/d) . R''  >=  -|R''|  >=  -a_max,
+
+with a_max a bound of the relative acceleration built from the free-flight
+invariants (:func:`ringsim.kernels.hill.acceleration_bound`).  Hence
+d(s + h) >= d(s) + d'(s) h - a_max h^2 / 2, and stepping to the first root of that
+parabola can never pass a contact.  Convergence near a contact is quadratic.  A pair
+that is receding now but curves back under the vertical tide is handled naturally.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ringsim.kernels.hill import acceleration_bound, propagate_trig
+
+#: a pair closer than this to contact [r] counts as touching
+CONTACT_TOLERANCE = 1e-10
+#: root-finder iterations before the event is returned as a "re-check" at that time
+MAX_ITERATIONS = 60
+
+
+@njit(cache=True, inline="always")
+def _advance_step(gap, ddot, amax):
+    """Largest step h that the parabolic lower bound of the distance allows."""
+    if gap < 0.0:
+        gap = 0.0
+    disc = math.sqrt(ddot * ddot + 2.0 * amax * gap)
+    if ddot <= 0.0:
+        den = disc - ddot
+        if den <= 0.0:
+            return 0.0
+        return 2.0 * gap / den
+    if amax <= 0.0:
+        return math.inf
+    return (ddot + disc) / amax
+
+
+@njit(cache=True)
+def predict_contact_time(
+    x0, y0, z0, u0, v0, w0, sigma, s_start, s_limit, c0, sn0, cz0, sz0, omegaz, diag
+):
+    """Earliest time in [s_start, s_limit) at which a pair comes into contact.
+
+    Parameters
+    ----------
+    x0, y0, z0, u0, v0, w0 : float
+        Relative state R, R' referred to frame time 0 [r, r Omega].
+    sigma : float
+        Contact distance r1 + r2 [r].
+    s_start, s_limit : float
+        Search window in frame time [1/Omega].
+    c0, sn0, cz0, sz0 : float
+        cos, sin of s_start and of Omega_z s_start (shared by all pairs of a particle).
+    omegaz : float
+        Omega_z / Omega.
+    diag : ndarray, shape (>= 8,)
+        Counters; diag[4] accumulates root-finder iterations.
+
+    Returns
+    -------
+    float
+        The contact time, ``math.inf`` if none before ``s_limit``, or (rarely, after
+        MAX_ITERATIONS) a time before contact at which the pair must be re-checked.
+    """
+    amax = acceleration_bound(x0, u0, v0, z0, w0, omegaz)
+    s = s_start
+    c = c0
+    sn = sn0
+    cz = cz0
+    sz = sz0
+    for _ in range(MAX_ITERATIONS):
+        diag[4] += 1.0
+        x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
+        d = math.sqrt(x * x + y * y + z * z)
+        ddot = (x * u + y * v + z * w) / d
+        gap = d - sigma
+        if gap <= CONTACT_TOLERANCE:
+            if ddot < 0.0:
+                return s
+            # touching and separating (just collided): step to where it could return
+            if amax <= 0.0:
+                return math.inf
+            step = 2.0 * ddot / amax
+            if step <= 0.0:
+                step = 1e-12
+        else:
+            step = _advance_step(gap, ddot, amax)
+        s += step
+        if s >= s_limit:
+            return math.inf
+        c = math.cos(s)
+        sn = math.sin(s)
+        cz = math.cos(omegaz * s)
+        sz = math.sin(omegaz * s)
+    return s

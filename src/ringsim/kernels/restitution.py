@@ -1,0 +1,84 @@
+"""Normal coefficient of restitution laws, selected by name.
+
+Laws (``LAWS`` maps names to integer ids used inside kernels):
+
+- ``bridges``   : eps_n = min(1, (v_n / v_c)^-0.234), v_c = vc_ratio * v_B
+                  (Bridges et al. 1984; v_B = 0.077 mm/s = 0.3959 r Omega).
+- ``constant``  : eps_n = const.
+- ``bridges_x`` : Bridges with a position-dependent scale
+                  v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] (heat-conductivity runs).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: v_B of Bridges et al. (1984) in units of r Omega for r = 1 m, Omega = 1.945e-4 1/s
+V_BRIDGES = 0.077e-3 / (1.0 * 1.945e-4)
+BRIDGES_EXPONENT = -0.234
+
+LAW_BRIDGES = 0
+LAW_CONSTANT = 1
+LAW_BRIDGES_X = 2
+LAWS = {"bridges": LAW_BRIDGES, "constant": LAW_CONSTANT, "bridges_x": LAW_BRIDGES_X}
+
+
+def law_parameters(
+    law: str,
+    vc_ratio: float = 1.0,
+    epsilon: float = 0.5,
+    amplitude: float = 0.0,
+    lx: float = 1.0,
+) -> tuple[int, np.ndarray]:
+    """Translate a law name and its parameters into (law_id, params) for the kernels.
+
+    Raises
+    ------
+    ValueError
+        For an unknown law name or parameters out of range.
+    """
+    if law not in LAWS:
+        raise ValueError(f"unknown restitution law {law!r}; choose one of {sorted(LAWS)}")
+    if law in ("bridges", "bridges_x") and not vc_ratio > 0:
+        raise ValueError(f"vc_ratio must be > 0, got {vc_ratio}")
+    if law == "constant" and not 0.0 <= epsilon <= 1.0:
+        raise ValueError(f"constant epsilon must be in [0, 1], got {epsilon}")
+    if law == "bridges_x" and not 0.0 <= amplitude < 1.0:
+        raise ValueError(f"bridges_x amplitude must be in [0, 1), got {amplitude}")
+    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx], dtype=np.float64)
+    return LAWS[law], params
+
+
+@njit(cache=True, inline="always")
+def bridges(vn, vc):
+    """Bridges et al. (1984): eps_n = min(1, (v_n / v_c)^-0.234)."""
+    if vn <= vc:
+        return 1.0
+    return (vn / vc) ** BRIDGES_EXPONENT
+
+
+@njit(cache=True)
+def restitution_coefficient(law_id, params, vn, x):
+    """Normal coefficient of restitution for impact speed ``vn`` at radial position ``x``.
+
+    Parameters
+    ----------
+    law_id : int
+        One of ``LAWS.values()``.
+    params : ndarray, shape (4,)
+        (v_c [r Omega], constant eps, A_eps, L_x [r]) from :func:`law_parameters`.
+    vn : float
+        Normal impact speed |g . n| [r Omega].
+    x : float
+        Radial position of the contact point, inside the box [r].
+    """
+    if law_id == LAW_BRIDGES:
+        return bridges(vn, params[0])
+    if law_id == LAW_CONSTANT:
+        return params[1]
+    # LAW_BRIDGES_X
+    vc = params[0] * (1.0 + params[2] * math.cos(2.0 * math.pi * x / params[3]))
+    return bridges(vn, vc)
