@@ -167,6 +167,7 @@ class Simulation:
         self.loc: list[np.ndarray] = []  # per finished interval, (n_zones, N_LOC)
         self.coll: list[np.ndarray] = []  # per finished interval, (n_zones, N_COLL)
         self.samples: list[int] = []  # frame-end samples per finished interval
+        self.interval_wall: list[float] = []  # wall seconds spent on each interval
         self._loc = np.zeros((cfg.n_zones, N_LOC))
         self._coll = np.zeros((cfg.n_zones, N_COLL))
         self._samples = 0
@@ -262,7 +263,9 @@ class Simulation:
             t0 = time.perf_counter()
             for _ in range(fpi):
                 self.step_frame()
-            self.wall_time += time.perf_counter() - t0
+            spent = time.perf_counter() - t0
+            self.wall_time += spent
+            self.interval_wall.append(spent)
             if progress is not None:
                 progress(self)
             if checkpoint is not None:
@@ -293,7 +296,7 @@ class Simulation:
             "predictions",
             "max_impact_depth",
         ]
-        return {k: float(v) for k, v in zip(names, self.diag)}
+        return {k: float(v) for k, v in zip(names, self.diag, strict=True)}
 
     # ---- checkpointing -----------------------------------------------------------
     def snapshot(self) -> dict[str, np.ndarray]:
@@ -314,6 +317,7 @@ class Simulation:
             "cur_samples": np.array(self._samples),
             "capacity": np.array(self._capacity),
             "wall_time": np.array(self.wall_time),
+            "interval_wall": np.array(self.interval_wall),
         }
 
     @classmethod
@@ -343,6 +347,7 @@ class Simulation:
         sim._capacity = int(snap["capacity"])
         sim._alloc_lists()
         sim.wall_time = float(snap["wall_time"])
+        sim.interval_wall = [float(w) for w in snap["interval_wall"]]
         return sim
 
 
