@@ -1,0 +1,202 @@
+"""Engine-level tests: no overlaps, conservation, box-origin and frame-length
+independence, exact restart, determinism, input validation."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsim.config import BoxConfig, RunConfig
+from ringsim.engine import Simulation, initial_state
+from ringsim.kernels.boundary import wrap_state
+from ringsim.kernels.frame import N_COLL, N_DIAG, advance_frame
+
+
+def make(tau=1.0, omegaz=3.6, n=300, seed=1, fpo=100, **kw):
+    return RunConfig(
+        box=BoxConfig(omegaz=omegaz, tau=tau, n=n, **kw), seed=seed, frames_per_orbit=fpo
+    )
+
+
+def settled(cfg, intervals=40):
+    sim = Simulation(cfg)
+    sim.run_intervals(intervals)
+    return sim
+
+
+def all_pair_min_gap(sim):
+    """Smallest surface gap over all pairs, images included (brute force)."""
+    x = sim.state[:, :3]
+    best = math.inf
+    for n in (-1, 0, 1):
+        img = x.copy()
+        img[:, 0] += n * sim.lx
+        img[:, 1] -= n * sim.offset
+        d = img[None, :, :] - x[:, None, :]
+        d[..., 1] -= sim.ly * np.floor(d[..., 1] / sim.ly + 0.5)
+        r = np.sqrt((d**2).sum(axis=-1))
+        if n == 0:
+            np.fill_diagonal(r, np.inf)
+        best = min(best, float(r.min()) - 2.0)
+    return best
+
+
+@pytest.mark.parametrize("omegaz,tau", [(3.6, 2.0), (1.0, 1.0), (3.6, 5.0)])
+def test_no_overlaps_and_no_missed_impacts(omegaz, tau):
+    sim = settled(make(tau=tau, omegaz=omegaz, n=250), intervals=60)
+    assert sim.n_impacts > 1000
+    assert sim.diag[0] == 0  # pairs found overlapping at any frame start
+    assert sim.max_overlap_depth < 1e-9
+    assert all_pair_min_gap(sim) > -1e-9
+
+
+def test_frame_conserves_momentum_and_canonical_y_momentum():
+    sim = settled(make(tau=1.5), intervals=20)
+    ref = sim.state.copy()
+    before = ref.copy()
+    coll = np.zeros((20, N_COLL))
+    diag = np.zeros(N_DIAG)
+    h = sim.cfg.frame_length
+    status = advance_frame(
+        ref,
+        sim.radius,
+        sim.mass,
+        sim.lx,
+        sim.ly,
+        3.6,
+        sim.offset,
+        2 * h,
+        sim.law_id,
+        sim.law_params,
+        sim._nb,
+        sim._nbimg,
+        sim._nbcount,
+        coll,
+        diag,
+    )
+    assert status == 0
+    assert diag[2] > 100
+    # free flight conserves sum (v_y + 2x) exactly; impacts conserve momentum:
+    # over a frame (no wrapping) the sum must not change
+    py0 = np.sum(before[:, 4] + 2 * before[:, 0])
+    py1 = np.sum(ref[:, 4] + 2 * ref[:, 0])
+    assert abs(py1 - py0) < 1e-9 * len(ref)
+    # and the same frame without impacts would change nothing else: x-momentum obeys
+    # d/dt sum(u) = sum(2 v + 3 x), compare with the free-flight prediction
+    from ringsim.kernels.hill import propagate
+
+    free = np.array([propagate(*s, 2 * h, 3.6) for s in before])
+    assert abs(np.sum(ref[:, 3]) - np.sum(free[:, 3])) < 1e-9 * len(ref)
+
+
+def test_energy_balance_and_table_values_short_run():
+    sim = settled(make(tau=0.5, omegaz=3.6, n=400), intervals=20 * 6)
+    from ringsim.measure import steady_state
+
+    res = steady_state(
+        np.array(sim.loc), np.array(sim.coll), 400, sim.tau, 2 * math.pi / 20, 20 * 2, 20
+    )
+    gamma, nu = res["gamma_sim"][0], res["nu"][0]
+    assert abs(gamma / (2.25 * sim.tau * nu) - 1.0) < 0.02
+    assert abs(res["wc_over_omega"][0] / 4.53 - 1.0) < 0.05  # Table I, Omega_z = 3.6
+
+
+def shifted_copy(cfg, a, b):
+    """Initial state translated by (a, b): x -> x + a (with the shear boost), y -> y + b."""
+    state, radius, mass = initial_state(cfg)
+    s2 = state.copy()
+    s2[:, 0] += a
+    s2[:, 4] -= 1.5 * a
+    s2[:, 1] += b
+    return state, s2, radius, mass
+
+
+def test_results_independent_of_box_origin():
+    cfg = make(tau=1.0, n=300)
+    state, s2, radius, mass = shifted_copy(cfg, 7.3, -4.1)
+    sim_a = Simulation(cfg, state, radius, mass)
+    sim_b = Simulation(cfg, s2, radius, mass)
+    frames = 12  # short: the dynamics is chaotic, roundoff grows exponentially
+    for _ in range(frames):
+        sim_a.step_frame()
+        sim_b.step_frame()
+    assert sim_a.n_impacts == sim_b.n_impacts > 50
+    t = sim_a.time
+    # map b back: undo the translation, which has drifted with the shear flow
+    back = sim_b.state.copy()
+    back[:, 0] -= 7.3
+    back[:, 1] -= -4.1 - 1.5 * 7.3 * t
+    back[:, 4] += 1.5 * 7.3
+    wrap_state(back, sim_a.lx, sim_a.ly, sim_a.offset)
+    d = back - sim_a.state
+    d[:, 1] -= sim_a.ly * np.round(d[:, 1] / sim_a.ly)
+    assert np.max(np.abs(d)) < 1e-8
+
+
+def test_frame_length_does_not_change_the_trajectory():
+    cfg_a = make(tau=1.0, n=300, fpo=40)
+    cfg_b = make(tau=1.0, n=300, fpo=200)
+    a = Simulation(cfg_a)
+    b = Simulation(cfg_b, *initial_state(cfg_a))
+    a.run_intervals(2)  # 0.1 orbit
+    b.run_intervals(2)
+    assert a.n_impacts == b.n_impacts > 100
+    # contacts are located to 1e-10 r; chaos amplifies that, a mis-timed impact would not
+    assert np.max(np.abs(a.state - b.state)) < 1e-6
+
+
+def test_exact_restart_is_bit_identical(tmp_path):
+    from ringsim.io import load_checkpoint, save_checkpoint
+
+    cfg = make(tau=1.0, n=200)
+    full = Simulation(cfg)
+    full.run_intervals(30)
+    part = Simulation(cfg)
+    part.run_intervals(13)
+    save_checkpoint(tmp_path / "c.npz", part.snapshot(), {"cfg": cfg.to_dict()})
+    del part
+    arrays, meta = load_checkpoint(tmp_path / "c.npz")
+    resumed = Simulation.from_snapshot(cfg, arrays)
+    resumed.run_intervals(17)
+    assert np.array_equal(full.state, resumed.state)
+    assert np.array_equal(np.array(full.loc), np.array(resumed.loc))
+    assert np.array_equal(np.array(full.coll), np.array(resumed.coll))
+    assert np.array_equal(full.diag, resumed.diag)
+
+
+def test_determinism_for_a_seed():
+    a = settled(make(seed=4, n=200), 10)
+    b = settled(make(seed=4, n=200), 10)
+    c = settled(make(seed=5, n=200), 10)
+    assert np.array_equal(a.state, b.state)
+    assert not np.array_equal(a.state, c.state)
+
+
+def test_nan_stops_the_run():
+    sim = Simulation(make(n=200))
+    sim.state[3, 3] = np.nan
+    with pytest.raises(FloatingPointError, match="non-finite"):
+        sim.step_frame()
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"tau": 0.0}, "tau must be > 0, got 0.0"),
+        ({"tau": -1.0}, "tau must be > 0, got -1.0"),
+        ({"omegaz": 0.5}, r"omegaz \(Omega_z/Omega\) must be >= 1, got 0.5"),
+        ({"law": "foo"}, "unknown law 'foo'"),
+        ({"n": 20, "tau": 5.0}, "n = 20 is too small for tau = 5.0"),
+        ({"vc_ratio": -1.0}, "vc_ratio must be > 0, got -1.0"),
+    ],
+)
+def test_bad_box_configs_are_rejected(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        BoxConfig(**kwargs)
+
+
+def test_bad_run_configs_are_rejected():
+    with pytest.raises(ValueError, match="frames_per_orbit must be"):
+        RunConfig(box=BoxConfig(), frames_per_orbit=30)
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        RunConfig(box=BoxConfig(), seed=-3)
