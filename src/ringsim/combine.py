@@ -25,10 +25,11 @@ two or three seeds the scatter alone is a poor estimate of a small error. With a
 seed ``X_err = e_1``.
 
 Other variables: ``n`` and ``vc_ratio`` must agree between the seeds of one point (a
-ValueError otherwise); ``overlap_count``, ``n_impacts`` and ``wall_time_s`` are summed
-over seeds, ``max_overlap_depth`` is the maximum; any other scalar without an ``_err``
-companion is averaged; variables with dimensions (e.g. ``T_series(orbit)``) are kept per
-seed, with dimensions ``(omegaz, tau, seed, ...)``, in both datasets. ``n_seeds`` counts
+ValueError otherwise); ``overlap_count``, ``n_impacts[_total]``, ``wall_time[_total]_s``
+and the engine counters ``diag_*`` are summed over seeds, ``max_overlap_depth`` and
+``diag_max*`` are maxima; any other scalar without an ``_err`` companion is averaged;
+variables with dimensions (e.g. ``T_series(orbit)``) are kept per seed, with dimensions
+``(omegaz, tau, seed, ...)``, in both datasets. ``n_seeds`` counts
 the runs that went into each point. Points of the (omegaz, tau) grid without any run are
 NaN.
 
@@ -43,21 +44,13 @@ import argparse
 import datetime as _dt
 import json
 import os
-import subprocess
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-__all__ = [
-    "SEED_COMBINATION",
-    "atomic_to_netcdf",
-    "combine_runs",
-    "git_commit",
-    "register",
-]
+__all__ = ["SEED_COMBINATION", "atomic_to_netcdf", "combine_runs", "git_commit", "register"]
 
 #: one-line description of the seed combination, stored in the datasets
 SEED_COMBINATION = (
@@ -73,9 +66,21 @@ _CONSTANT = ("n", "vc_ratio")
 _REDUCE = {
     "overlap_count": "sum",
     "n_impacts": "sum",
+    "n_impacts_total": "sum",
     "wall_time_s": "sum",
+    "wall_time_total_s": "sum",
     "max_overlap_depth": "max",
 }
+
+
+def _reduction(name: str) -> str | None:
+    """How a diagnostic scalar is reduced over seeds (None: not a diagnostic)."""
+    if name in _REDUCE:
+        return _REDUCE[name]
+    if name.startswith("diag_"):  # engine counters; maxima stay maxima
+        return "max" if name.startswith("diag_max") else "sum"
+    return None
+
 
 _COORD_ATTRS = {
     "omegaz": {"units": "1", "long_name": "vertical frequency ratio Omega_z/Omega"},
@@ -85,39 +90,16 @@ _COORD_ATTRS = {
 
 
 # --------------------------------------------------------------------------- provenance
-def git_commit(path: str | os.PathLike | None = None) -> str:
-    """The git commit of the source tree (``-dirty`` appended if tracked files changed).
+def git_commit() -> str:
+    """The git commit of the ringsim source tree (``+dirty`` if tracked files changed).
 
-    ``RINGSIM_GIT_COMMIT`` in the environment overrides the lookup (for installations
-    without a ``.git`` directory, e.g. a copy on a cluster). Returns ``"unknown"`` when the
-    commit cannot be determined.
+    Same as :func:`ringsim.io.git_commit` (``RINGSIM_GIT_COMMIT`` in the environment
+    overrides the lookup, e.g. for a copy without ``.git`` on a cluster); ``"unknown"``
+    when it cannot be determined.
     """
-    env = os.environ.get("RINGSIM_GIT_COMMIT")
-    if env:
-        return env
-    where = Path(path) if path is not None else Path(__file__).resolve().parent
-    if where.is_file():
-        where = where.parent
-    try:
-        head = subprocess.run(
-            ["git", "-C", str(where), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=20,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(where), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            timeout=20,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    if not head:
-        return "unknown"
-    return head + ("-dirty" if dirty else "")
+    from ringsim.io import git_commit as _io_git_commit
+
+    return _io_git_commit()
 
 
 def _ringsim_version() -> str:
@@ -134,21 +116,11 @@ def atomic_to_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
     """Write ``ds`` to ``path`` atomically (temporary file in the same directory + rename).
 
     A reader never sees a half-written file, and an interrupted write leaves the old file
-    (if any) in place.
+    (if any) in place. (Delegates to :func:`ringsim.io.write_netcdf`.)
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, mode="w")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    from ringsim.io import write_netcdf
+
+    write_netcdf(ds, path)
 
 
 # --------------------------------------------------------------------------- combining
@@ -247,7 +219,7 @@ def _combine_seeds(raw: xr.Dataset) -> xr.Dataset:
             continue  # handled together with its variable
         if f"{name}_err" in raw.data_vars:
             measured.append(name)
-        elif name in _REDUCE:
+        elif _reduction(name):
             diagnostic.append(name)
         else:
             other.append(name)
@@ -286,7 +258,7 @@ def _combine_seeds(raw: xr.Dataset) -> xr.Dataset:
             )
         out[name] = lo.assign_attrs(v.attrs)
     for name in diagnostic:
-        how = _REDUCE[name]
+        how = _reduction(name)
         v = raw[name]
         if how == "sum":
             reduced = v.sum("seed", skipna=True, min_count=1)
@@ -330,10 +302,7 @@ def _jsonable_attrs(info: dict, label: str | None) -> dict:
 
 
 def combine_runs(
-    paths: Iterable[str | os.PathLike],
-    *,
-    raw: bool = False,
-    label: str | None = None,
+    paths: Iterable[str | os.PathLike], *, raw: bool = False, label: str | None = None
 ) -> xr.Dataset:
     """Combine run files into one dataset with dimensions ``omegaz`` and ``tau``.
 
@@ -396,9 +365,7 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="also write the uncombined dataset with a seed dimension",
     )
     parser.add_argument(
-        "--label",
-        default=None,
-        help="free-text provenance label stored as a global attribute",
+        "--label", default=None, help="free-text provenance label stored as a global attribute"
     )
     parser.set_defaults(func=_main)
     return parser

@@ -1,0 +1,21 @@
+# ringsim: reproduction of Salo, Schmidt & Spahn (2001), Icarus 153, 295-315.
+#
+#   snakemake --cores 2 --configfile config/ci.yaml     # reduced CI run (not paper quality)
+#   snakemake --profile workflow/profiles/slurm         # full paper statistics on SLURM
+#   snakemake figures/fig11.pdf                         # one product (and what it needs)
+#
+# The config is validated against workflow/schemas/config.schema.yaml before any job.
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/steady.smk"
+include: "workflow/rules/paper.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

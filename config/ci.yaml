@@ -1,0 +1,33 @@
+# ringsim workflow configuration: REDUCED CI CONFIGURATION -- NOT PAPER QUALITY.
+#
+# Runs every rule of the steady-state experiment (simulate -> measure -> combine ->
+# Table I, Figs. 6, 11, 12) in about a minute on 2 cores, with N = 300 particles,
+# 4 + 12 orbits per run and two tau values for Omega_z/Omega = 1.0 and 3.6. Its numbers are
+# NOT paper quality: the products say so (provenance comment / figure footer).
+#   snakemake --cores 2 --configfile config/ci.yaml
+# Every key is set here: Snakemake merges a --configfile over config/config.yaml, so a
+# key left out would silently take its full-statistics value.
+
+run_label: "ci-reduced (N=300, 12 orbits, 2 tau) -- NOT paper quality"
+paper_quality: false
+
+steady:
+  omegaz: [1.0, 3.6]
+  tau: [0.25, 1.0]
+  n: 300
+  orbits: 12
+  relax: 4
+  block_orbits: 2
+  seeds: [1, 2]
+  law: bridges
+  vc_ratio: 1.0
+
+table1:
+  omegaz: [3.6, 1.0]
+  tau: [0.25, 1.0]
+
+resources:
+  simulate: {threads: 1, mem_mb: 2000, runtime: 30}
+  measure: {threads: 1, mem_mb: 1000, runtime: 10}
+  combine: {threads: 1, mem_mb: 1000, runtime: 10}
+  paper: {threads: 1, mem_mb: 1000, runtime: 10}

@@ -1,0 +1,33 @@
+# ringsim workflow configuration: the paper at full statistics (cluster-sized).
+#
+# Reproduces the steady-state experiment of Salo, Schmidt & Spahn (2001), Icarus 153, 295
+# (SPEC section 5.1): Table I's steady-state columns and Figs. 6, 11, 12.
+# 3 Omega_z/Omega x 15 tau x 3 seeds = 135 runs of N = 4000 particles for 200 orbits.
+# Run on a cluster, e.g.  snakemake --profile workflow/profiles/slurm
+# Validated against workflow/schemas/config.schema.yaml before any job starts.
+
+run_label: "paper (full statistics)"
+paper_quality: true
+
+steady:
+  omegaz: [1.0, 2.0, 3.6]          # Omega_z / Omega
+  tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0]
+  n: 4000                          # particles per run
+  orbits: 200                      # orbits averaged after the relaxation
+  relax: 30                        # orbits of relaxation (total run: relax + orbits)
+  block_orbits: 10                 # block length for the standard errors [orbits]
+  seeds: [1, 2, 3]
+  law: bridges                     # Bridges et al. (1984) eps_n(v_n)
+  vc_ratio: 1.0                    # v_c / v_B
+
+# Table I rows (steady-state columns); each value must also be in the steady grid.
+table1:
+  omegaz: [3.6, 2.0, 1.0]
+  tau: [0.25, 0.5, 1.0, 1.5, 2.0]
+
+# Per-rule resources (threads, mem_mb, runtime in minutes), used by the SLURM profile.
+resources:
+  simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume
+  measure: {threads: 1, mem_mb: 4000, runtime: 30}
+  combine: {threads: 1, mem_mb: 4000, runtime: 15}
+  paper: {threads: 1, mem_mb: 4000, runtime: 15}

@@ -1,0 +1,289 @@
+"""The Snakemake workflow: dry runs, lint, config validation, profile, CI end-to-end run.
+
+Every Snakemake call runs in a temporary working directory (``--directory``) with the
+repository's Snakefile, so nothing is written into the repository.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import io
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEFILE = REPO / "Snakefile"
+CONFIGS = {name: REPO / "config" / f"{name}.yaml" for name in ("config", "ci")}
+PRODUCTS = [
+    "figures/table1.csv",
+    "figures/table1.md",
+    "figures/table1.tex",
+    "figures/table1_comparison.csv",
+    "figures/table1_comparison.md",
+    "figures/fig06.pdf",
+    "figures/fig06.png",
+    "figures/fig11.pdf",
+    "figures/fig11.png",
+    "figures/fig12.pdf",
+    "figures/fig12.png",
+]
+#: the only lint we accept: no conda env / container per rule (the project is pip-installed)
+ALLOWED_LINTS = {"Specify a conda environment or container for each rule."}
+
+
+def _snakemake_cmd() -> list[str]:
+    exe = Path(sys.executable).parent / "snakemake"
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "snakemake"]
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ)
+    # the rules call `python -m ringsim ...`: make it this interpreter
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
+    env.setdefault("NUMBA_NUM_THREADS", "1")
+    return subprocess.run(
+        [*_snakemake_cmd(), "--snakefile", str(SNAKEFILE), "--directory", str(workdir), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=timeout,
+    )
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """Job counts from the 'Job stats' table of a (dry) run."""
+    counts: dict[str, int] = {}
+    for match in re.finditer(r"^(\w+)\s+(\d+)\s*$", output, re.MULTILINE):
+        counts[match.group(1)] = int(match.group(2))
+    return counts
+
+
+def grid(value: float) -> str:
+    """Grid value as in the workflow's file names: 1 -> '1.0', 3.6 -> '3.6'."""
+    s = f"{float(value):g}"
+    return s if "." in s else f"{s}.0"
+
+
+def load_config(name: str) -> dict:
+    with open(CONFIGS[name]) as fh:
+        return yaml.safe_load(fh)
+
+
+def bad_config(tmp_path: Path, mutate) -> Path:
+    cfg = load_config("ci")
+    mutate(cfg)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
+# --------------------------------------------------------------------------- dry runs
+@pytest.mark.parametrize("name", ["config", "ci"])
+def test_dry_run(name, tmp_path):
+    res = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(CONFIGS[name]))
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out
+    cfg = load_config(name)["steady"]
+    counts = job_counts(out)
+    n_runs = len(cfg["omegaz"]) * len(cfg["tau"]) * len(cfg["seeds"])
+    assert counts["steady_simulate"] == n_runs
+    assert counts["steady_measure"] == n_runs
+    assert counts["steady_combine"] == len(cfg["omegaz"])
+    for rule in ("table1", "fig06", "fig11", "fig12", "all"):
+        assert counts[rule] == 1, rule
+    assert not (tmp_path / "results").exists()
+
+
+def test_full_config_is_the_paper_grid():
+    cfg = load_config("config")
+    st = cfg["steady"]
+    assert st["omegaz"] == [1.0, 2.0, 3.6]
+    assert min(st["tau"]) == 0.1 and max(st["tau"]) == 5.0 and len(st["tau"]) >= 10
+    assert (st["n"], st["orbits"], st["relax"], st["seeds"]) == (4000, 200, 30, [1, 2, 3])
+    assert (st["law"], st["vc_ratio"]) == ("bridges", 1.0)
+    assert cfg["table1"]["tau"] == [0.25, 0.5, 1.0, 1.5, 2.0]
+    assert cfg["paper_quality"] is True
+    ci = load_config("ci")
+    assert ci["paper_quality"] is False and "NOT paper quality" in ci["run_label"]
+    assert "NOT PAPER QUALITY" in CONFIGS["ci"].read_text()
+    assert set(ci["table1"]["tau"]) <= set(ci["steady"]["tau"])
+
+
+def test_single_product_target(tmp_path):
+    res = snakemake(
+        tmp_path, "-n", "--cores", "1", "figures/fig11.pdf", "--configfile", str(CONFIGS["ci"])
+    )
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out
+    counts = job_counts(out)
+    assert counts.get("fig11") == 1
+    for other in ("fig06", "fig12", "table1", "all"):
+        assert other not in counts, other
+
+
+def test_lint(tmp_path):
+    # (`--lint json` is ignored by the Snakemake 9 CLI, so the text report is parsed)
+    res = snakemake(tmp_path, "--lint", "--configfile", str(CONFIGS["ci"]))
+    out = res.stdout + res.stderr
+    assert "Traceback" not in out and "Error" not in out, out
+    found, where = [], None
+    for line in out.splitlines():
+        header = re.match(r"^Lints for (.+):$", line)
+        if header:
+            where = header.group(1)
+            continue
+        item = re.match(r"^    \* (.+):$", line)
+        if item:
+            found.append((where, item.group(1)))
+    unexpected = [f for f in found if f[1] not in ALLOWED_LINTS]
+    assert not unexpected, unexpected
+    if not found:
+        assert res.returncode == 0, out
+
+
+def test_slurm_profile_parses(tmp_path):
+    """The profile's keys are valid options (executor swapped: the plugin is optional)."""
+    text = (REPO / "workflow" / "profiles" / "slurm" / "config.yaml").read_text()
+    profile = yaml.safe_load(text)
+    assert profile["executor"] == "slurm"
+    assert {"mem_mb", "runtime"} <= set(profile["default-resources"])
+    local = tmp_path / "profile"
+    local.mkdir()
+    (local / "config.yaml").write_text(text.replace("executor: slurm", "executor: local"))
+    work = tmp_path / "work"
+    work.mkdir()
+    res = snakemake(work, "--profile", str(local), "-n", "--configfile", str(CONFIGS["ci"]))
+    assert res.returncode == 0, res.stdout + res.stderr
+
+
+# --------------------------------------------------------------------------- validation
+def _set(path: str, value):
+    def mutate(cfg):
+        node = cfg
+        *parents, leaf = path.split(".")
+        for key in parents:
+            node = node[key]
+        node[leaf] = value
+
+    return mutate
+
+
+@pytest.mark.parametrize(
+    "mutate, expected",
+    [
+        (_set("steady.tau", [-1, 1.0]), "steady.tau[0]"),
+        (_set("steady.tua", [1.0]), "steady.tua"),
+        (_set("steady.law", "foo"), "steady.law"),
+        (_set("steady.omegaz", [0.5]), "steady.omegaz[0]"),
+        (_set("steady.n", 10), "steady.n"),
+        (_set("steady.seeds", [1, 1]), "steady.seeds"),
+        (_set("typo_key", 1), "typo_key"),
+        (_set("table1.tau", [0.25, 2.0]), "table1.tau[1]"),
+        (lambda cfg: cfg["steady"].pop("n"), "steady.n"),
+        (_set("steady.n", "many"), "steady.n"),
+    ],
+    ids=[
+        "tau<0",
+        "unknown-key",
+        "law",
+        "omegaz<1",
+        "n<50",
+        "seeds-repeat",
+        "top-key",
+        "table1",
+        "missing",
+        "type",
+    ],
+)
+def test_bad_config_fails_before_any_job(mutate, expected, tmp_path):
+    cfg = bad_config(tmp_path, mutate)
+    work = tmp_path / "work"
+    work.mkdir()
+    res = snakemake(work, "--cores", "1", "--configfile", str(cfg), timeout=120)
+    out = res.stdout + res.stderr
+    assert res.returncode != 0
+    assert "invalid configuration" in out, out
+    assert f"config key '{expected}'" in out, out
+    assert "allowed" in out
+    # stopped before any job: nothing scheduled, nothing written
+    assert "Building DAG" not in out
+    assert not (work / "results").exists() and not (work / "logs").exists()
+
+
+def test_validation_error_names_the_allowed_range(tmp_path):
+    cfg = bad_config(tmp_path, _set("steady.tau", [0.0]))
+    res = snakemake(tmp_path, "-n", "--configfile", str(cfg), timeout=120)
+    out = res.stdout + res.stderr
+    assert res.returncode != 0
+    assert "config key 'steady.tau[0]'" in out and "> 0" in out, out
+
+
+# --------------------------------------------------------------------------- end to end
+def _simulator_available() -> bool:
+    try:
+        return importlib.util.find_spec("ringsim.experiments.steady") is not None
+    except ModuleNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not _simulator_available(), reason="ringsim steady/measure not available")
+def test_ci_workflow_end_to_end(tmp_path):
+    start = time.monotonic()
+    res = snakemake(tmp_path, "--cores", "2", "--configfile", str(CONFIGS["ci"]), timeout=900)
+    elapsed = time.monotonic() - start
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-5000:]
+    print(f"CI workflow: {elapsed:.0f} s")
+
+    for product in PRODUCTS:
+        path = tmp_path / product
+        assert path.is_file() and path.stat().st_size > 0, product
+    cfg = load_config("ci")
+    for oz in cfg["steady"]["omegaz"]:
+        with xr.open_dataset(tmp_path / f"results/steady/steady_omegaz{grid(oz)}.nc") as ds:
+            assert ds["T"].dims == ("omegaz", "tau")
+            assert ds.sizes["tau"] == len(cfg["steady"]["tau"])
+            assert int(ds["n_seeds"].min()) == len(cfg["steady"]["seeds"])
+            assert float(ds["overlap_count"].max()) == 0
+            assert "NOT paper quality" in ds.attrs["label"]
+    for log in ("logs/paper/table1.log", "logs/paper/fig11.log", "logs/steady/combine"):
+        assert (tmp_path / log).exists(), log
+
+    lines = (tmp_path / "figures/table1_comparison.csv").read_text().splitlines()
+    head = [ln for ln in lines if ln.startswith("#")]
+    assert any("config/ci.yaml" in ln and "NOT paper quality" in ln for ln in head)
+    rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
+    w = next(
+        r
+        for r in rows
+        if r["quantity"] == "wc_over_omega"
+        and r["tau"] == "1.0"
+        and r["omegaz_over_omega"] == "3.6"
+    )
+    assert w["published"] == "14.8" and w["reproduced"]
+    # reduced statistics, but the impact frequency is robust: within 10 % of the paper
+    assert abs(float(w["deviation_percent"])) < 10
+
+    # up to date now; forcing one figure re-runs just that rule
+    res = snakemake(tmp_path, "-n", "figures/fig11.pdf", "--configfile", str(CONFIGS["ci"]))
+    assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
+    res = snakemake(
+        tmp_path,
+        "-n",
+        "figures/fig11.pdf",
+        "--forcerun",
+        "fig11",
+        "--configfile",
+        str(CONFIGS["ci"]),
+    )
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts == {"fig11": 1, "total": 1}, res.stdout + res.stderr

@@ -1,0 +1,149 @@
+"""Fig. 6 of Salo, Schmidt & Spahn (2001): check of the shear viscosity (energy balance).
+
+Viscous gain G_sim = (9/4) Omega^2 tau nu (total solid, local dotted, nonlocal dashed) and
+the directly measured collisional dissipation Gamma_sim (symbols) against tau, one panel
+per Omega_z/Omega. As in the paper, the energies are the change of energy per particle
+per orbital period in units of (r Omega)^2: the SPEC's tau-weighted rates (per unit mass
+of the simulation "surface density" tau) are divided by tau and multiplied by the orbital
+period 2 pi / Omega,
+
+    E_G = 2 pi (9/4) nu / (r^2 Omega),    E_Gamma = 2 pi Gamma_sim / (tau r^2 Omega^3).
+
+The lower panels show Gamma_sim / G_sim - 1 (per cent; the runs' own ``energy_balance``
+when the datasets have it); steady state requires 0 within ~1% (shaded band).
+
+    python workflow/scripts/fig06.py --config CONFIG --label LABEL --out fig06.pdf \
+        --out fig06.png results/steady/steady_omegaz*.nc
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import (  # noqa: E402
+    COMPONENT_STYLE,
+    Provenance,
+    base_parser,
+    load_steady,
+    log_axis_if_wide,
+    omegaz_label,
+    omegaz_style,
+    ratio_err,
+    save,
+    series,
+    setup_matplotlib,
+    stamp,
+)
+
+TWO_PI = 2.0 * np.pi
+
+
+def energy_terms(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Energy per particle per orbit [(r Omega)^2]: viscous gain parts and Gamma_sim."""
+    tau = np.asarray(ds.tau.values, float)
+    out = {}
+    for comp, name in (("total", "nu"), ("local", "nu_local"), ("nonlocal", "nu_nonlocal")):
+        v, e = series(ds, name, oz)
+        out[comp] = (TWO_PI * 2.25 * v, TWO_PI * 2.25 * e)
+    g, ge = series(ds, "gamma_sim", oz)
+    out["gamma"] = (TWO_PI * g / tau, TWO_PI * ge / tau)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser("Fig. 6: viscous gain vs collisional dissipation")
+    parser.add_argument("--out", action="append", required=True, help="output file(s)")
+    args = parser.parse_args(argv)
+    ds = load_steady(args.inputs)
+    prov = Provenance(args, [ds])
+    plt = setup_matplotlib()
+
+    omegaz = [float(v) for v in ds.omegaz.values]
+    tau = np.asarray(ds.tau.values, float)
+    ncol = len(omegaz)
+    fig, axes = plt.subplots(
+        2,
+        ncol,
+        figsize=(3.3 * ncol + 0.4, 4.9),
+        sharex=True,
+        sharey="row",
+        gridspec_kw={"height_ratios": [3, 1.2], "hspace": 0.06, "wspace": 0.06},
+        squeeze=False,
+    )
+    all_e = []
+    for j, oz in enumerate(omegaz):
+        style = omegaz_style(oz, j)
+        ax, axr = axes[0, j], axes[1, j]
+        terms = energy_terms(ds, oz)
+        for comp in ("total", "local", "nonlocal"):
+            v, _ = terms[comp]
+            ok = np.isfinite(v)
+            ax.plot(
+                tau[ok],
+                v[ok],
+                color=style["color"] if comp == "total" else "0.25",
+                lw=1.4 if comp == "total" else 1.0,
+                linestyle=COMPONENT_STYLE[comp]["linestyle"],
+                label=rf"$G_{{\rm sim}}$ {COMPONENT_STYLE[comp]['label']}",
+            )
+            all_e.append(v[ok])
+        g, ge = terms["gamma"]
+        ok = np.isfinite(g)
+        ax.errorbar(
+            tau[ok],
+            g[ok],
+            yerr=ge[ok],
+            fmt=style["marker"],
+            ms=5,
+            mfc="none",
+            mec=style["color"],
+            ecolor=style["color"],
+            label=r"$\Gamma_{\rm sim}$ (measured)",
+        )
+        ax.set_title(omegaz_label(oz), fontsize=9)
+        # balance
+        if "energy_balance" in ds:  # measured per run with its own (correlated) error
+            r, re = series(ds, "energy_balance", oz)
+        else:
+            r, re = ratio_err(*terms["gamma"], *terms["total"])
+        ok = np.isfinite(r)
+        axr.axhline(0.0, color="0.5", lw=0.8)
+        axr.axhspan(-1.0, 1.0, color="0.9", zorder=0)
+        axr.errorbar(
+            tau[ok],
+            100 * (r[ok] - 1),
+            yerr=100 * re[ok],
+            fmt=style["marker"],
+            ms=4,
+            color=style["color"],
+            mfc="none",
+        )
+        axr.set_xlabel(r"optical depth $\tau$")
+        if j == 0:
+            ax.set_ylabel(
+                "energy change per particle per orbit  $[(r\\Omega)^2]$\n"
+                r"$2\pi G_{\rm sim}/(\tau\Omega)$,  $2\pi\Gamma_{\rm sim}/(\tau\Omega)$"
+            )
+            axr.set_ylabel(r"$\Gamma_{\rm sim}/G_{\rm sim}-1$  [%]")
+            ax.legend(loc="upper left", frameon=False)
+    log_axis_if_wide(axes[0, 0], "x", tau)
+    log_axis_if_wide(axes[0, 0], "y", np.concatenate(all_e) if all_e else [])
+    fig.suptitle(
+        r"Fig. 6: energy balance, viscous gain $G_{\rm sim}=\frac{9}{4}\Omega^2\tau\nu$ "
+        r"vs dissipation $\Gamma_{\rm sim}$",
+        fontsize=9.5,
+        y=0.985,
+    )
+    fig.subplots_adjust(left=0.12 if ncol > 1 else 0.2, right=0.98, top=0.88, bottom=0.19)
+    stamp(fig, prov)
+    save(fig, args.out, prov)
+    print(f"fig06: {', '.join(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

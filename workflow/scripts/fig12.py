@@ -1,0 +1,128 @@
+"""Fig. 12 of Salo, Schmidt & Spahn (2001): shape and orientation of the velocity ellipsoid.
+
+c1 >= c2 (in-plane) and c3 (vertical) are the square roots of the principal values of the
+velocity dispersion tensor, delta the tilt of the major axis from the radial direction
+(radians). Upper row against tau: c1, c2, c3; the axis ratios c2/c1 and c3/c1; delta.
+Lower row: the same against the impact frequency w_c (the paper notes that the tensor
+depends mainly on w_c).
+
+    python workflow/scripts/fig12.py --config CONFIG --label LABEL --out fig12.pdf \
+        --out fig12.png results/steady/steady_omegaz*.nc
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import (  # noqa: E402
+    Provenance,
+    base_parser,
+    load_steady,
+    log_axis_if_wide,
+    omegaz_label,
+    omegaz_style,
+    ratio_err,
+    save,
+    series,
+    setup_matplotlib,
+    stamp,
+)
+
+AXIS_STYLE = {"c1": "-", "c2": "--", "c3": ":"}
+RATIO_STYLE = {"c2/c1": "-", "c3/c1": "--"}
+
+
+def dispersion(ds, oz):
+    c = {k: series(ds, k, oz) for k in ("c1", "c2", "c3")}
+    ratios = {"c2/c1": ratio_err(*c["c2"], *c["c1"]), "c3/c1": ratio_err(*c["c3"], *c["c1"])}
+    return c, ratios, series(ds, "delta", oz)
+
+
+def _draw(ax, x, y, e, color, marker, linestyle):
+    ok = np.isfinite(x) & np.isfinite(y)
+    if ok.any():
+        ax.errorbar(
+            x[ok],
+            y[ok],
+            yerr=e[ok],
+            color=color,
+            marker=marker,
+            ms=3.5,
+            lw=1.1,
+            linestyle=linestyle,
+            mfc="none" if linestyle != "-" else color,
+        )
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser("Fig. 12: velocity dispersion tensor")
+    parser.add_argument("--out", action="append", required=True, help="output file(s)")
+    args = parser.parse_args(argv)
+    ds = load_steady(args.inputs)
+    prov = Provenance(args, [ds])
+    plt = setup_matplotlib()
+    from matplotlib.lines import Line2D
+
+    omegaz = [float(v) for v in ds.omegaz.values]
+    tau = np.asarray(ds.tau.values, float)
+    fig, axes = plt.subplots(2, 3, figsize=(10.0, 6.4))
+    wcs = []
+    for j, oz in enumerate(omegaz):
+        st = omegaz_style(oz, j)
+        c, ratios, (delta, delta_e) = dispersion(ds, oz)
+        wc, _ = series(ds, "wc_over_omega", oz)
+        wcs.append(wc[np.isfinite(wc)])
+        for row, x in ((0, tau), (1, wc)):
+            for k, ls in AXIS_STYLE.items():
+                _draw(axes[row, 0], x, *c[k], st["color"], st["marker"], ls)
+            for k, ls in RATIO_STYLE.items():
+                _draw(axes[row, 1], x, *ratios[k], st["color"], st["marker"], ls)
+            _draw(axes[row, 2], x, delta, delta_e, st["color"], st["marker"], "-")
+    wc_all = np.concatenate(wcs) if wcs else np.array([])
+    for j in range(3):
+        axes[0, j].set_xlabel(r"optical depth $\tau$")
+        log_axis_if_wide(axes[0, j], "x", tau)
+        axes[1, j].set_xlabel(r"impact frequency $w_c/\Omega$")
+        log_axis_if_wide(axes[1, j], "x", wc_all)
+    for row in range(2):
+        axes[row, 0].set_ylabel(r"principal dispersions $c_1, c_2, c_3$  $[r\Omega]$")
+        axes[row, 1].set_ylabel(r"axis ratios $c_2/c_1$, $c_3/c_1$")
+        axes[row, 2].set_ylabel(r"tilt of major axis $\delta$  [rad]")
+
+    oz_handles = [
+        Line2D(
+            [],
+            [],
+            color=omegaz_style(oz, j)["color"],
+            marker=omegaz_style(oz, j)["marker"],
+            label=omegaz_label(oz),
+        )
+        for j, oz in enumerate(omegaz)
+    ]
+    axis_handles = [
+        Line2D([], [], color="0.2", linestyle=ls, label=rf"$c_{k[1]}$")
+        for k, ls in AXIS_STYLE.items()
+    ]
+    ratio_handles = [
+        Line2D([], [], color="0.2", linestyle=ls, label=rf"${k.replace('c', 'c_')}$")
+        for k, ls in RATIO_STYLE.items()
+    ]
+    axes[0, 0].legend(handles=axis_handles, frameon=False, loc="best")
+    axes[0, 1].legend(handles=ratio_handles, frameon=False, loc="best")
+    axes[0, 2].legend(handles=oz_handles, frameon=False, loc="best")
+    for ax, letter in zip(axes.flat, "abcdef", strict=True):
+        ax.set_title(f"({letter})", loc="left", fontsize=8.5)
+    fig.suptitle("Fig. 12: shape and orientation of the velocity dispersion tensor", fontsize=9.5)
+    fig.tight_layout(rect=(0, 0.055, 1, 0.97))
+    stamp(fig, prov)
+    save(fig, args.out, prov)
+    print(f"fig12: {', '.join(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
