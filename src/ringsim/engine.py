@@ -22,8 +22,8 @@ from numba import njit
 
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.kernels.boundary import advance_offset, minimal_image, wrap_state
-from ringsim.kernels.frame import DIAG_MAX_OVERLAP, N_COLL, N_DIAG, advance_frame
-from ringsim.kernels.neighbours import STATUS_OK
+from ringsim.kernels.frame import DIAG_MAX_OVERLAP, DIAG_SPLITS, N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.neighbours import STATUS_FRAME_TOO_LONG, STATUS_OK
 from ringsim.kernels.restitution import law_parameters
 from ringsim.kernels.sampling import N_LOC, sample_local
 
@@ -200,10 +200,11 @@ class Simulation:
             acc = self.acceleration(self.time, self.state)
             self.state[:, 3:] += dt * acc
 
-    def step_frame(self) -> None:
-        """Advance by one frame (kick - event-driven drift - kick), then sample."""
-        h = self.cfg.frame_length
-        self._kick(0.5 * h)
+    def _drift(self, h: float, depth: int = 0) -> None:
+        """Event-driven drift over ``h``, split into halves where particles are too fast.
+
+        On return the state is wrapped into the box and the shear offset advanced.
+        """
         while True:
             saved = (self.state.copy(), self._coll.copy(), self.diag.copy())
             status = advance_frame(
@@ -224,14 +225,29 @@ class Simulation:
                 self.diag,
             )
             if status == STATUS_OK:
-                break
-            # neighbour lists too short: redo the frame with twice the capacity
+                self.offset = advance_offset(self.offset, self.lx, self.ly, h)
+                wrap_state(self.state, self.lx, self.ly, self.offset)
+                return
             self.state, self._coll, self.diag = saved
+            if status == STATUS_FRAME_TOO_LONG:
+                if depth >= 20:
+                    raise FloatingPointError(
+                        f"particles too fast for the box at t = {self.orbits:.4f} orbits"
+                    )
+                self.diag[DIAG_SPLITS] += 1.0
+                self._drift(0.5 * h, depth + 1)
+                self._drift(0.5 * h, depth + 1)
+                return
+            # neighbour lists too short: redo with twice the capacity
             self._capacity *= 2
             self._alloc_lists()
+
+    def step_frame(self) -> None:
+        """Advance by one frame (kick - event-driven drift - kick), then sample."""
+        h = self.cfg.frame_length
+        self._kick(0.5 * h)
+        self._drift(h)
         self.frame += 1
-        self.offset = advance_offset(self.offset, self.lx, self.ly, h)
-        wrap_state(self.state, self.lx, self.ly, self.offset)
         self._kick(0.5 * h)
         if not np.all(np.isfinite(self.state)):
             raise FloatingPointError(
@@ -295,6 +311,7 @@ class Simulation:
             "list_extensions",
             "predictions",
             "max_impact_depth",
+            "frame_splits",
         ]
         return {k: float(v) for k, v in zip(names, self.diag, strict=True)}
 

@@ -88,11 +88,7 @@ def dispersion_shape(cc: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 
 def block_quantities(
-    loc: np.ndarray,
-    coll: np.ndarray,
-    n: int,
-    tau: float,
-    duration: np.ndarray | float,
+    loc: np.ndarray, coll: np.ndarray, n: int, tau: float, duration: np.ndarray | float
 ) -> dict[str, np.ndarray]:
     """Steady-state quantities for each block of intervals, summed over zones.
 

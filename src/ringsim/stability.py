@@ -255,10 +255,7 @@ def interpolate(table: Sequence[Coefficients], tau: float) -> Coefficients:
 
 
 def stability_matrix(
-    coeffs: Coefficients,
-    k: ArrayLike,
-    isothermal: bool = False,
-    zeta_equals_nu: bool = False,
+    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
 ) -> NDArray[np.complex128]:
     """Matrix M of the linearised system ``ω X = M X`` for ``X = (a, u, v, θ)``.
 
@@ -308,10 +305,7 @@ def stability_matrix(
 
 
 def eigenvalues(
-    coeffs: Coefficients,
-    k: ArrayLike,
-    isothermal: bool = False,
-    zeta_equals_nu: bool = False,
+    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
 ) -> NDArray[np.complex128]:
     """Eigenvalues ω [Ω] of :func:`stability_matrix`, sorted by decreasing real part.
 
@@ -323,10 +317,7 @@ def eigenvalues(
 
 
 def growth_rate(
-    coeffs: Coefficients,
-    k: ArrayLike,
-    isothermal: bool = False,
-    zeta_equals_nu: bool = False,
+    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
 ) -> tuple[Any, Any]:
     """Growth rate and oscillation frequency of the least stable mode at wavenumber k.
 
@@ -446,10 +437,7 @@ def _thermal_long_wave_term(c: Coefficients) -> float:
 
 
 def long_wave_growth(
-    coeffs: Coefficients,
-    k: ArrayLike,
-    isothermal: bool = False,
-    zeta_equals_nu: bool = False,
+    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
 ) -> Any:
     """Long-wave (k → 0) growth rate of the epicyclic mode, to order k², in Ω.
 

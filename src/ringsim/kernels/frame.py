@@ -22,14 +22,12 @@ from numba import njit
 
 from ringsim.kernels.boundary import image_shift, minimal_image
 from ringsim.kernels.heap import heap_build, heap_update
-from ringsim.kernels.hill import (
-    acceleration_bound,
-    kick_reference_shift,
-    propagate_trig,
-)
+from ringsim.kernels.hill import acceleration_bound, kick_reference_shift, propagate_trig
 from ringsim.kernels.impact import resolve_impact
 from ringsim.kernels.neighbours import (
+    STATUS_FRAME_TOO_LONG,
     STATUS_OK,
+    allowance_limit,
     build_neighbour_lists,
     frame_allowance,
     search_neighbours,
@@ -55,7 +53,8 @@ DIAG_RECHECK = 5
 DIAG_EXTENSIONS = 6
 DIAG_PREDICTIONS = 7
 DIAG_MAX_IMPACT_DEPTH = 8
-N_DIAG = 9
+DIAG_SPLITS = 9
+N_DIAG = 10
 
 #: accepted contact at an event: gap below this (a few times the predictor tolerance)
 ACCEPT_GAP = 4.0 * CONTACT_TOLERANCE
@@ -128,21 +127,58 @@ def predict_particle(
         ev_partner[i] = -1
 
 
+@njit(cache=True)
+def predict_all_pairs(
+    h, ref, radius, nb, nbimg, nbcount, lx, ly, offset0, omegaz, ev_time, ev_partner, ev_img, diag
+):
+    """First events of all particles at frame start, every listed pair examined once.
+
+    ``ev_time`` must hold h (no event) on entry; a pair's search window ends at the
+    later of its two partners' current best times, beyond which it can help neither.
+    """
+    n_part = ref.shape[0]
+    for i in range(n_part):
+        for k in range(nbcount[i]):
+            j = nb[i, k]
+            if j < i:
+                continue
+            n = nbimg[i, k]
+            x, y, z, u, v, w = _relative_reference(ref, i, j, n, lx, ly, offset0)
+            limit = max(ev_time[i], ev_time[j])
+            t = predict_contact_time(
+                x,
+                y,
+                z,
+                u,
+                v,
+                w,
+                radius[i] + radius[j],
+                0.0,
+                limit,
+                1.0,
+                0.0,
+                1.0,
+                0.0,
+                omegaz,
+                diag,
+            )
+            if t < ev_time[i]:
+                ev_time[i] = t
+                ev_partner[i] = j
+                ev_img[i] = n
+            if t < ev_time[j]:
+                ev_time[j] = t
+                ev_partner[j] = i
+                ev_img[j] = -n
+    for i in range(n_part):
+        if ev_partner[i] < 0:
+            ev_time[i] = math.inf
+
+
 @njit(cache=True, inline="always")
 def _state_at(ref, i, s, c, sn, cz, sz, omegaz):
     return propagate_trig(
-        ref[i, 0],
-        ref[i, 1],
-        ref[i, 2],
-        ref[i, 3],
-        ref[i, 4],
-        ref[i, 5],
-        s,
-        c,
-        sn,
-        cz,
-        sz,
-        omegaz,
+        ref[i, 0], ref[i, 1], ref[i, 2], ref[i, 3], ref[i, 4], ref[i, 5], s, c, sn, cz, sz, omegaz
     )
 
 
@@ -219,9 +255,11 @@ def advance_frame(
     Returns
     -------
     int
-        STATUS_OK, or STATUS_LIST_FULL: the neighbour capacity was too small; ``ref``,
-        ``coll`` and ``diag`` are then in an undefined state and the caller must redo
-        the frame from a saved copy with larger lists.
+        STATUS_OK; STATUS_LIST_FULL: the neighbour capacity was too small; or
+        STATUS_FRAME_TOO_LONG: some particle can move too far within h for the
+        nearest-image bookkeeping.  In both failure cases ``ref``, ``coll`` and
+        ``diag`` are undefined and the caller must redo the frame from a saved copy
+        (with larger lists, or as two half frames).
     """
     n_part = ref.shape[0]
     n_zones = coll.shape[0]
@@ -230,38 +268,36 @@ def advance_frame(
     allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
     allowance_max = allowance.max()
     radius_max = radius.max()
-    status, head, nxt, ncx, ncy = build_neighbour_lists(
+    max_allowance = allowance_limit(lx, ly, h, radius_max)
+    if allowance_max > max_allowance:
+        return STATUS_FRAME_TOO_LONG
+    status, start, order, ncx, ncy = build_neighbour_lists(
         r0, radius, allowance, lx, ly, offset0, h, nb, nbimg, nbcount, diag
     )
     if status != STATUS_OK:
         return status
 
-    ev_time = np.empty(n_part)
-    ev_partner = np.empty(n_part, dtype=np.int64)
+    ev_time = np.full(n_part, h)
+    ev_partner = np.full(n_part, -1, dtype=np.int64)
     ev_img = np.zeros(n_part, dtype=np.int64)
     ev_pcount = np.zeros(n_part, dtype=np.int64)
     count = np.zeros(n_part, dtype=np.int64)
-    for i in range(n_part):
-        predict_particle(
-            i,
-            0.0,
-            h,
-            ref,
-            radius,
-            nb,
-            nbimg,
-            nbcount,
-            lx,
-            ly,
-            offset0,
-            omegaz,
-            ev_time,
-            ev_partner,
-            ev_img,
-            ev_pcount,
-            count,
-            diag,
-        )
+    predict_all_pairs(
+        h,
+        ref,
+        radius,
+        nb,
+        nbimg,
+        nbcount,
+        lx,
+        ly,
+        offset0,
+        omegaz,
+        ev_time,
+        ev_partner,
+        ev_img,
+        diag,
+    )
     heap = np.empty(n_part, dtype=np.int64)
     where = np.empty(n_part, dtype=np.int64)
     heap_build(heap, where, ev_time)
@@ -391,6 +427,8 @@ def advance_frame(
             if bound > allowance[p]:
                 diag[DIAG_EXTENSIONS] += 1.0
                 allowance[p] = ALLOWANCE_GROWTH * bound
+                if allowance[p] > max_allowance:
+                    return STATUS_FRAME_TOO_LONG
                 if allowance[p] > allowance_max:
                     allowance_max = allowance[p]
                 st = search_neighbours(
@@ -404,8 +442,8 @@ def advance_frame(
                     ly,
                     offset0,
                     h,
-                    head,
-                    nxt,
+                    start,
+                    order,
                     ncx,
                     ncy,
                     nb,

@@ -128,6 +128,14 @@ def vertical_amplitude_sq(z, w, omegaz):
 
 
 @njit(cache=True, inline="always")
+def relative_acceleration_bound_sq(x, u, v, z, w, omegaz):
+    """Square of :func:`acceleration_bound` (no square root) [(r Omega^2)^2]."""
+    return 5.0 * epicycle_amplitude_sq(x, u, v) + omegaz * omegaz * vertical_amplitude_sq(
+        z, w, omegaz
+    )
+
+
+@njit(cache=True, inline="always")
 def acceleration_bound(x, u, v, z, w, omegaz):
     """Upper bound of |r''| over all times of a free-flight (relative) orbit [r Omega^2]."""
     return math.sqrt(

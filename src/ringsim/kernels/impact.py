@@ -34,12 +34,4 @@ def resolve_impact(nx, ny, nz, gn, eps, m1, m2):
     j = (1.0 + eps) * gn
     f1 = (m2 / mt) * j
     f2 = -(m1 / mt) * j
-    return (
-        f1 * nx,
-        f1 * ny,
-        f1 * nz,
-        f2 * nx,
-        f2 * ny,
-        f2 * nz,
-        0.5 * (1.0 - eps * eps) * gn * gn,
-    )
+    return (f1 * nx, f1 * ny, f1 * nz, f2 * nx, f2 * ny, f2 * nz, 0.5 * (1.0 - eps * eps) * gn * gn)

@@ -21,40 +21,61 @@ import math
 import numpy as np
 from numba import njit
 
-from ringsim.kernels.boundary import image_shift, minimal_image
+from ringsim.kernels.boundary import image_shift
 
 #: pairs closer than sigma - OVERLAP_TOLERANCE [r] count as overlapping
 OVERLAP_TOLERANCE = 1e-9
 
 STATUS_OK = 0
 STATUS_LIST_FULL = 1
+STATUS_FRAME_TOO_LONG = 2
+
+
+@njit(cache=True)
+def allowance_limit(lx, ly, h, radius_max):
+    """Largest displacement allowance for which every pair has one nearest image.
+
+    A pair can only touch within the frame if d0 (1 - 1.5 h) <= sigma + l_i + l_j;
+    keeping that below half the shorter box side makes the periodic image of each
+    candidate pair unique.  Particles needing more call for a shorter frame.
+    """
+    return 0.45 * (0.5 * min(lx, ly) * (1.0 - 1.5 * h) - 2.0 * radius_max)
 
 
 @njit(cache=True)
 def build_cells(r0, lx, ly, cell_size):
-    """Bin frame-start positions into an ncx x ncy grid of columns (z unbounded).
+    """Sort frame-start positions into an ncx x ncy grid of columns (z unbounded).
 
     Returns
     -------
-    head : ndarray, shape (ncx * ncy,)
-        First particle of each cell (-1 if empty).
-    nxt : ndarray, shape (N,)
-        Next particle in the same cell (-1 at the end).
+    start : ndarray, shape (ncx * ncy + 1,)
+        Particles of cell c are ``order[start[c]:start[c + 1]]``.
+    order : ndarray, shape (N,)
+        Particle ids sorted by cell.
     ncx, ncy : int
     """
+    n = r0.shape[0]
     ncx = max(1, int(lx / cell_size))
     ncy = max(1, int(ly / cell_size))
-    head = np.full(ncx * ncy, -1, dtype=np.int64)
-    nxt = np.full(r0.shape[0], -1, dtype=np.int64)
-    for i in range(r0.shape[0]):
+    cell_of = np.empty(n, dtype=np.int64)
+    start = np.zeros(ncx * ncy + 1, dtype=np.int64)
+    for i in range(n):
         ix = int((r0[i, 0] + 0.5 * lx) / lx * ncx)
         iy = int((r0[i, 1] + 0.5 * ly) / ly * ncy)
         ix = min(max(ix, 0), ncx - 1)
         iy = min(max(iy, 0), ncy - 1)
         c = ix * ncy + iy
-        nxt[i] = head[c]
-        head[c] = i
-    return head, nxt, ncx, ncy
+        cell_of[i] = c
+        start[c + 1] += 1
+    for c in range(ncx * ncy):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return start, order, ncx, ncy
 
 
 @njit(cache=True)
@@ -77,8 +98,8 @@ def search_neighbours(
     ly,
     offset,
     h,
-    head,
-    nxt,
+    start,
+    order,
     ncx,
     ncy,
     nb,
@@ -89,9 +110,10 @@ def search_neighbours(
 ):
     """Find every partner (j, image n) that particle i could touch during the frame.
 
-    With ``extend`` False the partners are written to i's list (the frame build,
-    where each particle searches for itself and lists come out symmetric).  With
-    ``extend`` True, missing entries are appended to both i's and j's lists.
+    With ``extend`` False (the frame build) only partners j > i are considered and
+    each pair is appended to both lists, so every pair is examined once.  With
+    ``extend`` True all partners are considered and missing entries are appended to
+    both i's and j's lists.
     diag[0] counts overlapping pairs and diag[1] keeps the deepest overlap (build only).
 
     Returns
@@ -102,6 +124,7 @@ def search_neighbours(
     shrink = 1.0 - 1.5 * h
     reach = (radius[i] + radius_max + allowance[i] + allowance_max) / shrink
     cwx = lx / ncx
+    half_ly = 0.5 * ly
     cwy = ly / ncy
     xi = r0[i, 0]
     yi = r0[i, 1]
@@ -121,37 +144,57 @@ def search_neighbours(
             iy1 = iy0 + ncy - 1
         for ix in range(ix0, ix1 + 1):
             for iyy in range(iy0, iy1 + 1):
-                iy = iyy % ncy
-                j = head[ix * ncy + iy]
-                while j >= 0:
-                    if j != i or n != 0:
-                        dx = r0[j, 0] + dxs - xi
-                        dy = minimal_image(r0[j, 1] + dys - yi, ly)
-                        dz = r0[j, 2] - zi
-                        d = math.sqrt(dx * dx + dy * dy + dz * dz)
-                        sigma = radius[i] + radius[j]
-                        if d * shrink <= sigma + allowance[i] + allowance[j]:
-                            if not extend:
-                                if nbcount[i] >= cap:
-                                    return STATUS_LIST_FULL
-                                nb[i, nbcount[i]] = j
-                                nbimg[i, nbcount[i]] = n
-                                nbcount[i] += 1
-                                depth = sigma - d
-                                if depth > OVERLAP_TOLERANCE and i < j:
-                                    diag[0] += 1.0
-                                if depth > diag[1]:
-                                    diag[1] = depth
-                            elif not _has_entry(nb, nbimg, nbcount, i, j, n):
-                                if nbcount[i] >= cap or nbcount[j] >= cap:
-                                    return STATUS_LIST_FULL
-                                nb[i, nbcount[i]] = j
-                                nbimg[i, nbcount[i]] = n
-                                nbcount[i] += 1
-                                nb[j, nbcount[j]] = i
-                                nbimg[j, nbcount[j]] = -n
-                                nbcount[j] += 1
-                    j = nxt[j]
+                # cells past the y edges are periodic copies: shift their y instead
+                # of reducing every separation to the minimal image
+                wrap = (iyy // ncy) * ly
+                c = ix * ncy + (iyy - (iyy // ncy) * ncy)
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    if not extend and j <= i:
+                        continue
+                    if j == i and n == 0:
+                        continue
+                    dx = r0[j, 0] + dxs - xi
+                    lim = (radius[i] + radius[j] + allowance[i] + allowance[j]) / shrink
+                    if dx > lim or dx < -lim:
+                        continue
+                    dy = r0[j, 1] + wrap - qy
+                    if dy > half_ly or dy < -half_ly:
+                        # the search window is wider than the box (very hot particles):
+                        # take the nearest periodic copy, as the predictions do
+                        dy -= ly * math.floor(dy / ly + 0.5)
+                    if dy > lim or dy < -lim:
+                        continue
+                    dz = r0[j, 2] - zi
+                    d2 = dx * dx + dy * dy + dz * dz
+                    if d2 > lim * lim:
+                        continue
+                    sigma = radius[i] + radius[j]
+                    if not extend:
+                        # the pair (i, j, n) is the pair (j, i, -n): list it once
+                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                            return STATUS_LIST_FULL
+                        nb[i, nbcount[i]] = j
+                        nbimg[i, nbcount[i]] = n
+                        nbcount[i] += 1
+                        nb[j, nbcount[j]] = i
+                        nbimg[j, nbcount[j]] = -n
+                        nbcount[j] += 1
+                        if d2 < sigma * sigma:
+                            depth = sigma - math.sqrt(d2)
+                            if depth > OVERLAP_TOLERANCE:
+                                diag[0] += 1.0
+                            if depth > diag[1]:
+                                diag[1] = depth
+                    elif not _has_entry(nb, nbimg, nbcount, i, j, n):
+                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                            return STATUS_LIST_FULL
+                        nb[i, nbcount[i]] = j
+                        nbimg[i, nbcount[i]] = n
+                        nbcount[i] += 1
+                        nb[j, nbcount[j]] = i
+                        nbimg[j, nbcount[j]] = -n
+                        nbcount[j] += 1
     return STATUS_OK
 
 
@@ -198,13 +241,13 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
 
     Returns
     -------
-    (status, head, nxt, ncx, ncy)
+    (status, start, order, ncx, ncy)
     """
     shrink = 1.0 - 1.5 * h
     amax = allowance.max()
     rmax = radius.max()
     cell = (2.0 * rmax + 2.0 * amax) / shrink
-    head, nxt, ncx, ncy = build_cells(r0, lx, ly, cell)
+    start, order, ncx, ncy = build_cells(r0, lx, ly, cell)
     nbcount[:] = 0
     for i in range(r0.shape[0]):
         st = search_neighbours(
@@ -218,8 +261,8 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
             ly,
             offset,
             h,
-            head,
-            nxt,
+            start,
+            order,
             ncx,
             ncy,
             nb,
@@ -229,5 +272,5 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
             diag,
         )
         if st != STATUS_OK:
-            return st, head, nxt, ncx, ncy
-    return STATUS_OK, head, nxt, ncx, ncy
+            return st, start, order, ncx, ncy
+    return STATUS_OK, start, order, ncx, ncy

@@ -19,7 +19,7 @@ import math
 
 from numba import njit
 
-from ringsim.kernels.hill import acceleration_bound, propagate_trig
+from ringsim.kernels.hill import propagate_trig, relative_acceleration_bound_sq
 
 #: a pair closer than this to contact [r] counts as touching
 CONTACT_TOLERANCE = 1e-10
@@ -70,18 +70,35 @@ def predict_contact_time(
         The contact time, ``math.inf`` if none before ``s_limit``, or (rarely, after
         MAX_ITERATIONS) a time before contact at which the pair must be re-checked.
     """
-    amax = acceleration_bound(x0, u0, v0, z0, w0, omegaz)
+    amax2 = relative_acceleration_bound_sq(x0, u0, v0, z0, w0, omegaz)
+    # cheap rejection without square roots of a_max or the step: if the parabolic
+    # lower bound stays positive up to s_limit there is no contact in the window
+    x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s_start, c0, sn0, cz0, sz0, omegaz)
+    d = math.sqrt(x * x + y * y + z * z)
+    ddot = (x * u + y * v + z * w) / d
+    gap = d - sigma
+    window = s_limit - s_start
+    if window <= 0.0:
+        return math.inf
+    reach = gap + ddot * window
+    if gap > CONTACT_TOLERANCE and reach > 0.0:
+        q = 2.0 * reach / (window * window)
+        if q * q > amax2:
+            diag[4] += 1.0
+            return math.inf
+    amax = math.sqrt(amax2)
     s = s_start
-    c = c0
-    sn = sn0
-    cz = cz0
-    sz = sz0
-    for _ in range(MAX_ITERATIONS):
+    for it in range(MAX_ITERATIONS):
+        if it > 0:
+            c = math.cos(s)
+            sn = math.sin(s)
+            cz = math.cos(omegaz * s)
+            sz = math.sin(omegaz * s)
+            x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
+            d = math.sqrt(x * x + y * y + z * z)
+            ddot = (x * u + y * v + z * w) / d
+            gap = d - sigma
         diag[4] += 1.0
-        x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
-        d = math.sqrt(x * x + y * y + z * z)
-        ddot = (x * u + y * v + z * w) / d
-        gap = d - sigma
         if gap <= CONTACT_TOLERANCE:
             if ddot < 0.0:
                 return s
@@ -96,8 +113,4 @@ def predict_contact_time(
         s += step
         if s >= s_limit:
             return math.inf
-        c = math.cos(s)
-        sn = math.sin(s)
-        cz = math.cos(omegaz * s)
-        sz = math.sin(omegaz * s)
     return s

@@ -27,11 +27,7 @@ LAWS = {"bridges": LAW_BRIDGES, "constant": LAW_CONSTANT, "bridges_x": LAW_BRIDG
 
 
 def law_parameters(
-    law: str,
-    vc_ratio: float = 1.0,
-    epsilon: float = 0.5,
-    amplitude: float = 0.0,
-    lx: float = 1.0,
+    law: str, vc_ratio: float = 1.0, epsilon: float = 0.5, amplitude: float = 0.0, lx: float = 1.0
 ) -> tuple[int, np.ndarray]:
     """Translate a law name and its parameters into (law_id, params) for the kernels.
 
