@@ -123,12 +123,12 @@ def test_results_independent_of_box_origin():
     assert sim_a.n_impacts == sim_b.n_impacts > 50
     t = sim_a.time
     # map b back: undo the translation, which has drifted with the shear flow
-    back = sim_b.state.copy()
+    back = sim_b.state_by_id()
     back[:, 0] -= 7.3
     back[:, 1] -= -4.1 - 1.5 * 7.3 * t
     back[:, 4] += 1.5 * 7.3
     wrap_state(back, sim_a.lx, sim_a.ly, sim_a.offset)
-    d = back - sim_a.state
+    d = back - sim_a.state_by_id()
     d[:, 1] -= sim_a.ly * np.round(d[:, 1] / sim_a.ly)
     assert np.max(np.abs(d)) < 1e-8
 
@@ -142,7 +142,7 @@ def test_frame_length_does_not_change_the_trajectory():
     b.run_intervals(2)
     assert a.n_impacts == b.n_impacts > 100
     # contacts are located to 1e-10 r; chaos amplifies that, a mis-timed impact would not
-    assert np.max(np.abs(a.state - b.state)) < 1e-6
+    assert np.max(np.abs(a.state_by_id() - b.state_by_id())) < 1e-6
 
 
 def test_exact_restart_is_bit_identical(tmp_path):

@@ -174,13 +174,40 @@ class Simulation:
         self._capacity = self.INITIAL_CAPACITY
         self._alloc_lists()
         self.wall_time = 0.0
+        self.ids = np.arange(self.state.shape[0])  # particle identities, permuted with them
         wrap_state(self.state, self.lx, self.ly, self.offset)
+        self._sort_spatially()
 
     def _alloc_lists(self) -> None:
         n = self.state.shape[0]
         self._nb = np.empty((n, self._capacity), dtype=np.int64)
         self._nbimg = np.empty((n, self._capacity), dtype=np.int64)
         self._nbcount = np.zeros(n, dtype=np.int64)
+
+    #: cell side [r] of the spatial ordering of particles in memory
+    SORT_CELL = 4.0
+
+    def _sort_spatially(self) -> None:
+        """Reorder particles by radial-azimuthal cell so neighbours sit close in memory.
+
+        Pure bookkeeping (``ids`` keeps the identities): it makes the neighbour search
+        cache-friendly, which is what keeps the cost per particle flat in N.
+        """
+        nx = max(1, int(self.lx / self.SORT_CELL))
+        ny = max(1, int(self.ly / self.SORT_CELL))
+        ix = np.clip(((self.state[:, 0] / self.lx + 0.5) * nx).astype(np.int64), 0, nx - 1)
+        iy = np.clip(((self.state[:, 1] / self.ly + 0.5) * ny).astype(np.int64), 0, ny - 1)
+        order = np.argsort(ix * ny + iy, kind="stable")
+        self.state = np.ascontiguousarray(self.state[order])
+        self.radius = np.ascontiguousarray(self.radius[order])
+        self.mass = np.ascontiguousarray(self.mass[order])
+        self.ids = self.ids[order]
+
+    def state_by_id(self) -> np.ndarray:
+        """State (N, 6) in the original particle order."""
+        out = np.empty_like(self.state)
+        out[self.ids] = self.state
+        return out
 
     @property
     def time(self) -> float:
@@ -262,6 +289,7 @@ class Simulation:
             self._loc = np.zeros_like(self._loc)
             self._coll = np.zeros_like(self._coll)
             self._samples = 0
+            self._sort_spatially()
 
     def run_intervals(
         self,
@@ -335,6 +363,7 @@ class Simulation:
             "capacity": np.array(self._capacity),
             "wall_time": np.array(self.wall_time),
             "interval_wall": np.array(self.interval_wall),
+            "ids": self.ids,
         }
 
     @classmethod
@@ -365,6 +394,7 @@ class Simulation:
         sim._alloc_lists()
         sim.wall_time = float(snap["wall_time"])
         sim.interval_wall = [float(w) for w in snap["interval_wall"]]
+        sim.ids = np.array(snap["ids"], dtype=np.int64)
         return sim
 
 

@@ -121,8 +121,9 @@ def search_neighbours(
     int
         STATUS_OK, or STATUS_LIST_FULL if a list ran out of capacity.
     """
-    shrink = 1.0 - 1.5 * h
-    reach = (radius[i] + radius_max + allowance[i] + allowance_max) / shrink
+    inv_shrink = 1.0 / (1.0 - 1.5 * h)
+    reach = (radius[i] + radius_max + allowance[i] + allowance_max) * inv_shrink
+    base = radius[i] + allowance[i]
     cwx = lx / ncx
     half_ly = 0.5 * ly
     cwy = ly / ncy
@@ -155,7 +156,7 @@ def search_neighbours(
                     if j == i and n == 0:
                         continue
                     dx = r0[j, 0] + dxs - xi
-                    lim = (radius[i] + radius[j] + allowance[i] + allowance[j]) / shrink
+                    lim = (base + radius[j] + allowance[j]) * inv_shrink
                     if dx > lim or dx < -lim:
                         continue
                     dy = r0[j, 1] + wrap - qy
