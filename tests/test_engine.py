@@ -200,3 +200,13 @@ def test_bad_run_configs_are_rejected():
         RunConfig(box=BoxConfig(), frames_per_orbit=30)
     with pytest.raises(ValueError, match="seed must be >= 0"):
         RunConfig(box=BoxConfig(), seed=-3)
+
+
+def test_centre_of_mass_modes_are_absent_and_stay_absent():
+    """Impacts conserve momentum, so the centre-of-mass epicycle and vertical oscillation
+    are exact invariants: the initial state has none and the run must keep it so."""
+    sim = settled(make(tau=1.0, n=300), intervals=40)
+    c = sim.state[:, 3:].copy()
+    c[:, 1] += 1.5 * sim.state[:, 0]
+    assert np.max(np.abs(c.mean(axis=0))) < 1e-10
+    assert abs(sim.state[:, 2].mean()) < 1e-10

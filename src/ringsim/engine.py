@@ -121,6 +121,14 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     state = np.empty((box.n, 6))
     state[:, :3] = positions
     state[:, 3:] = rng.normal(scale=cfg.init_dispersion, size=(box.n, 3))
+    # Remove the collective modes that impacts can never damp: collisions conserve
+    # momentum, so the centre of mass keeps its vertical oscillation (frequency
+    # Omega_z) and its horizontal epicycle forever.  A random initial layer has its
+    # centre of mass off the midplane by ~H/sqrt(N); left in, the whole layer bobs
+    # coherently and inflates T (by ~4% at Omega_z/Omega = 3.6, N = 1000, tau = 1).
+    weight = mass / mass.sum()
+    state[:, 2] -= weight @ state[:, 2]
+    state[:, 3:] -= weight @ state[:, 3:]
     state[:, 4] += -1.5 * state[:, 0]
     return state, radius, mass
 
