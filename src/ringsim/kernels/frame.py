@@ -22,7 +22,7 @@ from numba import njit
 
 from ringsim.kernels.boundary import image_shift, minimal_image
 from ringsim.kernels.heap import heap_build, heap_update
-from ringsim.kernels.hill import acceleration_bound, kick_reference_shift, propagate_trig
+from ringsim.kernels.hill import acceleration_bound, kick_reference_shift_trig, propagate_trig
 from ringsim.kernels.impact import resolve_impact
 from ringsim.kernels.neighbours import (
     STATUS_FRAME_TOO_LONG,
@@ -80,6 +80,10 @@ def _relative_reference(ref, i, j, n, lx, ly, offset0):
 def predict_particle(
     i,
     s,
+    c0,
+    sn0,
+    cz0,
+    sz0,
     h,
     ref,
     radius,
@@ -97,11 +101,10 @@ def predict_particle(
     count,
     diag,
 ):
-    """Predict particle i's earliest contact in [s, h) over its neighbour list."""
-    c0 = math.cos(s)
-    sn0 = math.sin(s)
-    cz0 = math.cos(omegaz * s)
-    sz0 = math.sin(omegaz * s)
+    """Predict particle i's earliest contact in [s, h) over its neighbour list.
+
+    (c0, sn0, cz0, sz0) are cos s, sin s, cos(Omega_z s), sin(Omega_z s).
+    """
     best = h
     partner = -1
     img = 0
@@ -183,8 +186,8 @@ def _state_at(ref, i, s, c, sn, cz, sz, omegaz):
 
 
 @njit(cache=True, inline="always")
-def _apply_kick(ref, i, du, dv, dw, s, omegaz):
-    a0, a1, a2, a3, a4, a5 = kick_reference_shift(du, dv, dw, s, omegaz)
+def _apply_kick(ref, i, du, dv, dw, s, c, sn, cz, sz, omegaz):
+    a0, a1, a2, a3, a4, a5 = kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz)
     ref[i, 0] += a0
     ref[i, 1] += a1
     ref[i, 2] += a2
@@ -308,12 +311,20 @@ def advance_frame(
         if not s < h:
             break
         j = ev_partner[i]
+        c = math.cos(s)
+        sn = math.sin(s)
+        cz = math.cos(omegaz * s)
+        sz = math.sin(omegaz * s)
         if count[j] != ev_pcount[i]:
             # the partner's orbit changed since the prediction: predict again from now
             diag[DIAG_STALE] += 1.0
             predict_particle(
                 i,
                 s,
+                c,
+                sn,
+                cz,
+                sz,
                 h,
                 ref,
                 radius,
@@ -334,10 +345,6 @@ def advance_frame(
             heap_update(heap, where, ev_time, i)
             continue
         n = ev_img[i]
-        c = math.cos(s)
-        sn = math.sin(s)
-        cz = math.cos(omegaz * s)
-        sz = math.sin(omegaz * s)
         xi, yi, zi, ui, vi, wi = _state_at(ref, i, s, c, sn, cz, sz, omegaz)
         xj, yj, zj, uj, vj, wj = _state_at(ref, j, s, c, sn, cz, sz, omegaz)
         dxs, dys, dvs = image_shift(n, lx, offset0)
@@ -360,6 +367,10 @@ def advance_frame(
             predict_particle(
                 i,
                 s,
+                c,
+                sn,
+                cz,
+                sz,
                 h,
                 ref,
                 radius,
@@ -389,8 +400,8 @@ def advance_frame(
         mi = mass[i]
         mj = mass[j]
         d1x, d1y, d1z, d2x, d2y, d2z, eloss_mu = resolve_impact(nx, ny, nz, gn, eps, mi, mj)
-        _apply_kick(ref, i, d1x, d1y, d1z, s, omegaz)
-        _apply_kick(ref, j, d2x, d2y, d2z, s, omegaz)
+        _apply_kick(ref, i, d1x, d1y, d1z, s, c, sn, cz, sz, omegaz)
+        _apply_kick(ref, j, d2x, d2y, d2z, s, c, sn, cz, sz, omegaz)
         count[i] += 1
         count[j] += 1
         diag[DIAG_IMPACTS] += 1.0
@@ -458,6 +469,10 @@ def advance_frame(
         predict_particle(
             i,
             s,
+            c,
+            sn,
+            cz,
+            sz,
             h,
             ref,
             radius,
@@ -479,6 +494,10 @@ def advance_frame(
         predict_particle(
             j,
             s,
+            c,
+            sn,
+            cz,
+            sz,
             h,
             ref,
             radius,

@@ -86,6 +86,20 @@ def propagate(x0, y0, z0, u0, v0, w0, s, omegaz):
 
 
 @njit(cache=True, inline="always")
+def kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz):
+    """:func:`kick_reference_shift` given cos s, sin s, cos(Omega_z s), sin(Omega_z s)."""
+    omc = one_minus_cos(c, sn)
+    return (
+        -du * sn + 2.0 * dv * omc,
+        -2.0 * du * omc - 4.0 * dv * sn + 3.0 * dv * s,
+        -dw * sz / omegaz,
+        du * c - 2.0 * dv * sn,
+        2.0 * du * sn - 4.0 * dv * omc + dv,
+        dw * cz,
+    )
+
+
+@njit(cache=True, inline="always")
 def kick_reference_shift(du, dv, dw, s, omegaz):
     """Change of a frame-start reference state caused by a velocity change at time s.
 
@@ -96,18 +110,8 @@ def kick_reference_shift(du, dv, dw, s, omegaz):
     tuple of 6 floats
         (dx, dy, dz, du, dv, dw) to add to the reference state.
     """
-    c = math.cos(s)
-    sn = math.sin(s)
-    omc = one_minus_cos(c, sn)
-    cz = math.cos(omegaz * s)
-    sz = math.sin(omegaz * s)
-    return (
-        -du * sn + 2.0 * dv * omc,
-        -2.0 * du * omc - 4.0 * dv * sn + 3.0 * dv * s,
-        -dw * sz / omegaz,
-        du * c - 2.0 * dv * sn,
-        2.0 * du * sn - 4.0 * dv * omc + dv,
-        dw * cz,
+    return kick_reference_shift_trig(
+        du, dv, dw, s, math.cos(s), math.sin(s), math.cos(omegaz * s), math.sin(omegaz * s), omegaz
     )
 
 
