@@ -1,0 +1,242 @@
+"""Heat-conductivity experiment (SPEC 5.3): steady non-uniform T from a varying v_c(x).
+
+``ringsim heat`` runs the Bridges law with a radially varying velocity scale
+``v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)]`` (law ``bridges_x``, ``--amplitude`` A_eps,
+default 0.2).  After the relaxation the zone profiles of tau, T, q_local, q_nonlocal,
+du_y, P_xy and Gamma_sim are time-averaged (ratios of sums) and kappa, kappa_local,
+kappa_nonlocal are fitted to q = -kappa tau d_x T with d_x T from periodic centred
+differences (:func:`ringsim.transport.fit_heat_conductivity`); the errors are the
+standard errors of the same fits made on consecutive blocks of ``--block-orbits``.
+The per-zone energy balance tau nu [-(3/2) Omega + d_x du_y]^2 + d_x(tau kappa d_x T)
+- Gamma_sim is stored with its terms.
+
+The paper's variant for a constant eps_n (a small sinusoidal variation of eps_n) is not
+available: the restitution kernels have no position-dependent constant law.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import numpy as np
+import xarray as xr
+
+from ringsim.config import TWO_PI, RunConfig
+from ringsim.experiments.common import (
+    Runner,
+    add_common_options,
+    orbits_to_intervals,
+    raw_dataset,
+    run_attributes,
+    run_config_from_args,
+)
+from ringsim.io import write_netcdf
+from ringsim.transport import fit_heat_conductivity, time_averaged_profiles
+
+DEFAULT_AMPLITUDE = 0.2
+DEFAULT_BLOCK_ORBITS = 2.0
+
+
+def run_heat(
+    cfg: RunConfig,
+    orbits: float,
+    relax: float,
+    block_orbits: float = DEFAULT_BLOCK_ORBITS,
+    checkpoint: str | None = None,
+    checkpoint_every: float = 120.0,
+    progress: float = 0.0,
+) -> tuple[xr.Dataset, Runner]:
+    """Run the heat-conductivity experiment (module docstring) and fit kappa.
+
+    Parameters
+    ----------
+    cfg : RunConfig
+        Its box must use the law ``bridges_x`` (A_eps = ``cfg.box.amplitude`` > 0).
+    orbits, relax : float
+        Orbits averaged after the relaxation, and of relaxation.
+    block_orbits : float
+        Block length for the errors [orbits].
+
+    Returns
+    -------
+    (dataset, runner): ``kappa``, ``kappa_local``, ``kappa_nonlocal`` with ``_err``
+    [r^2 Omega], time-averaged zone profiles, energy-balance terms, raw sums.
+    """
+    if cfg.box.law != "bridges_x" or not cfg.box.amplitude > 0:
+        raise ValueError(
+            f"the heat experiment needs law 'bridges_x' with amplitude > 0, got law "
+            f"{cfg.box.law!r}, amplitude {cfg.box.amplitude}"
+        )
+    n_relax = orbits_to_intervals(cfg, relax, "--relax")
+    n_avg = orbits_to_intervals(cfg, orbits, "--orbits")
+    n_block = orbits_to_intervals(cfg, block_orbits, "--block-orbits")
+    if n_block < 1 or n_block > n_avg:
+        raise ValueError(f"--block-orbits = {block_orbits} must be within (0, --orbits]")
+    settings = {"experiment": "heat", "orbits": orbits, "relax": relax}
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    sim = runner.sim
+    runner.run_to(n_relax + n_avg)
+
+    dt = TWO_PI / cfg.intervals_per_orbit
+    n = cfg.box.n
+    args = (np.array(sim.loc), np.array(sim.coll), np.array(sim.samples), n, sim.lx, sim.ly, dt)
+    mean = time_averaged_profiles(*args, start=n_relax, tau_box=sim.tau)
+    blocks = time_averaged_profiles(*args, start=n_relax, block_intervals=n_block, tau_box=sim.tau)
+    dx = sim.lx / cfg.n_zones
+    fit = fit_heat_conductivity(
+        blocks["tau"],
+        blocks["T"],
+        blocks["q_local"],
+        blocks["q_nonlocal"],
+        dx,
+        du_y=blocks["du_y"],
+        pxy=blocks["pxy"],
+        gamma=blocks["gamma"],
+    )
+    # the quoted values come from the whole window (ratios of sums), errors from blocks
+    whole = fit_heat_conductivity(
+        mean["tau"],
+        mean["T"],
+        mean["q_local"],
+        mean["q_nonlocal"],
+        dx,
+        du_y=mean["du_y"],
+        pxy=mean["pxy"],
+        gamma=mean["gamma"],
+    )
+
+    raw = raw_dataset(sim)
+    config = {"run": cfg.to_dict(), **settings, "block_orbits": block_orbits}
+    raw.attrs = run_attributes(sim, cfg.seed, config)
+    ds = raw
+    units = "r^2 Omega"
+    for name, long_name in (
+        ("kappa", "kinematic heat conductivity"),
+        ("kappa_local", "local kinematic heat conductivity"),
+        ("kappa_nonlocal", "nonlocal kinematic heat conductivity"),
+    ):
+        ds[name] = ((), whole[name], {"units": units, "long_name": long_name})
+        ds[f"{name}_err"] = (
+            (),
+            fit[f"{name}_err"],
+            {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
+        )
+    zone_vars = {
+        "tau_zone": (mean["tau"], "1", "time-averaged zone optical depth"),
+        "T_zone": (mean["T"], "(r Omega)^2", "time-averaged zone temperature"),
+        "dTdx_zone": (whole["dTdx"], "r Omega^2", "d_x T (periodic centred differences)"),
+        "q_local_zone": (mean["q_local"], "(r Omega)^3", "zone local radial heat flux"),
+        "q_nonlocal_zone": (mean["q_nonlocal"], "(r Omega)^3", "zone nonlocal radial heat flux"),
+        "du_x_zone": (mean["du_x"], "r Omega", "zone mean radial velocity"),
+        "du_y_zone": (mean["du_y"], "r Omega", "zone mean azimuthal velocity minus shear"),
+        "p_zone": (mean["p"], "(r Omega)^2", "zone pressure"),
+        "nu_zone": (mean["nu"], "r^2 Omega", "zone shear viscosity (2/3) P_xy / tau"),
+        "gamma_zone": (mean["gamma"], "r^2 Omega^3", "zone dissipation rate Gamma_sim"),
+        "balance_gain": (
+            whole["balance_gain"],
+            "r^2 Omega^3",
+            "viscous gain P_xy (3/2 Omega - d_x du_y) = tau nu [-(3/2) Omega + d_x du_y]^2",
+        ),
+        "balance_heat": (
+            whole["balance_heat"],
+            "r^2 Omega^3",
+            "heat conduction d_x(tau kappa d_x T) with the fitted kappa",
+        ),
+        "balance_heat_direct": (
+            whole["balance_heat_direct"],
+            "r^2 Omega^3",
+            "heat conduction -d_x q from the measured flux",
+        ),
+        "balance_residual": (
+            whole["balance_residual"],
+            "r^2 Omega^3",
+            "gain + d_x(tau kappa d_x T) - Gamma_sim (SPEC 5.3; should vanish)",
+        ),
+        "balance_residual_direct": (
+            whole["balance_residual_direct"],
+            "r^2 Omega^3",
+            "gain - d_x q - Gamma_sim",
+        ),
+    }
+    for name, (values, u, long_name) in zone_vars.items():
+        ds[name] = (("zone",), values, {"units": u, "long_name": long_name})
+    ds["T_zone_blocks"] = (
+        ("block", "zone"),
+        blocks["T"],
+        {"units": "(r Omega)^2", "long_name": "zone temperature per error block"},
+    )
+    ds = ds.assign_coords(block=np.arange(blocks["T"].shape[0]))
+    scalars = {
+        "tau": (sim.tau, "1", "dynamical optical depth"),
+        "omegaz": (cfg.box.omegaz, "1", "vertical frequency Omega_z / Omega"),
+        "vc_ratio": (cfg.box.vc_ratio, "1", "v_c / v_B of the Bridges law"),
+        "amplitude": (cfg.box.amplitude, "1", "A_eps of v_c(x) = v_c [1 + A_eps cos(2 pi x/L_x)]"),
+        "n": (n, "1", "number of particles"),
+        "seed": (cfg.seed, "1", "random seed"),
+        "orbits": (orbits, "orbit", "orbits averaged"),
+        "T_mean": (float(np.mean(mean["T"])), "(r Omega)^2", "mean zone temperature"),
+        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
+        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
+        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+    }
+    for name, (value, u, long_name) in scalars.items():
+        ds[name] = ((), value, {"units": u, "long_name": long_name})
+    return ds, runner
+
+
+def _main(args: argparse.Namespace) -> int:
+    law = "bridges_x" if args.law == "bridges" else args.law
+    args.law = law
+    cfg = run_config_from_args(args, amplitude=args.amplitude)
+    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
+    ds, runner = run_heat(
+        cfg,
+        args.orbits,
+        args.relax,
+        block_orbits=args.block_orbits,
+        checkpoint=checkpoint,
+        checkpoint_every=args.checkpoint_every,
+        progress=args.progress,
+    )
+    write_netcdf(ds, args.out)
+    runner.finish()
+    print(
+        f"[ringsim] wrote {args.out}: kappa = {float(ds['kappa']):.4g} +- "
+        f"{float(ds['kappa_err']):.2g} (local {float(ds['kappa_local']):.4g}, nonlocal "
+        f"{float(ds['kappa_nonlocal']):.4g}), overlaps = {int(ds['overlap_count'])}",
+        file=sys.stdout,
+    )
+    return 0
+
+
+def _amplitude(text: str) -> float:
+    value = float(text)
+    if not 0.0 < value < 1.0 or not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"A_eps must be in (0, 1), got {text}")
+    return value
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "heat",
+        help="heat conductivity from a steady non-uniform temperature profile (SPEC 5.3)",
+        description=(
+            "Run with a radially varying Bridges velocity scale v_c(x) = v_c [1 + A_eps "
+            "cos(2 pi x / L_x)] (law bridges_x; --law bridges is taken as bridges_x), "
+            "time-average the zone T and heat fluxes and fit q = -kappa tau dT/dx, "
+            "separately for the local and nonlocal flux; also the per-zone energy balance."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    add_common_options(p)
+    g = p.add_argument_group("heat conductivity")
+    g.add_argument("--amplitude", type=_amplitude, default=DEFAULT_AMPLITUDE, help="A_eps")
+    g.add_argument(
+        "--block-orbits",
+        type=float,
+        default=DEFAULT_BLOCK_ORBITS,
+        help="block length for the standard errors [orbits]",
+    )
+    p.set_defaults(func=_main)

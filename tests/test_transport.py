@@ -1,0 +1,414 @@
+"""Transport-coefficient profiles and fits (ringsim.transport) on synthetic data with known
+answers, and the zone profiles of a real tiny run against the box quantities."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsim import transport as tr
+from ringsim.kernels.sampling import LOC_C, LOC_COUNT
+from ringsim.measure import block_quantities, moments
+
+N_ZONES = 20
+LX = 40.0
+DX = LX / N_ZONES
+X = -0.5 * LX + (np.arange(N_ZONES) + 0.5) * DX
+K = 2.0 * math.pi / LX
+
+
+# ---------------------------------------------------------------------------------
+# profiles of a real run
+# ---------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def tiny_run():
+    from ringsim.config import BoxConfig, RunConfig
+    from ringsim.engine import Simulation
+
+    cfg = RunConfig(box=BoxConfig(omegaz=3.6, tau=0.5, n=200), seed=5, frames_per_orbit=100)
+    sim = Simulation(cfg)
+    sim.run_intervals(2 * cfg.intervals_per_orbit)
+    return sim
+
+
+def test_zone_profiles_reproduce_box_quantities(tiny_run):
+    sim = tiny_run
+    loc = np.array(sim.loc)
+    coll = np.array(sim.coll)
+    samples = np.array(sim.samples)
+    dt = 2.0 * math.pi / sim.cfg.intervals_per_orbit
+    n = sim.state.shape[0]
+    # per interval and for the whole run summed
+    cases = [
+        (loc, coll, samples, dt),
+        (loc.sum(0)[None], coll.sum(0)[None], samples.sum()[None], loc.shape[0] * dt),
+    ]
+    for lo, co, sa, dur in cases:
+        prof = tr.zone_profiles(lo, co, sa, n, sim.lx, sim.ly, dur, tau_box=sim.tau)
+        box = block_quantities(lo, co, n, sim.tau, dur)
+        assert prof["tau"].shape == lo.shape[:2]
+        np.testing.assert_allclose(prof["tau"].mean(-1), sim.tau, rtol=1e-12)
+        for zone_name, box_name in [
+            ("p_nonlocal", "p_nonlocal"),
+            ("gamma", "gamma_sim"),
+            ("q_nonlocal", "q_nonlocal"),
+            ("impact_rate", "wc_over_omega"),
+        ]:
+            np.testing.assert_allclose(prof[zone_name].mean(-1), box[box_name], rtol=1e-10)
+        np.testing.assert_allclose(
+            (prof["pxy_nonlocal"].mean(-1) / sim.tau) * 2.0 / 3.0, box["nu_nonlocal"], rtol=1e-10
+        )
+        # local parts: zone moments are about the zone's own mean velocity; adding the
+        # between-zone spread of the mean velocities back gives the box value exactly
+        m_box = lo[..., LOC_C : LOC_C + 3].sum(-2) / lo[..., LOC_COUNT].sum(-1)[..., None]
+        dm = np.stack([prof["du_x"], prof["du_y"], prof["du_z"]], -1) - m_box[..., None, :]
+        corr_t = prof["tau"] * (dm**2).sum(-1) / 3.0
+        np.testing.assert_allclose((prof["p_local"] + corr_t).mean(-1), box["p_local"], rtol=1e-10)
+        corr_xy = prof["tau"] * dm[..., 0] * dm[..., 1]
+        np.testing.assert_allclose(
+            (prof["pxy_local"] + corr_xy).mean(-1) * 2.0 / 3.0 / sim.tau, box["nu_local"], rtol=1e-9
+        )
+        if lo.shape[0] == 1:
+            # over a whole run the zone's own mean makes only a small difference (per
+            # 0.05-orbit interval, with ~10 particles per zone, it removes ~10% of T)
+            np.testing.assert_allclose(prof["p_local"].mean(-1), box["p_local"], rtol=0.02)
+            np.testing.assert_allclose(prof["q_local"].mean(-1), box["q_local"], atol=0.05)
+    # a zone temperature is the central moment of that zone's particles
+    whole = tr.time_averaged_profiles(loc, coll, samples, n, sim.lx, sim.ly, dt, start=0)
+    cc = moments(loc.sum(0))["cc"]
+    np.testing.assert_allclose(whole["T"], np.trace(cc, axis1=-2, axis2=-1) / 3.0)
+    blocks = tr.time_averaged_profiles(
+        loc, coll, samples, n, sim.lx, sim.ly, dt, start=0, block_intervals=10
+    )
+    assert blocks["T"].shape == (4, sim.cfg.n_zones)
+
+
+def test_periodic_derivative():
+    f = np.sin(K * X)
+    d = tr.periodic_derivative(f, DX)
+    # centred differences: exact up to the factor sin(k dx) / (k dx)
+    np.testing.assert_allclose(d, K * np.cos(K * X) * math.sin(K * DX) / (K * DX), atol=1e-12)
+
+
+# ---------------------------------------------------------------------------------
+# linear fits and their errors
+# ---------------------------------------------------------------------------------
+def test_linear_fit_errors_match_scatter():
+    rng = np.random.default_rng(0)
+    x = np.linspace(-1, 1, 50)
+    est, errs = [], []
+    for _ in range(400):
+        y = 0.3 + 2.0 * x + rng.normal(scale=0.5, size=x.size)
+        fit = tr.linear_fit(x, y)
+        est.append(fit["slope"])
+        errs.append(fit["slope_err"])
+    assert abs(np.mean(est) - 2.0) < 4 * np.std(est) / math.sqrt(len(est))
+    assert 0.85 < np.mean(errs) / np.std(est) < 1.15
+    # jackknife over correlated groups: each group shares one random offset in y and x
+    est, errs = [], []
+    for _ in range(300):
+        g = np.repeat(np.arange(10), 20)
+        xx = rng.normal(size=g.size) + rng.normal(size=10)[g]
+        yy = 2.0 * xx + rng.normal(scale=0.3, size=g.size) + 0.8 * rng.normal(size=10)[g] * xx
+        fit = tr.linear_fit(xx, yy, groups=g)
+        assert fit["error_method"] == "jackknife"
+        est.append(fit["slope"])
+        errs.append(fit["slope_err"])
+    assert 0.7 < np.mean(errs) / np.std(est) < 1.4
+
+
+# ---------------------------------------------------------------------------------
+# bulk viscosity
+# ---------------------------------------------------------------------------------
+def test_steady_pressure_relation():
+    taus = np.array([0.25, 0.5, 1.0, 1.5, 2.0])
+    q = np.linspace(0.2, 2.1, 50)
+    pl, pnl = tr.steady_pressure_relation(taus, 1.0 + 2.0 * taus**2, 3.0 * taus**2.2, log=False)
+    np.testing.assert_allclose(pl(q), 1.0 + 2.0 * q**2, rtol=1e-12)  # exact for quadratics
+    np.testing.assert_allclose(pnl(q), 3.0 * q**2.2, rtol=0.07)
+    np.testing.assert_allclose(pnl(taus), 3.0 * taus**2.2, rtol=1e-12)
+    # default: quadratic in log-log, exact for power laws, close for p_l = tau T(tau)
+    pl, pnl = tr.steady_pressure_relation(taus, taus * (2.0 + 1.0 / taus), 3.0 * taus**2.2)
+    np.testing.assert_allclose(pnl(q), 3.0 * q**2.2, rtol=1e-12)
+    np.testing.assert_allclose(pl(q), q * (2.0 + 1.0 / q), rtol=0.01)
+    three = tr.steady_pressure_relation([0.4, 0.5, 0.6], [1.0, 2.0, 4.0], [0.0, 0.0, 0.0])[0]
+    assert three(0.5) == pytest.approx(2.0)
+    with pytest.raises(ValueError):
+        tr.steady_pressure_relation([0.5, 0.5], [1.0, 1.0], [1.0, 1.0])
+
+
+def _synthetic_compression(rng, zeta_l, zeta_nl, noise, n_int=200, tau0=0.5):
+    """Decaying standing compression waves with p - p_c = -tau zeta Delta + noise."""
+    t = np.arange(n_int) * 0.05 * 2 * math.pi
+    phase = np.sin(0.7 * t)[:, None] * np.exp(-0.02 * (t % 20.0))[:, None]
+    du_x = 2.0 * phase * np.sin(K * X)[None, :]
+    tau = tau0 * (1.0 + 0.2 * np.cos(0.7 * t)[:, None] * np.cos(K * X)[None, :])
+    delta = tr.periodic_derivative(du_x, DX)
+
+    def pcl(s):
+        return 2.5 * s
+
+    def pcnl(s):
+        return 1.8 * s**2.2 / tau0**1.2
+
+    p_l = pcl(tau) - tau * zeta_l * delta + rng.normal(scale=noise, size=tau.shape) + 0.03
+    p_nl = pcnl(tau) - tau * zeta_nl * delta + rng.normal(scale=noise, size=tau.shape)
+    return tau, p_l, p_nl, du_x, pcl, pcnl
+
+
+def test_fit_bulk_viscosity_recovers_zeta():
+    rng = np.random.default_rng(1)
+    est, errs = [], []
+    for _ in range(200):
+        tau, p_l, p_nl, du_x, pcl, pcnl = _synthetic_compression(rng, 2.0, 4.5, noise=0.3)
+        fit = tr.fit_bulk_viscosity(tau, p_l, p_nl, du_x, DX, pcl, pcnl)
+        est.append([fit["zeta_local"], fit["zeta_nonlocal"], fit["zeta"]])
+        errs.append([fit["zeta_local_err"], fit["zeta_nonlocal_err"], fit["zeta_err"]])
+    est, errs = np.array(est), np.array(errs)
+    truth = np.array([2.0, 4.5, 6.5])
+    # each single fit within a few sigma, the mean very close
+    assert np.all(np.abs(est - truth) < 5 * errs)
+    np.testing.assert_allclose(est.mean(0), truth, atol=4 * est.std(0).max() / math.sqrt(200))
+    ratio = errs.mean(0) / est.std(0)
+    assert np.all((ratio > 0.8) & (ratio < 1.25)), ratio
+    assert fit["offset_local"] == pytest.approx(0.03, abs=0.02)
+    assert fit["compression"].shape == tau.shape
+    # noiseless: exact; and groups give jackknife errors
+    tau, p_l, p_nl, du_x, pcl, pcnl = _synthetic_compression(rng, 2.0, 4.5, noise=0.0)
+    groups = np.arange(tau.shape[0]) // 20
+    fit = tr.fit_bulk_viscosity(tau, p_l, p_nl, du_x, DX, pcl, pcnl, groups=groups)
+    assert fit["zeta_local"] == pytest.approx(2.0, rel=1e-10)
+    assert fit["zeta_nonlocal"] == pytest.approx(4.5, rel=1e-10)
+    assert fit["error_method"] == "jackknife"
+
+
+# ---------------------------------------------------------------------------------
+# heat conductivity
+# ---------------------------------------------------------------------------------
+def _synthetic_heat(rng, kappa_l, kappa_nl, noise, n_blocks=10):
+    T = 2.0 * (1.0 + 0.1 * np.cos(K * X))
+    tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
+    grad = tr.periodic_derivative(T, DX)
+    shape = (n_blocks, N_ZONES)
+    T_b = T + rng.normal(scale=0.01, size=shape) * 0
+    q_l = -kappa_l * tau * grad + rng.normal(scale=noise, size=shape)
+    q_nl = -kappa_nl * tau * grad + rng.normal(scale=noise, size=shape)
+    return np.broadcast_to(tau, shape), T_b, q_l, q_nl
+
+
+def test_fit_heat_conductivity_recovers_kappa():
+    rng = np.random.default_rng(2)
+    truth = np.array([9.0, 5.0, 14.0])
+    for n_blocks in (1, 10):
+        est, errs = [], []
+        for _ in range(200):
+            tau, T, q_l, q_nl = _synthetic_heat(rng, 9.0, 5.0, noise=0.05, n_blocks=n_blocks)
+            if n_blocks == 1:
+                tau, T, q_l, q_nl = tau[0], T[0], q_l[0], q_nl[0]
+            fit = tr.fit_heat_conductivity(tau, T, q_l, q_nl, DX)
+            est.append([fit["kappa_local"], fit["kappa_nonlocal"], fit["kappa"]])
+            errs.append([fit["kappa_local_err"], fit["kappa_nonlocal_err"], fit["kappa_err"]])
+        est, errs = np.array(est), np.array(errs)
+        assert fit["error_method"] == ("ols" if n_blocks == 1 else "blocks")
+        assert np.all(np.abs(est - truth) < 5 * errs)
+        ratio = errs.mean(0) / est.std(0)
+        assert np.all((ratio > 0.75) & (ratio < 1.3)), (n_blocks, ratio)
+
+
+def test_energy_balance_residual():
+    kappa = 7.0
+    T = 2.0 * (1.0 + 0.1 * np.cos(K * X))
+    tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
+    du_y = 0.05 * np.sin(K * X)
+    nu = 2.0 * (1.0 + 0.1 * np.cos(K * X))
+    shear = 1.5 - tr.periodic_derivative(du_y, DX)
+    pxy = tau * nu * shear  # P_xy = tau nu (3/2 - d_x du_y)
+    heat = tr.periodic_derivative(tau * kappa * tr.periodic_derivative(T, DX), DX)
+    gamma = tau * nu * shear**2 + heat  # exactly balanced
+    q = -kappa * tau * tr.periodic_derivative(T, DX)
+    fit = tr.fit_heat_conductivity(tau, T, 0.4 * q, 0.6 * q, DX, du_y=du_y, pxy=pxy, gamma=gamma)
+    assert fit["kappa"] == pytest.approx(kappa, rel=1e-10)
+    assert fit["kappa_local"] == pytest.approx(0.4 * kappa, rel=1e-10)
+    np.testing.assert_allclose(fit["balance_residual"], 0.0, atol=1e-12)
+    np.testing.assert_allclose(fit["balance_gain"], tau * nu * shear**2, rtol=1e-12)
+    # the direct heat term uses -d_x q with a second centred difference: close, not exact
+    scale = np.abs(heat).max()
+    np.testing.assert_allclose(fit["balance_residual_direct"], 0.0, atol=0.05 * scale)
+
+
+# ---------------------------------------------------------------------------------
+# temperature derivatives
+# ---------------------------------------------------------------------------------
+def _synthetic_relaxation(rng, dp, dnu, dcool, noise):
+    T_st, p_st, nu_st = 1.7, 10.8, 3.9
+    f = np.linspace(0.5, 2.0, 11)
+    t = np.arange(40) * 0.05 * 2 * math.pi
+    rel = (f[:, None] ** 2 - 1.0) * np.exp(-t[None, :] / 2.0)
+    T = T_st * (1.0 + rel.ravel())
+    dT = T - T_st
+    p = p_st * (1.0 + dp * dT / T_st) + rng.normal(scale=noise * p_st, size=T.size)
+    nu = nu_st * (1.0 + dnu * dT / T_st) + rng.normal(scale=noise * nu_st, size=T.size)
+    cool = dcool * dT + rng.normal(scale=noise * 10, size=T.size)
+    groups = np.repeat(np.arange(f.size), t.size)
+    return T, p, nu, cool, T_st, p_st, nu_st, groups
+
+
+def test_fit_temperature_derivatives():
+    rng = np.random.default_rng(3)
+    tau = 1.0
+    truth = np.array([0.21, -0.12, 2.5])
+    dcool = 2.5 * 1.5 * tau  # E_T = (2/3) dcool / tau
+    est, errs = [], []
+    for _ in range(200):
+        T, p, nu, cool, T_st, p_st, nu_st, _g = _synthetic_relaxation(
+            rng, 0.21, -0.12, dcool, noise=0.01
+        )
+        fit = tr.fit_temperature_derivatives(T, p, nu, cool, T_st, tau)
+        est.append([fit["Dp_DT"], fit["Dnu_DT"], fit["E_T"]])
+        errs.append([fit["Dp_DT_err"], fit["Dnu_DT_err"], fit["E_T_err"]])
+    est, errs = np.array(est), np.array(errs)
+    assert np.all(np.abs(est - truth) < 5 * errs)
+    np.testing.assert_allclose(est.mean(0), truth, atol=4 * est.std(0).max() / math.sqrt(200))
+    ratio = errs.mean(0) / est.std(0)
+    assert np.all((ratio > 0.75) & (ratio < 1.3)), ratio
+    # only the window 0.05 < |dT/T| < 0.2 is used
+    rel = np.abs(T / T_st - 1.0)
+    assert fit["n_points"] == np.count_nonzero((rel > 0.05) & (rel < 0.2))
+    # noiseless, with given steady values and jackknife groups
+    T, p, nu, cool, T_st, p_st, nu_st, g = _synthetic_relaxation(rng, 0.21, -0.12, dcool, 0.0)
+    fit = tr.fit_temperature_derivatives(T, p, nu, cool, T_st, tau, p_st, nu_st, groups=g)
+    assert fit["Dp_DT"] == pytest.approx(0.21, rel=1e-9)
+    assert fit["Dnu_DT"] == pytest.approx(-0.12, rel=1e-9)
+    assert fit["E_T"] == pytest.approx(2.5, rel=1e-9)
+    with pytest.raises(ValueError):
+        tr.fit_temperature_derivatives(T, p, nu, cool, T_st, tau, lower=0.5, upper=0.51)
+
+
+# ---------------------------------------------------------------------------------
+# density derivatives
+# ---------------------------------------------------------------------------------
+def test_density_derivatives():
+    tau = np.array([0.25, 0.5, 1.0, 1.5, 2.0, 3.0])
+    p = 3.0 * tau**1.8
+    nu = 2.0 * tau**0.7 * np.exp(0.3 * np.log(tau) ** 2)  # ln nu quadratic in ln tau
+    beta_true = 0.7 + 0.6 * np.log(tau)
+    gamma = 2.25 * tau * nu
+    err = 0.01 * np.ones_like(tau)
+    out = tr.density_derivatives(tau, p, nu, err * p, err * nu, gamma, err * gamma)
+    np.testing.assert_allclose(out["Dp_Dtau"], 1.8, rtol=1e-10)
+    np.testing.assert_allclose(out["beta"], beta_true, atol=1e-10)
+    np.testing.assert_allclose(out["beta_check"], 0.0, atol=1e-10)
+    cen = tr.density_derivatives(tau, p, nu, err * p, err * nu, method="centred")
+    np.testing.assert_allclose(cen["Dp_Dtau"], 1.8, rtol=1e-10)
+    # propagated errors against Monte Carlo
+    rng = np.random.default_rng(4)
+    draws = np.array(
+        [
+            tr.density_derivatives(
+                tau,
+                p * (1 + rng.normal(scale=0.01, size=tau.size)),
+                nu * (1 + rng.normal(scale=0.01, size=tau.size)),
+                err * p,
+                err * nu,
+            )["Dp_Dtau"]
+            for _ in range(2000)
+        ]
+    )
+    np.testing.assert_allclose(draws.std(0) / out["Dp_Dtau_err"], 1.0, atol=0.1)
+    # unsorted input is sorted; two points give the secant slope
+    two = tr.density_derivatives([1.0, 0.5], [4.0, 1.0], [2.0, 1.0], [0.1, 0.1], [0.1, 0.1])
+    np.testing.assert_allclose(two["Dp_Dtau"], 2.0)
+    np.testing.assert_allclose(two["beta"], 1.0)
+
+
+# ---------------------------------------------------------------------------------
+# experiments (tiny runs: N = 300, a few orbits; seconds each)
+# ---------------------------------------------------------------------------------
+def _parse(module, argv):
+    import argparse
+
+    parser = argparse.ArgumentParser()
+    module.register(parser.add_subparsers())
+    return parser.parse_args(argv)
+
+
+TINY = ["--n", "300", "--tau", "0.5", "--omegaz", "3.6", "--frames-per-orbit", "100"]
+TINY += ["--progress", "0"]
+
+
+def test_bulk_experiment(tmp_path):
+    import xarray as xr
+
+    from ringsim.experiments import bulk
+
+    out = tmp_path / "bulk.nc"
+    args = _parse(
+        bulk,
+        ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
+        + ["--aux-orbits", "4", "--out", str(out)],
+    )
+    assert args.amplitude == 2.0
+    assert args.func(args) == 0
+    assert not (tmp_path / "bulk.nc.ckpt.npz").exists()
+    ds = xr.open_dataset(out)
+    for name in ("zeta", "zeta_local", "zeta_nonlocal"):
+        assert np.isfinite(float(ds[name])) and float(ds[f"{name}_err"]) > 0
+        assert ds[name].attrs["units"] == "r^2 Omega"
+    assert float(ds["zeta"]) == pytest.approx(float(ds["zeta_local"] + ds["zeta_nonlocal"]))
+    assert int(ds["n_kicks"]) == 6
+    assert ds["kick_index"].values[:60].tolist() == [-1] * 60
+    assert ds["p_local_zone"].dims == ("interval", "zone")
+    assert ds.sizes["steady_tau"] == 3
+    # Table I (tau = 0.5, Omega_z = 3.6): zeta = 6.65; the tiny box is noisy and the
+    # plain zone fit is diluted by the zone noise (see fit_bulk_viscosity)
+    assert 2.0 < float(ds["zeta_smoothed"]) < 13.0
+    assert 0.5 < float(ds["zeta"]) < float(ds["zeta_smoothed"])
+    assert int(ds["overlap_count"]) == 0
+    # p_c from a combined steady dataset instead of auxiliary runs
+    steady = xr.Dataset(
+        {
+            "p_local": (("omegaz", "tau"), ds["steady_p_local"].values[None]),
+            "p_nonlocal": (("omegaz", "tau"), ds["steady_p_nonlocal"].values[None]),
+        },
+        coords={"omegaz": [3.6], "tau": ds["steady_tau"].values},
+    )
+    steady.to_netcdf(tmp_path / "steady.nc")
+    out2 = tmp_path / "bulk2.nc"
+    args = _parse(
+        bulk,
+        ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
+        + ["--steady", str(tmp_path / "steady.nc"), "--out", str(out2)],
+    )
+    assert args.func(args) == 0
+    ds2 = xr.open_dataset(out2)
+    assert float(ds2["zeta"]) == pytest.approx(float(ds["zeta"]), rel=1e-12)
+    with pytest.raises(ValueError):
+        bulk.steady_relation_from_dataset(str(tmp_path / "steady.nc"), 1.0)
+
+
+def test_heat_experiment(tmp_path):
+    import xarray as xr
+
+    from ringsim.config import BoxConfig, RunConfig
+    from ringsim.experiments import heat
+
+    out = tmp_path / "heat.nc"
+    args = _parse(heat, ["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
+    assert args.amplitude == 0.2
+    assert args.func(args) == 0
+    ds = xr.open_dataset(out)
+    for name in ("kappa", "kappa_local", "kappa_nonlocal"):
+        assert np.isfinite(float(ds[name])) and float(ds[f"{name}_err"]) > 0
+    # Table I (tau = 0.5, Omega_z = 3.6): kappa = 13.9
+    assert 4.0 < float(ds["kappa"]) < 30.0
+    # hotter where v_c is larger (more elastic impacts): the middle of the box
+    x = ds["x_zone"].values
+    assert np.corrcoef(ds["T_zone"].values, np.cos(2 * np.pi * x / float(ds.lx)))[0, 1] > 0.8
+    # per-zone energy balance: gain ~ Gamma, residual small compared to either
+    gain = ds["balance_gain"].values
+    assert np.all(np.abs(ds["balance_residual"].values) < 0.1 * gain)
+    cfg = RunConfig(box=BoxConfig(tau=0.5, n=300, law="bridges"), frames_per_orbit=100)
+    with pytest.raises(ValueError, match="bridges_x"):
+        heat.run_heat(cfg, 1.0, 0.0)
