@@ -11,7 +11,13 @@ import importlib
 import sys
 
 #: modules that provide subcommands, in the order shown by ``--help``
-SUBCOMMAND_MODULES = ("ringsim.experiments.steady", "ringsim.combine", "ringsim.stability")
+SUBCOMMAND_MODULES = (
+    "ringsim.experiments.steady",
+    "ringsim.experiments.bulk",
+    "ringsim.experiments.heat",
+    "ringsim.combine",
+    "ringsim.stability",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
