@@ -323,6 +323,53 @@ def combine_runs(
     return stacked if raw else combined
 
 
+def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
+    """Add Dp_Dtau = dln p/dln tau, beta = dln nu/dln tau and dln Gamma/dln tau (SPEC 5.1).
+
+    Computed per Omega_z along the tau grid of the seed-combined steady states (local
+    quadratic in log-log through each point and its neighbours, errors propagated) when
+    the grid has at least three values; ``beta_check`` = dln Gamma/dln tau - (beta + 1)
+    should vanish because Gamma_sim = (9/4) Omega^2 tau nu.
+    """
+    from ringsim.transport import density_derivatives
+
+    if ds.sizes.get("tau", 0) < 3 or not all(v in ds for v in ("p", "nu", "gamma_sim")):
+        return ds
+    names = {
+        "Dp_Dtau": ("1", "density derivative of the pressure, dln p / dln tau"),
+        "beta": ("1", "density derivative of the shear viscosity, dln nu / dln tau"),
+        "Dgamma_Dtau": ("1", "dln Gamma_sim / dln tau (should equal beta + 1)"),
+        "beta_check": ("1", "dln Gamma_sim / dln tau - (beta + 1)"),
+    }
+    out = {k: np.full((ds.sizes["omegaz"], ds.sizes["tau"]), np.nan) for k in names}
+    errs = {k: np.full_like(v, np.nan) for k, v in out.items()}
+    order = np.argsort(ds.tau.values)
+    for a in range(ds.sizes["omegaz"]):
+        row = ds.isel(omegaz=a)
+        res = density_derivatives(
+            row.tau.values,
+            row.p.values,
+            row.nu.values,
+            row.p_err.values,
+            row.nu_err.values,
+            gamma=row.gamma_sim.values,
+            gamma_err=row.gamma_sim_err.values,
+        )
+        for k in names:
+            out[k][a, order] = res[k]
+            if f"{k}_err" in res:
+                errs[k][a, order] = res[f"{k}_err"]
+    ds = ds.copy()
+    for k, (units, long_name) in names.items():
+        ds[k] = (("omegaz", "tau"), out[k], {"units": units, "long_name": long_name})
+        ds[f"{k}_err"] = (
+            ("omegaz", "tau"),
+            errs[k],
+            {"units": units, "long_name": f"standard error of {k}"},
+        )
+    return ds
+
+
 def _combine_both(paths: Iterable[str | os.PathLike], label: str | None):
     """(combined, raw) datasets of the runs in ``paths``, both with provenance attrs."""
     paths = [str(p) for p in paths]
@@ -333,7 +380,7 @@ def _combine_both(paths: Iterable[str | os.PathLike], label: str | None):
             raise FileNotFoundError(f"input file not found: {p}")
     runs = [(p, _load(p)) for p in paths]
     stacked, info = _raw_dataset(runs)
-    combined = _combine_seeds(stacked)
+    combined = add_density_derivatives(_combine_seeds(stacked))
     seeds = json.dumps(sorted(int(s) for s in stacked.seed.values))
     for ds, title in (
         (combined, "ringsim steady-state results, seeds combined"),
