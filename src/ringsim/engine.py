@@ -147,7 +147,7 @@ class Simulation:
     """
 
     #: initial neighbour-list capacity per particle (grown automatically)
-    INITIAL_CAPACITY = 48
+    INITIAL_CAPACITY = 24
 
     def __init__(
         self,
@@ -188,8 +188,9 @@ class Simulation:
 
     def _alloc_lists(self) -> None:
         n = self.state.shape[0]
-        self._nb = np.empty((n, self._capacity), dtype=np.int64)
-        self._nbimg = np.empty((n, self._capacity), dtype=np.int64)
+        # compact types keep the lists in cache at large N (ids < 2^31, images -1..1)
+        self._nb = np.empty((n, self._capacity), dtype=np.int32)
+        self._nbimg = np.empty((n, self._capacity), dtype=np.int8)
         self._nbcount = np.zeros(n, dtype=np.int64)
 
     #: cell side [r] of the spatial ordering of particles in memory
