@@ -22,6 +22,8 @@ rule table1:
         tex="figures/table1.tex",
         cmp_csv="figures/table1_comparison.csv",
         cmp_md="figures/table1_comparison.md",
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/paper/table1.log",
     params:
@@ -51,6 +53,8 @@ rule fig06:
     output:
         pdf="figures/fig06.pdf",
         png="figures/fig06.png",
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/paper/fig06.log",
     params:
@@ -74,6 +78,8 @@ rule fig11:
     output:
         pdf="figures/fig11.pdf",
         png="figures/fig11.png",
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/paper/fig11.log",
     params:
@@ -97,6 +103,8 @@ rule fig12:
     output:
         pdf="figures/fig12.pdf",
         png="figures/fig12.png",
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/paper/fig12.log",
     params:

@@ -15,6 +15,8 @@ localrules:
 rule steady_simulate:
     output:
         run=STEADY_RUN,
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/steady/simulate/omegaz{oz}_tau{tau}_seed{seed}.log",
     benchmark:
@@ -43,6 +45,8 @@ rule steady_measure:
         run=STEADY_RUN,
     output:
         measured=STEADY_MEASURED,
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/steady/measure/omegaz{oz}_tau{tau}_seed{seed}.log",
     params:
@@ -63,6 +67,8 @@ rule steady_combine:
     output:
         combined=STEADY_COMBINED,
         raw=STEADY_RAW,
+    conda:
+        "../envs/ringsim.yaml"
     log:
         "logs/steady/combine/omegaz{oz}.log",
     params:
