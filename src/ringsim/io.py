@@ -32,7 +32,8 @@ def git_commit() -> str:
         if not commit:
             return "unknown"
         dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
+            # the products under figures/ are tracked but do not make the code dirty
+            ["git", "status", "--porcelain", "--untracked-files=no", "--", ":(top,exclude)figures"],
             cwd=here,
             capture_output=True,
             text=True,
