@@ -15,6 +15,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.experiments.steady",
     "ringsim.experiments.bulk",
     "ringsim.experiments.heat",
+    "ringsim.experiments.overstability",
     "ringsim.combine",
     "ringsim.stability",
 )

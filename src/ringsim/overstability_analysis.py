@@ -1,0 +1,229 @@
+"""Analysis of large-box overstability runs (SPEC 6.1; files of ``ringsim overstability``).
+
+Time is in orbits throughout (t = 2 pi / Omega per orbit); growth rates are returned
+in units of Omega (s = d ln|A| / dt with t in 1/Omega) and as e-folding times in orbits;
+frequencies are angular frequencies in units of Omega (omega / Omega = 1 for an
+oscillation with a period of one orbit).
+
+Errors: the least-squares standard errors assume independent residuals. Successive
+0.05-orbit samples are correlated (oscillations near Omega, particle noise with a
+correlation time of a fraction of an orbit), so the fits average the series over blocks
+of ``block_orbits`` (default 1 orbit: one oscillation period, which also removes the
+epicyclic modulation of |A_k|) before fitting; set ``block_orbits=None`` to fit every
+sample.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+def _block_average(t: np.ndarray, y: np.ndarray, block_orbits: float | None):
+    """Mean of t and of y (n_t, ...) over consecutive blocks of ``block_orbits``."""
+    if block_orbits is None or t.size < 2:
+        return t, y
+    dt = float(np.median(np.diff(t)))
+    per = max(1, int(round(block_orbits / dt)))
+    nb = t.size // per
+    if nb < 3:  # too short to block: fit the samples
+        return t, y
+    m = nb * per
+    tb = t[:m].reshape(nb, per).mean(axis=1)
+    yb = y[:m].reshape((nb, per) + y.shape[1:]).mean(axis=1)
+    return tb, yb
+
+
+def _linear_fit(t: np.ndarray, y: np.ndarray):
+    """OLS y = a + b t per column of y (n_t, m); returns a, b, se_a, se_b."""
+    n = t.size
+    if n < 3:
+        raise ValueError(f"need >= 3 points to fit a growth rate with errors, got {n}")
+    tm = t.mean()
+    dtt = t - tm
+    sxx = float(np.sum(dtt**2))
+    b = (dtt @ (y - y.mean(axis=0))) / sxx
+    a = y.mean(axis=0) - b * tm
+    resid = y - (a + np.outer(t, b))
+    s2 = np.sum(resid**2, axis=0) / (n - 2)
+    se_b = np.sqrt(s2 / sxx)
+    se_a = np.sqrt(s2 * (1.0 / n + tm**2 / sxx))
+    return a, b, se_a, se_b
+
+
+def growth_rates(
+    t_orbits,
+    amp,
+    t_min: float | None = None,
+    t_max: float | None = None,
+    block_orbits: float | None = 1.0,
+) -> dict[str, np.ndarray]:
+    """Exponential growth rate per column of ``amp`` (e.g. |A_k|, shape (n_t, n_k)).
+
+    Least squares of ln amp against t over ``t_min <= t <= t_max`` (orbits), after
+    averaging ln amp over blocks of ``block_orbits`` (module docstring).
+
+    Returns
+    -------
+    dict with arrays (n_k,)
+        ``rate`` and ``rate_err`` [Omega] (s in |A| ~ exp(s t), t in 1/Omega),
+        ``rate_per_orbit`` and ``rate_per_orbit_err`` [1/orbit],
+        ``efold_orbits`` and ``efold_orbits_err`` (1 / rate_per_orbit; negative = decay,
+        inf where the rate is 0), ``ln_amp0`` (fitted ln amp at t = 0), ``n_points``.
+    """
+    t = np.asarray(t_orbits, dtype=float)
+    y = np.asarray(amp, dtype=float)
+    squeeze = y.ndim == 1
+    if squeeze:
+        y = y[:, None]
+    sel = np.ones(t.size, bool)
+    if t_min is not None:
+        sel &= t >= t_min
+    if t_max is not None:
+        sel &= t <= t_max
+    with np.errstate(divide="ignore"):
+        ly = np.log(y[sel])
+    tb, lyb = _block_average(t[sel], ly, block_orbits)
+    a, b, _, se_b = _linear_fit(tb, lyb)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        efold = 1.0 / b
+        efold_err = se_b / b**2
+    out = {
+        "rate": b / TWO_PI,
+        "rate_err": se_b / TWO_PI,
+        "rate_per_orbit": b,
+        "rate_per_orbit_err": se_b,
+        "efold_orbits": efold,
+        "efold_orbits_err": efold_err,
+        "ln_amp0": a,
+        "n_points": np.full(b.shape, tb.size),
+    }
+    if squeeze:
+        out = {k: v[0] for k, v in out.items()}
+    return out
+
+
+def dominant_k(amp, k=None) -> np.ndarray:
+    """The wavenumber of the largest |A_k| at each time; amp (n_t, n_k), k default 1..n_k."""
+    amp = np.asarray(amp)
+    k = np.arange(1, amp.shape[-1] + 1) if k is None else np.asarray(k)
+    return k[np.argmax(amp, axis=-1)]
+
+
+def lomb_periodogram(t, y, freqs) -> np.ndarray:
+    """Lomb normalized periodogram P(omega) of samples y(t) (Press et al., Numerical Recipes).
+
+    ``t`` in orbits, ``freqs`` angular frequencies in units of Omega (phase omega 2 pi t).
+    P = [ (sum (y-m) cos w(t-T))^2 / sum cos^2 w(t-T) + (sum (y-m) sin w(t-T))^2 /
+    sum sin^2 w(t-T) ] / (2 var y), tan(2 w T) = sum sin 2wt / sum cos 2wt.
+    For a pure sinusoid sampled well, the peak is ~ N/2 at its frequency; for white
+    noise P is exponentially distributed with mean 1.
+    """
+    t = TWO_PI * np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    w = np.asarray(freqs, dtype=float)
+    yc = y - y.mean()
+    var = yc.var(ddof=1)
+    if not var > 0:
+        return np.zeros(w.shape)
+    wt = np.outer(w, t)
+    tau = 0.5 * np.arctan2(np.sin(2 * wt).sum(axis=1), np.cos(2 * wt).sum(axis=1))
+    arg = wt - tau[:, None]
+    c, s = np.cos(arg), np.sin(arg)
+    cc = (c**2).sum(axis=1)
+    ss = (s**2).sum(axis=1)
+    pc = (c @ yc) ** 2 / np.where(cc > 0, cc, np.inf)
+    ps = (s @ yc) ** 2 / np.where(ss > 0, ss, np.inf)
+    return (pc + ps) / (2.0 * var)
+
+
+def false_alarm_probability(power: float, n_samples: int) -> float:
+    """Probability that noise gives a Lomb peak >= ``power`` (M ~ N independent freqs)."""
+    return float(1.0 - (1.0 - math.exp(-power)) ** n_samples)
+
+
+def oscillation_frequencies(
+    t_orbits, series, freqs=None, t_min: float = 0.0, t_max: float = 20.0
+) -> dict[str, np.ndarray]:
+    """Peak Lomb frequency of each column of ``series`` (e.g. Re A_k, (n_t, n_k)).
+
+    Uses ``t_min <= t <= t_max`` (default the first 20 orbits after the seed). ``freqs``
+    default: 0.02 .. 3 Omega in steps of 0.002 Omega.
+
+    Returns ``freq`` [Omega], ``power`` (normalized peak), ``fap`` (false-alarm
+    probability of the peak) per column, and the full ``periodogram`` (n_freq, n_k).
+    """
+    t = np.asarray(t_orbits, dtype=float)
+    y = np.asarray(series, dtype=float)
+    if y.ndim == 1:
+        y = y[:, None]
+    freqs = np.arange(0.02, 3.0, 0.002) if freqs is None else np.asarray(freqs, dtype=float)
+    sel = (t >= t_min) & (t <= t_max)
+    pg = np.stack([lomb_periodogram(t[sel], y[sel, j], freqs) for j in range(y.shape[1])], 1)
+    i = np.argmax(pg, axis=0)
+    power = pg[i, np.arange(y.shape[1])]
+    return {
+        "freq": freqs[i],
+        "power": power,
+        "fap": np.array([false_alarm_probability(p, int(sel.sum())) for p in power]),
+        "freqs": freqs,
+        "periodogram": pg,
+    }
+
+
+def onset_decision(
+    t_orbits,
+    rms,
+    t_start: float | None = None,
+    n_sigma: float = 3.0,
+    block_orbits: float | None = 1.0,
+) -> dict:
+    """Is the box rms <v_x^2>^(1/2) growing?
+
+    Criterion: the least-squares growth rate of ln rms over the second half of the run
+    (``t >= t_start``, default the midpoint between the first and last time), fitted
+    to 1-orbit block means, exceeds ``n_sigma`` (default 3) standard errors above 0.
+    The first half is skipped because the seed itself first decays (the seeded modes
+    that are stable damp within a few orbits) and the layer readjusts.
+
+    Returns ``growing`` (bool), ``rate`` and ``rate_err`` [Omega], ``efold_orbits``,
+    ``significance`` (rate / rate_err), ``t_start`` and ``criterion`` (text).
+    """
+    t = np.asarray(t_orbits, dtype=float)
+    if t_start is None:
+        t_start = 0.5 * (t.min() + t.max())
+    fit = growth_rates(t, np.asarray(rms, dtype=float), t_min=t_start, block_orbits=block_orbits)
+    rate, err = float(fit["rate"]), float(fit["rate_err"])
+    signif = rate / err if err > 0 else (math.inf if rate > 0 else 0.0)
+    return {
+        "growing": bool(rate > 0 and signif > n_sigma),
+        "rate": rate,
+        "rate_err": err,
+        "efold_orbits": float(fit["efold_orbits"]),
+        "significance": signif,
+        "t_start": float(t_start),
+        "criterion": f"least-squares d ln(rms v_x)/dt over t >= {t_start:g} orbits "
+        f"({block_orbits} orbit blocks) > {n_sigma:g} standard errors above 0",
+    }
+
+
+def analyse(ds, t_fit: tuple[float, float] | None = None, t_lomb: float = 20.0) -> dict:
+    """Convenience summary of an ``overstability`` dataset (post-seed intervals only)."""
+    t = ds["t"].values
+    after = t > 0
+    t, amp = t[after], ds["amp_k"].values[after]
+    t0, t1 = t_fit if t_fit is not None else (0.5 * t.max(), t.max())
+    rates = growth_rates(t, amp, t0, t1)
+    osc = oscillation_frequencies(t, ds["re_k"].values[after], t_max=t_lomb)
+    return {
+        "k": ds["k"].values,
+        "wavelength": ds["wavelength"].values,
+        "growth": rates,
+        "dominant_k": dominant_k(amp, ds["k"].values),
+        "frequency": osc["freq"],
+        "frequency_power": osc["power"],
+        "onset": onset_decision(t, ds["rms_vx"].values[after]),
+    }
