@@ -2,7 +2,10 @@
 #
 # Reproduces the steady-state experiment of Salo, Schmidt & Spahn (2001), Icarus 153, 295
 # (SPEC section 5.1): Table I's steady-state columns and Figs. 6, 11, 12.
-# 3 Omega_z/Omega x 15 tau x 3 seeds = 135 runs of N = 4000 particles for 200 orbits.
+# 3 Omega_z/Omega x 15 tau x 6 seeds = 270 runs of N = 1000 particles for 30 + 300 orbits.
+# The box must stay narrower than the overstable wavelengths: at Omega_z/Omega = 3.6 and
+# tau = 1-1.5 a square N = 4000 box (92-112 r) is linearly overstable (growth ~0.005 Omega,
+# e-folding ~30 orbits), an N = 1000 box (46-56 r) is not.  Statistics come from seeds.
 # Run on a cluster, e.g.  snakemake --profile workflow/profiles/slurm
 # Validated against workflow/schemas/config.schema.yaml before any job starts.
 
@@ -12,11 +15,11 @@ paper_quality: true
 steady:
   omegaz: [1.0, 2.0, 3.6]          # Omega_z / Omega
   tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0]
-  n: 4000                          # particles per run
-  orbits: 200                      # orbits averaged after the relaxation
+  n: 1000                          # particles per run (box side sqrt(N pi / tau))
+  orbits: 300                      # orbits averaged after the relaxation
   relax: 30                        # orbits of relaxation (total run: relax + orbits)
   block_orbits: 10                 # block length for the standard errors [orbits]
-  seeds: [1, 2, 3]
+  seeds: [1, 2, 3, 4, 5, 6]
   law: bridges                     # Bridges et al. (1984) eps_n(v_n)
   vc_ratio: 1.0                    # v_c / v_B
 
