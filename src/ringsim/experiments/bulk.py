@@ -22,7 +22,6 @@ means dilutes the plain fit (see :func:`ringsim.transport.fit_bulk_viscosity`).
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 import numpy as np
@@ -33,11 +32,12 @@ from ringsim.experiments.common import (
     Runner,
     add_common_options,
     orbits_to_intervals,
+    positive_float,
     raw_dataset,
     run_attributes,
     run_config_from_args,
 )
-from ringsim.io import read_netcdf, write_netcdf
+from ringsim.io import read_netcdf
 from ringsim.transport import fit_bulk_viscosity, steady_pressure_relation, zone_profiles
 
 DEFAULT_AMPLITUDE = 2.0
@@ -201,32 +201,27 @@ def run_bulk(
     sel = slice(n_relax, total)
     kick_index = np.full(total, -1, dtype=np.int64)
     kick_index[sel] = (np.arange(n_avg)) // n_kick
-    fit = fit_bulk_viscosity(
-        prof["tau"][sel],
-        prof["p_local"][sel],
-        prof["p_nonlocal"][sel],
-        prof["du_x"][sel],
-        dx,
-        pcl,
-        pcnl,
-        groups=kick_index[sel],
-    )
+
+    def fit(**options):
+        return fit_bulk_viscosity(
+            prof["tau"][sel],
+            prof["p_local"][sel],
+            prof["p_nonlocal"][sel],
+            prof["du_x"][sel],
+            dx,
+            pcl,
+            pcnl,
+            groups=kick_index[sel],
+            **options,
+        )
+
+    plain = fit()
 
     raw = raw_dataset(sim)
     config = {"run": cfg.to_dict(), **settings, "steady_source": steady_source}
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw
-    smoothed = fit_bulk_viscosity(
-        prof["tau"][sel],
-        prof["p_local"][sel],
-        prof["p_nonlocal"][sel],
-        prof["du_x"][sel],
-        dx,
-        pcl,
-        pcnl,
-        groups=kick_index[sel],
-        smooth_modes=SMOOTH_MODES,
-    )
+    smoothed = fit(smooth_modes=SMOOTH_MODES)
     for name in ("zeta", "zeta_local", "zeta_nonlocal"):
         ds[f"{name}_smoothed"] = (
             (),
@@ -248,16 +243,19 @@ def run_bulk(
         ("zeta_local", "local kinematic bulk viscosity"),
         ("zeta_nonlocal", "nonlocal kinematic bulk viscosity"),
     ):
-        ds[name] = ((), fit[name], {"units": zeta_units, "long_name": long_name})
+        ds[name] = ((), plain[name], {"units": zeta_units, "long_name": long_name})
         ds[f"{name}_err"] = (
             (),
-            fit[f"{name}_err"],
-            {"units": zeta_units, "long_name": f"standard error of {name} ({fit['error_method']})"},
+            plain[f"{name}_err"],
+            {
+                "units": zeta_units,
+                "long_name": f"standard error of {name} ({plain['error_method']})",
+            },
         )
     for name in ("offset_local", "offset_nonlocal"):
         ds[name] = (
             (),
-            fit[name],
+            plain[name],
             {"units": "(r Omega)^2", "long_name": f"fitted constant of p - p_c ({name[7:]})"},
         )
     zone_vars = {
@@ -268,7 +266,7 @@ def run_bulk(
         "du_x_zone": (prof["du_x"], "r Omega", "zone mean radial velocity"),
         "du_y_zone": (prof["du_y"], "r Omega", "zone mean azimuthal velocity minus shear"),
         "compression": (
-            np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), fit["compression"]]),
+            np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), plain["compression"]]),
             "Omega",
             "compression d du_x / dx (periodic centred differences)",
         ),
@@ -297,7 +295,7 @@ def run_bulk(
         "amplitude": (amplitude, "r Omega", "A_v of the kicks dv_x = A_v cos(2 pi x / L_x)"),
         "kick_every": (kick_every, "orbit", "orbits between kicks"),
         "n_kicks": (int(kick_index.max()) + 1, "1", "number of kicks"),
-        "n_points": (fit["n_points"], "1", "zone-interval points in the fit"),
+        "n_points": (plain["n_points"], "1", "zone-interval points in the fit"),
         "T_mean": (
             float(np.nanmean(prof["T"][sel])),
             "(r Omega)^2",
@@ -331,8 +329,7 @@ def _main(args: argparse.Namespace) -> int:
         checkpoint_every=args.checkpoint_every,
         progress=args.progress,
     )
-    write_netcdf(ds, args.out)
-    runner.finish()
+    runner.publish(ds, args.out)
     print(
         f"[ringsim] wrote {args.out}: zeta = {float(ds['zeta']):.4g} +- "
         f"{float(ds['zeta_err']):.2g} (local {float(ds['zeta_local']):.4g}, nonlocal "
@@ -340,13 +337,6 @@ def _main(args: argparse.Namespace) -> int:
         file=sys.stdout,
     )
     return 0
-
-
-def _positive(text: str) -> float:
-    value = float(text)
-    if not value > 0 or not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
-    return value
 
 
 def register(sub) -> None:
@@ -362,9 +352,11 @@ def register(sub) -> None:
     )
     add_common_options(p)
     g = p.add_argument_group("bulk viscosity")
-    g.add_argument("--amplitude", type=_positive, default=DEFAULT_AMPLITUDE, help="A_v [r Omega]")
     g.add_argument(
-        "--kick-every", type=_positive, default=DEFAULT_KICK_EVERY, help="orbits between kicks"
+        "--amplitude", type=positive_float, default=DEFAULT_AMPLITUDE, help="A_v [r Omega]"
+    )
+    g.add_argument(
+        "--kick-every", type=positive_float, default=DEFAULT_KICK_EVERY, help="orbits between kicks"
     )
     g.add_argument(
         "--steady",
@@ -373,11 +365,11 @@ def register(sub) -> None:
         "default: auxiliary steady runs at tau (1 -+ aux-spread)",
     )
     g.add_argument(
-        "--aux-spread", type=_positive, default=DEFAULT_AUX_SPREAD, help="relative tau offset"
+        "--aux-spread", type=positive_float, default=DEFAULT_AUX_SPREAD, help="relative tau offset"
     )
     g.add_argument(
         "--aux-orbits",
-        type=_positive,
+        type=positive_float,
         default=DEFAULT_AUX_ORBITS,
         help="orbits averaged in each auxiliary steady run (after --relax)",
     )

@@ -13,7 +13,7 @@ import xarray as xr
 
 from ringsim.config import TWO_PI, BoxConfig, RunConfig
 from ringsim.engine import Simulation, print_progress_every
-from ringsim.io import load_checkpoint, provenance, save_checkpoint
+from ringsim.io import load_checkpoint, provenance, save_checkpoint, write_netcdf
 from ringsim.kernels.frame import N_COLL
 from ringsim.kernels.sampling import N_LOC
 
@@ -56,7 +56,8 @@ COLL_COLUMNS = [
 assert len(LOC_COLUMNS) == N_LOC and len(COLL_COLUMNS) == N_COLL
 
 
-def _positive_float(text: str) -> float:
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
     value = float(text)
     if not value > 0 or not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
@@ -101,7 +102,7 @@ def add_common_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--vc-ratio",
-        type=_positive_float,
+        type=positive_float,
         default=1.0,
         help="v_c/v_B of the Bridges law, v_B = 0.077 mm/s (default 1)",
     )
@@ -125,7 +126,7 @@ def add_common_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--orbits",
-        type=_positive_float,
+        type=positive_float,
         default=60.0,
         help="orbits averaged after the relaxation (default 60)",
     )
@@ -139,7 +140,7 @@ def add_common_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--checkpoint-every",
-        type=_positive_float,
+        type=positive_float,
         default=120.0,
         help="wall seconds between checkpoints (default 120)",
     )
@@ -230,6 +231,11 @@ class Runner:
         """Remove the checkpoint once the result file is safely written."""
         if self.path is not None and self.path.exists():
             self.path.unlink()
+
+    def publish(self, ds: xr.Dataset, out: str | os.PathLike) -> None:
+        """Write the result atomically, and only then remove the checkpoint."""
+        write_netcdf(ds, out)
+        self.finish()
 
 
 def _jsonable(obj):

@@ -32,7 +32,6 @@ from ringsim.experiments.common import (
     run_attributes,
     run_config_from_args,
 )
-from ringsim.io import write_netcdf
 from ringsim.transport import fit_heat_conductivity, time_averaged_profiles
 
 DEFAULT_AMPLITUDE = 0.2
@@ -200,8 +199,7 @@ def _main(args: argparse.Namespace) -> int:
         checkpoint_every=args.checkpoint_every,
         progress=args.progress,
     )
-    write_netcdf(ds, args.out)
-    runner.finish()
+    runner.publish(ds, args.out)
     print(
         f"[ringsim] wrote {args.out}: kappa = {float(ds['kappa']):.4g} +- "
         f"{float(ds['kappa_err']):.2g} (local {float(ds['kappa_local']):.4g}, nonlocal "

@@ -46,7 +46,6 @@ from ringsim.experiments.common import (
     raw_dataset,
     run_attributes,
 )
-from ringsim.io import write_netcdf
 from ringsim.kernels.sampling import LOC_AREA, LOC_C, LOC_CC, LOC_COUNT, LOC_Z2
 
 #: r Omega in m/s for r = 1 m at Saturn's A/B ring (Omega = 1.945e-4 s^-1)
@@ -386,8 +385,7 @@ def _main(args: argparse.Namespace) -> int:
         checkpoint_every=args.checkpoint_every,
         progress=args.progress,
     )
-    write_netcdf(ds, args.out)
-    runner.finish()
+    runner.publish(ds, args.out)
     after = ds["t"].values > 0
     rms = ds["rms_vx"].values[after]
     amp = ds["amp_k"].values[after]

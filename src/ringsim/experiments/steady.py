@@ -166,8 +166,7 @@ def _steady_main(args: argparse.Namespace) -> int:
         args.checkpoint_every,
         args.progress,
     )
-    write_netcdf(ds, args.out)
-    runner.finish()
+    runner.publish(ds, args.out)
     print(
         f"[ringsim] wrote {args.out}: T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
         f"w_c = {float(ds['wc_over_omega']):.4g}, nu = {float(ds['nu']):.4g}, "
