@@ -212,6 +212,174 @@ def _displacement_bound(ref, r0, i, s, h, c, sn, cz, sz, omegaz):
 
 
 @njit(cache=True)
+def _impact_if_touching(
+    i,
+    j,
+    s,
+    c,
+    sn,
+    cz,
+    sz,
+    ref,
+    radius,
+    mass,
+    lx,
+    ly,
+    omegaz,
+    offset0,
+    law_id,
+    law_params,
+    coll,
+    mean_mass,
+    diag,
+    count,
+    ev_img,
+):
+    """Resolve the impact of i with (the image ev_img[i] of) j at time s, if they touch.
+
+    Updates both reference states, the impact counters and the collisional zone sums.
+    Returns False (and counts a re-check) when the root finder stopped short of contact.
+    """
+    n = ev_img[i]
+    xi, yi, zi, ui, vi, wi = _state_at(ref, i, s, c, sn, cz, sz, omegaz)
+    xj, yj, zj, uj, vj, wj = _state_at(ref, j, s, c, sn, cz, sz, omegaz)
+    dxs, dys, dvs = image_shift(n, lx, offset0)
+    # image of j at time s: x + n Lx, y - n offset(s), v - 1.5 n Lx
+    rx = xj + dxs - xi
+    ry = minimal_image(yj + dys - 1.5 * n * lx * s - yi, ly)
+    rz = zj - zi
+    gx = uj - ui
+    gy = vj + dvs - vi
+    gz = wj - wi
+    d = math.sqrt(rx * rx + ry * ry + rz * rz)
+    sigma = radius[i] + radius[j]
+    nx = rx / d
+    ny = ry / d
+    nz = rz / d
+    gn = gx * nx + gy * ny + gz * nz
+    if d - sigma > ACCEPT_GAP or gn >= 0.0:
+        # the root finder stopped short of contact: look again from here
+        diag[DIAG_RECHECK] += 1.0
+        return False
+    if sigma - d > diag[DIAG_MAX_IMPACT_DEPTH]:
+        diag[DIAG_MAX_IMPACT_DEPTH] = sigma - d
+
+    # contact midpoint, wrapped radially into the box
+    xmu = xi + 0.5 * rx  # in i's (unwrapped) frame coordinates
+    xm = xmu - lx * math.floor(xmu / lx + 0.5)
+    eps = restitution_coefficient(law_id, law_params, -gn, xm)
+    mi = mass[i]
+    mj = mass[j]
+    d1x, d1y, d1z, d2x, d2y, d2z, eloss_mu = resolve_impact(nx, ny, nz, gn, eps, mi, mj)
+    _apply_kick(ref, i, d1x, d1y, d1z, s, c, sn, cz, sz, omegaz)
+    _apply_kick(ref, j, d2x, d2y, d2z, s, c, sn, cz, sz, omegaz)
+    count[i] += 1
+    count[j] += 1
+    diag[DIAG_IMPACTS] += 1.0
+
+    # collisional fluxes, partner 2 = j (its image): R points from i to j
+    n_zones = coll.shape[0]
+    zone = int((xm + 0.5 * lx) / lx * n_zones)
+    zone = min(max(zone, 0), n_zones - 1)
+    w2 = mj / mean_mass
+    mt = mi + mj
+    ccx = (mi * ui + mj * gx + mj * ui) / mt
+    ccy = (mi * vi + mj * (gy + vi)) / mt + 1.5 * xmu
+    ccz = (mi * wi + mj * (gz + wi)) / mt
+    de2 = w2 * (ccx * d2x + ccy * d2y + ccz * d2z)
+    row = coll[zone]
+    row[COLL_IMPACTS] += 1.0
+    row[COLL_PNL + 0] += rx * w2 * d2x
+    row[COLL_PNL + 1] += rx * w2 * d2y
+    row[COLL_PNL + 2] += rx * w2 * d2z
+    row[COLL_PNL + 3] += ry * w2 * d2x
+    row[COLL_PNL + 4] += ry * w2 * d2y
+    row[COLL_PNL + 5] += ry * w2 * d2z
+    row[COLL_PNL + 6] += rz * w2 * d2x
+    row[COLL_PNL + 7] += rz * w2 * d2y
+    row[COLL_PNL + 8] += rz * w2 * d2z
+    row[COLL_ELOSS] += eloss_mu * (mi * mj / mt) / mean_mass
+    row[COLL_QNL + 0] += rx * de2
+    row[COLL_QNL + 1] += ry * de2
+    row[COLL_QNL + 2] += rz * de2
+    row[COLL_EPS] += eps
+    return True
+
+
+@njit(cache=True)
+def _keep_lists_complete(
+    i,
+    j,
+    s,
+    c,
+    sn,
+    cz,
+    sz,
+    h,
+    ref,
+    r0,
+    radius,
+    radius_max,
+    allowance,
+    allowance_max,
+    max_allowance,
+    lx,
+    ly,
+    offset0,
+    omegaz,
+    start,
+    order,
+    ncx,
+    ncy,
+    nb,
+    nbimg,
+    nbcount,
+    diag,
+):
+    """Enlarge the allowances of impact partners whose new orbits can go further.
+
+    Returns
+    -------
+    (status, allowance_max)
+        STATUS_OK, STATUS_FRAME_TOO_LONG or STATUS_LIST_FULL, and the updated largest
+        allowance of the frame.
+    """
+    for p in (i, j):
+        bound = _displacement_bound(ref, r0, p, s, h, c, sn, cz, sz, omegaz)
+        if bound > allowance[p]:
+            diag[DIAG_EXTENSIONS] += 1.0
+            allowance[p] = ALLOWANCE_GROWTH * bound
+            if allowance[p] > max_allowance:
+                return STATUS_FRAME_TOO_LONG, allowance_max
+            if allowance[p] > allowance_max:
+                allowance_max = allowance[p]
+            st = search_neighbours(
+                p,
+                r0,
+                radius,
+                radius_max,
+                allowance,
+                allowance_max,
+                lx,
+                ly,
+                offset0,
+                h,
+                start,
+                order,
+                ncx,
+                ncy,
+                nb,
+                nbimg,
+                nbcount,
+                True,
+                diag,
+            )
+            if st != STATUS_OK:
+                return st, allowance_max
+    return STATUS_OK, allowance_max
+
+
+@njit(cache=True)
 def advance_frame(
     ref,
     radius,
@@ -265,7 +433,6 @@ def advance_frame(
         (with larger lists, or as two half frames).
     """
     n_part = ref.shape[0]
-    n_zones = coll.shape[0]
     mean_mass = mass.mean()
     r0 = ref[:, 0:3].copy()
     allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
@@ -315,11 +482,38 @@ def advance_frame(
         sn = math.sin(s)
         cz = math.cos(omegaz * s)
         sz = math.sin(omegaz * s)
+        collided = False
         if count[j] != ev_pcount[i]:
             # the partner's orbit changed since the prediction: predict again from now
             diag[DIAG_STALE] += 1.0
-            predict_particle(
+        else:
+            collided = _impact_if_touching(
                 i,
+                j,
+                s,
+                c,
+                sn,
+                cz,
+                sz,
+                ref,
+                radius,
+                mass,
+                lx,
+                ly,
+                omegaz,
+                offset0,
+                law_id,
+                law_params,
+                coll,
+                mean_mass,
+                diag,
+                count,
+                ev_img,
+            )
+        if collided:
+            status, allowance_max = _keep_lists_complete(
+                i,
+                j,
                 s,
                 c,
                 sn,
@@ -327,195 +521,55 @@ def advance_frame(
                 sz,
                 h,
                 ref,
+                r0,
                 radius,
-                nb,
-                nbimg,
-                nbcount,
+                radius_max,
+                allowance,
+                allowance_max,
+                max_allowance,
                 lx,
                 ly,
                 offset0,
                 omegaz,
-                ev_time,
-                ev_partner,
-                ev_img,
-                ev_pcount,
-                count,
-                diag,
-            )
-            heap_update(heap, where, ev_time, i)
-            continue
-        n = ev_img[i]
-        xi, yi, zi, ui, vi, wi = _state_at(ref, i, s, c, sn, cz, sz, omegaz)
-        xj, yj, zj, uj, vj, wj = _state_at(ref, j, s, c, sn, cz, sz, omegaz)
-        dxs, dys, dvs = image_shift(n, lx, offset0)
-        # image of j at time s: x + n Lx, y - n offset(s), v - 1.5 n Lx
-        rx = xj + dxs - xi
-        ry = minimal_image(yj + dys - 1.5 * n * lx * s - yi, ly)
-        rz = zj - zi
-        gx = uj - ui
-        gy = vj + dvs - vi
-        gz = wj - wi
-        d = math.sqrt(rx * rx + ry * ry + rz * rz)
-        sigma = radius[i] + radius[j]
-        nx = rx / d
-        ny = ry / d
-        nz = rz / d
-        gn = gx * nx + gy * ny + gz * nz
-        if d - sigma > ACCEPT_GAP or gn >= 0.0:
-            # the root finder stopped short of contact: look again from here
-            diag[DIAG_RECHECK] += 1.0
-            predict_particle(
-                i,
-                s,
-                c,
-                sn,
-                cz,
-                sz,
-                h,
-                ref,
-                radius,
+                start,
+                order,
+                ncx,
+                ncy,
                 nb,
                 nbimg,
                 nbcount,
-                lx,
-                ly,
-                offset0,
-                omegaz,
-                ev_time,
-                ev_partner,
-                ev_img,
-                ev_pcount,
-                count,
                 diag,
             )
-            heap_update(heap, where, ev_time, i)
-            continue
-        if sigma - d > diag[DIAG_MAX_IMPACT_DEPTH]:
-            diag[DIAG_MAX_IMPACT_DEPTH] = sigma - d
-
-        # contact midpoint, wrapped radially into the box
-        xmu = xi + 0.5 * rx  # in i's (unwrapped) frame coordinates
-        xm = xmu - lx * math.floor(xmu / lx + 0.5)
-        eps = restitution_coefficient(law_id, law_params, -gn, xm)
-        mi = mass[i]
-        mj = mass[j]
-        d1x, d1y, d1z, d2x, d2y, d2z, eloss_mu = resolve_impact(nx, ny, nz, gn, eps, mi, mj)
-        _apply_kick(ref, i, d1x, d1y, d1z, s, c, sn, cz, sz, omegaz)
-        _apply_kick(ref, j, d2x, d2y, d2z, s, c, sn, cz, sz, omegaz)
-        count[i] += 1
-        count[j] += 1
-        diag[DIAG_IMPACTS] += 1.0
-
-        # collisional fluxes, partner 2 = j (its image): R points from i to j
-        zone = int((xm + 0.5 * lx) / lx * n_zones)
-        zone = min(max(zone, 0), n_zones - 1)
-        w2 = mj / mean_mass
-        mt = mi + mj
-        ccx = (mi * ui + mj * gx + mj * ui) / mt
-        ccy = (mi * vi + mj * (gy + vi)) / mt + 1.5 * xmu
-        ccz = (mi * wi + mj * (gz + wi)) / mt
-        de2 = w2 * (ccx * d2x + ccy * d2y + ccz * d2z)
-        row = coll[zone]
-        row[COLL_IMPACTS] += 1.0
-        row[COLL_PNL + 0] += rx * w2 * d2x
-        row[COLL_PNL + 1] += rx * w2 * d2y
-        row[COLL_PNL + 2] += rx * w2 * d2z
-        row[COLL_PNL + 3] += ry * w2 * d2x
-        row[COLL_PNL + 4] += ry * w2 * d2y
-        row[COLL_PNL + 5] += ry * w2 * d2z
-        row[COLL_PNL + 6] += rz * w2 * d2x
-        row[COLL_PNL + 7] += rz * w2 * d2y
-        row[COLL_PNL + 8] += rz * w2 * d2z
-        row[COLL_ELOSS] += eloss_mu * (mi * mj / mt) / mean_mass
-        row[COLL_QNL + 0] += rx * de2
-        row[COLL_QNL + 1] += ry * de2
-        row[COLL_QNL + 2] += rz * de2
-        row[COLL_EPS] += eps
-
-        # keep the neighbour lists complete for the partners' new orbits
-        for p in (i, j):
-            bound = _displacement_bound(ref, r0, p, s, h, c, sn, cz, sz, omegaz)
-            if bound > allowance[p]:
-                diag[DIAG_EXTENSIONS] += 1.0
-                allowance[p] = ALLOWANCE_GROWTH * bound
-                if allowance[p] > max_allowance:
-                    return STATUS_FRAME_TOO_LONG
-                if allowance[p] > allowance_max:
-                    allowance_max = allowance[p]
-                st = search_neighbours(
+            if status != STATUS_OK:
+                return status
+        # re-predict the particle of the event, and its partner after an impact
+        for p in (i, j if collided else -1):
+            if p >= 0:
+                predict_particle(
                     p,
-                    r0,
-                    radius,
-                    radius_max,
-                    allowance,
-                    allowance_max,
-                    lx,
-                    ly,
-                    offset0,
+                    s,
+                    c,
+                    sn,
+                    cz,
+                    sz,
                     h,
-                    start,
-                    order,
-                    ncx,
-                    ncy,
+                    ref,
+                    radius,
                     nb,
                     nbimg,
                     nbcount,
-                    True,
+                    lx,
+                    ly,
+                    offset0,
+                    omegaz,
+                    ev_time,
+                    ev_partner,
+                    ev_img,
+                    ev_pcount,
+                    count,
                     diag,
                 )
-                if st != STATUS_OK:
-                    return st
-
-        predict_particle(
-            i,
-            s,
-            c,
-            sn,
-            cz,
-            sz,
-            h,
-            ref,
-            radius,
-            nb,
-            nbimg,
-            nbcount,
-            lx,
-            ly,
-            offset0,
-            omegaz,
-            ev_time,
-            ev_partner,
-            ev_img,
-            ev_pcount,
-            count,
-            diag,
-        )
-        heap_update(heap, where, ev_time, i)
-        predict_particle(
-            j,
-            s,
-            c,
-            sn,
-            cz,
-            sz,
-            h,
-            ref,
-            radius,
-            nb,
-            nbimg,
-            nbcount,
-            lx,
-            ly,
-            offset0,
-            omegaz,
-            ev_time,
-            ev_partner,
-            ev_img,
-            ev_pcount,
-            count,
-            diag,
-        )
-        heap_update(heap, where, ev_time, j)
+                heap_update(heap, where, ev_time, p)
 
     # bring everybody to the frame end
     c = math.cos(h)
