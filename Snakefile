@@ -12,7 +12,10 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/steady.smk"
+include: "workflow/rules/transport.smk"
+include: "workflow/rules/overstability.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/transport_products.smk"
 
 
 rule all:

@@ -26,8 +26,41 @@ table1:
   omegaz: [3.6, 1.0]
   tau: [0.25, 1.0]
 
+transport:
+  omegaz: [1.0, 3.6]
+  tau: [0.25, 1.0]
+  n: 300
+  seeds: [1]
+  bulk: {relax: 2, orbits: 6, amplitude: 2.0, kick_every: 2}
+  heat: {relax: 2, orbits: 6, amplitude: 0.2, block_orbits: 2}
+  tderiv: {relax: 2, steady_orbits: 2, perturbations: 2, cycle_orbits: 1, factors: [0.7, 1.3]}
+
+table2:
+  tau: 1.0
+  omegaz: [3.6]
+  vc_ratio: [1.0, 5.0]
+  steady_tau: [0.75, 1.0, 1.25]
+
+examples:
+  bulk: {omegaz: 3.6, tau: 0.25}
+  heat: {omegaz: 3.6, tau: 0.25}
+  tderiv: {omegaz: 3.6, tau: 1.0}
+
+overstability:
+  ly: 12
+  relax: 1
+  seed: 1
+  kmax: 7
+  surveys:
+    - {omegaz: 3.6, tau: [0.5, 1.0], lx: 60, orbits: 4}
+  fig02c: {omegaz: 3.6, tau: 1.0, lx: 60, orbits: 4}
+  fig03: {omegaz: 3.6, tau: 1.0, lx: 120, orbits: 3}
+  fig04b: {omegaz: [1.0, 3.6], tau: 1.0, lx: 60, orbits: 4}
+
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 30}
   measure: {threads: 1, mem_mb: 1000, runtime: 10}
   combine: {threads: 1, mem_mb: 1000, runtime: 10}
+  transport: {threads: 1, mem_mb: 2000, runtime: 30}
+  overstability: {threads: 1, mem_mb: 4000, runtime: 30}
   paper: {threads: 1, mem_mb: 1000, runtime: 10}

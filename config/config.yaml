@@ -29,8 +29,51 @@ table1:
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
 
 # Per-rule resources (threads, mem_mb, runtime in minutes), used by the SLURM profile.
+# Transport coefficients (SPEC 5.2-5.4); each value must also be in the steady grid.
+transport:
+  omegaz: [1.0, 2.0, 3.6]
+  tau: [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0]
+  n: 1000
+  seeds: [1, 2, 3, 4]
+  bulk: {relax: 20, orbits: 200, amplitude: 2.0, kick_every: 5}
+  heat: {relax: 20, orbits: 200, amplitude: 0.2, block_orbits: 10}
+  tderiv:
+    relax: 20
+    steady_orbits: 30
+    perturbations: 8
+    cycle_orbits: 5
+    factors: [0.5, 0.65, 0.8, 0.95, 1.1, 1.25, 1.4, 1.55, 1.7, 1.85, 2.0]
+
+# Table II (SPEC 5.5): tau = 1, v_c/v_B = 1 and 5.
+table2:
+  tau: 1.0
+  omegaz: [1.0, 3.6]
+  vc_ratio: [1.0, 5.0]
+  steady_tau: [0.75, 1.0, 1.25]
+
+# Points of the example figures 7-10 (as in the paper).
+examples:
+  bulk: {omegaz: 3.6, tau: 0.5}
+  heat: {omegaz: 3.6, tau: 0.5}
+  tderiv: {omegaz: 3.6, tau: 1.0}
+
+# Large-box overstability runs (SPEC 6.1) and the beta_cr comparison (SPEC 7).
+overstability:
+  ly: 20
+  relax: 5
+  seed: 1
+  kmax: 30
+  surveys:
+    - {omegaz: 3.6, tau: [0.6, 0.7, 0.75, 0.8, 0.85, 0.9, 1.0, 1.1, 1.2], lx: 310, orbits: 200}
+    - {omegaz: 1.0, tau: [3.0, 4.0, 5.0], lx: 310, orbits: 500}
+  fig02c: {omegaz: 3.6, tau: 1.4, lx: 583, orbits: 100}
+  fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
+  fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
+
 resources:
   simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume
   measure: {threads: 1, mem_mb: 4000, runtime: 30}
   combine: {threads: 1, mem_mb: 4000, runtime: 15}
+  transport: {threads: 1, mem_mb: 2000, runtime: 720}
+  overstability: {threads: 1, mem_mb: 4000, runtime: 1440}
   paper: {threads: 1, mem_mb: 4000, runtime: 15}

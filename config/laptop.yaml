@@ -12,7 +12,7 @@ paper_quality: true
 
 steady:
   omegaz: [1.0, 2.0, 3.6]
-  tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0]
+  tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0]
   n: 1000
   orbits: 45
   relax: 15
@@ -25,8 +25,51 @@ table1:
   omegaz: [3.6, 2.0, 1.0]
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
 
+# Transport coefficients (SPEC 5.2-5.4): one seed per point at these statistics.
+transport:
+  omegaz: [1.0, 2.0, 3.6]
+  tau: [0.25, 0.5, 1.0, 1.5, 2.0]
+  extra:  # the Omega_z/Omega = 1.0 overstability survey needs the coefficients at tau 3-5
+    - {omegaz: 1.0, tau: [3.0, 4.0, 5.0]}
+  n: 1000
+  seeds: [1]
+  bulk: {relax: 10, orbits: 60, amplitude: 2.0, kick_every: 5}
+  heat: {relax: 10, orbits: 60, amplitude: 0.2, block_orbits: 5}
+  tderiv:
+    relax: 10
+    steady_orbits: 10
+    perturbations: 8
+    cycle_orbits: 3
+    factors: [0.5, 0.65, 0.8, 0.95, 1.1, 1.25, 1.4, 1.55, 1.7, 1.85, 2.0]
+
+table2:
+  tau: 1.0
+  omegaz: [1.0, 3.6]
+  vc_ratio: [1.0, 5.0]
+  steady_tau: [0.75, 1.0, 1.5]
+
+examples:
+  bulk: {omegaz: 3.6, tau: 0.5}
+  heat: {omegaz: 3.6, tau: 0.5}
+  tderiv: {omegaz: 3.6, tau: 1.0}
+
+# Large boxes (SPEC 6.1), L_y = 20 r (the paper's self-gravity boxes are wider).
+overstability:
+  ly: 20
+  relax: 5
+  seed: 1
+  kmax: 30
+  surveys:
+    - {omegaz: 3.6, tau: [0.6, 0.7, 0.8, 0.9, 1.0, 1.2], lx: 310, orbits: 100}
+    - {omegaz: 1.0, tau: [3.0, 4.0, 5.0], lx: 310, orbits: 500}
+  fig02c: {omegaz: 3.6, tau: 1.4, lx: 583, orbits: 100}
+  fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
+  fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
+
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 120}
   measure: {threads: 1, mem_mb: 2000, runtime: 10}
   combine: {threads: 1, mem_mb: 2000, runtime: 10}
+  transport: {threads: 1, mem_mb: 2000, runtime: 120}
+  overstability: {threads: 1, mem_mb: 4000, runtime: 240}
   paper: {threads: 1, mem_mb: 2000, runtime: 10}

@@ -15,7 +15,9 @@ SUBCOMMAND_MODULES = (
     "ringsim.experiments.steady",
     "ringsim.experiments.bulk",
     "ringsim.experiments.heat",
+    "ringsim.experiments.tderiv",
     "ringsim.experiments.overstability",
+    "ringsim.overstability_analysis",
     "ringsim.combine",
     "ringsim.stability",
 )

@@ -147,7 +147,9 @@ def _load(path) -> xr.Dataset:
         return ds.load()
 
 
-def _raw_dataset(runs: list[tuple[str, xr.Dataset]]) -> tuple[xr.Dataset, dict]:
+def _raw_dataset(
+    runs: list[tuple[str, xr.Dataset]], scalars_only: bool = False
+) -> tuple[xr.Dataset, dict]:
     """Stack the runs into one dataset with dims (omegaz, tau, seed [, series dims])."""
     placed: dict[tuple[float, float, int], str] = {}
     pieces = []
@@ -180,7 +182,13 @@ def _raw_dataset(runs: list[tuple[str, xr.Dataset]]) -> tuple[xr.Dataset, dict]:
             except (TypeError, ValueError):
                 info["configs"].append(str(cfg))
 
-        keep = [n for n in ds.data_vars if n not in (*_GRID, "seed") and ds[n].dtype.kind in "biuf"]
+        keep = [
+            n
+            for n in ds.data_vars
+            if n not in (*_GRID, "seed")
+            and ds[n].dtype.kind in "biuf"
+            and not (scalars_only and ds[n].ndim > 0)
+        ]
         piece = ds[keep].drop_vars([c for c in ds.coords], errors="ignore")
         for name in piece.data_vars:
             if piece[name].dtype.kind in "biu":
@@ -302,7 +310,11 @@ def _jsonable_attrs(info: dict, label: str | None) -> dict:
 
 
 def combine_runs(
-    paths: Iterable[str | os.PathLike], *, raw: bool = False, label: str | None = None
+    paths: Iterable[str | os.PathLike],
+    *,
+    raw: bool = False,
+    label: str | None = None,
+    scalars_only: bool = False,
 ) -> xr.Dataset:
     """Combine run files into one dataset with dimensions ``omegaz`` and ``tau``.
 
@@ -316,10 +328,13 @@ def combine_runs(
     label
         Free text stored as the global attribute ``label`` (e.g. which configuration
         produced the runs and whether it is paper quality).
+    scalars_only
+        Keep only the 0-d variables of the runs (e.g. the fitted coefficients of
+        ``ringsim bulk``/``heat``/``tderiv`` files, leaving out their raw zone sums).
 
     The seed combination is described in the module docstring.
     """
-    combined, stacked = _combine_both(paths, label)
+    combined, stacked = _combine_both(paths, label, scalars_only)
     return stacked if raw else combined
 
 
@@ -370,7 +385,9 @@ def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
     return ds
 
 
-def _combine_both(paths: Iterable[str | os.PathLike], label: str | None):
+def _combine_both(
+    paths: Iterable[str | os.PathLike], label: str | None, scalars_only: bool = False
+):
     """(combined, raw) datasets of the runs in ``paths``, both with provenance attrs."""
     paths = [str(p) for p in paths]
     if not paths:
@@ -379,12 +396,12 @@ def _combine_both(paths: Iterable[str | os.PathLike], label: str | None):
         if not Path(p).is_file():
             raise FileNotFoundError(f"input file not found: {p}")
     runs = [(p, _load(p)) for p in paths]
-    stacked, info = _raw_dataset(runs)
+    stacked, info = _raw_dataset(runs, scalars_only)
     combined = add_density_derivatives(_combine_seeds(stacked))
     seeds = json.dumps(sorted(int(s) for s in stacked.seed.values))
     for ds, title in (
-        (combined, "ringsim steady-state results, seeds combined"),
-        (stacked, "ringsim steady-state results, per seed"),
+        (combined, "ringsim results, seeds combined"),
+        (stacked, "ringsim results, per seed"),
     ):
         ds.attrs = _jsonable_attrs(info, label)
         ds.attrs["title"] = title
@@ -414,13 +431,19 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument(
         "--label", default=None, help="free-text provenance label stored as a global attribute"
     )
+    parser.add_argument(
+        "--scalars-only",
+        action="store_true",
+        help="keep only the scalar variables of the inputs (e.g. the fitted transport "
+        "coefficients of bulk/heat/tderiv run files, not their zone data)",
+    )
     parser.set_defaults(func=_main)
     return parser
 
 
 def _main(args: argparse.Namespace) -> int:
     inputs: Sequence[str] = args.inputs
-    combined, raw = _combine_both(inputs, args.label)
+    combined, raw = _combine_both(inputs, args.label, args.scalars_only)
     atomic_to_netcdf(combined, args.out)
     msg = f"combined {len(inputs)} runs -> {args.out}"
     if args.raw_out:

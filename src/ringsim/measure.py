@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ringsim.kernels.frame import COLL_ELOSS, COLL_IMPACTS, COLL_PNL, COLL_QNL
-from ringsim.kernels.sampling import LOC_C, LOC_C2C, LOC_CC, LOC_COUNT
+from ringsim.kernels.sampling import LOC_C, LOC_C2C, LOC_CC, LOC_COUNT, LOC_Z, LOC_Z2
 
 #: (name, units, long_name) of the steady-state scalars
 STEADY_VARIABLES = [
@@ -35,6 +35,8 @@ STEADY_VARIABLES = [
     ("delta", "rad", "tilt of the major axis from the radial direction"),
     ("q_local", "(r Omega)^3", "local radial heat flux (tau / 2) <c^2 c_x>"),
     ("q_nonlocal", "(r Omega)^3", "nonlocal radial heat flux"),
+    ("H_eff", "r", "layer thickness sqrt(12 <z^2>) (uniform slab with the same <z^2>)"),
+    ("filling_factor", "1", "mean volume filling factor (4/3) tau r / H_eff within the slab"),
 ]
 
 
@@ -87,8 +89,34 @@ def dispersion_shape(cc: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return c1, c2, c3, delta
 
 
+def zone_mean_dispersion(loc: np.ndarray) -> np.ndarray:
+    """Dispersion tensor about the zone mean velocities, averaged over the zones.
+
+    Parameters
+    ----------
+    loc : ndarray, shape (B, n_zones, N_LOC)
+
+    Returns
+    -------
+    ndarray, shape (B, 3, 3): sum_z S_z <c c>'_z / sum_z S_z, where <c c>'_z is zone z's
+    dispersion about its own mean velocity and S_z its number of samples [(r Omega)^2].
+    Unlike the dispersion of the zone-summed sums, it excludes the kinetic energy of a
+    radially varying mean flow (a density wave).
+    """
+    counts = loc[..., LOC_COUNT]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cc = moments(loc)["cc"]
+    cc = np.where(counts[..., None, None] > 0, cc, 0.0)
+    return (cc * counts[..., None, None]).sum(axis=1) / counts.sum(axis=1)[:, None, None]
+
+
 def block_quantities(
-    loc: np.ndarray, coll: np.ndarray, n: int, tau: float, duration: np.ndarray | float
+    loc: np.ndarray,
+    coll: np.ndarray,
+    n: int,
+    tau: float,
+    duration: np.ndarray | float,
+    about_zone_means: bool = False,
 ) -> dict[str, np.ndarray]:
     """Steady-state quantities for each block of intervals, summed over zones.
 
@@ -102,11 +130,15 @@ def block_quantities(
         Optical depth of the box.
     duration : float or ndarray, shape (B,)
         Length of each block [1/Omega].
+    about_zone_means : bool
+        Take the velocity dispersion (T, local pressure and viscosity, c1..c3) about the
+        zone mean velocities (:func:`zone_mean_dispersion`) instead of the box mean.
     """
+    zone_cc = zone_mean_dispersion(loc) if about_zone_means else None
     loc = loc.sum(axis=1)
     coll = coll.sum(axis=1)
     mom = moments(loc)
-    cc = mom["cc"]
+    cc = mom["cc"] if zone_cc is None else zone_cc
     norm = tau / (n * np.asarray(duration))
     pnl = coll[:, COLL_PNL : COLL_PNL + 9].reshape(-1, 3, 3) * norm[..., None, None]
     T = np.trace(cc, axis1=1, axis2=2) / 3.0
@@ -118,6 +150,10 @@ def block_quantities(
     nu = nu_local + nu_nonlocal
     gamma = coll[:, COLL_ELOSS] * norm
     c1, c2, c3, delta = dispersion_shape(cc)
+    # vertical extent: <z^2> about the mean height (identical particles, r = 1)
+    zbar = loc[:, LOC_Z] / loc[:, LOC_COUNT]
+    z2 = loc[:, LOC_Z2] / loc[:, LOC_COUNT] - zbar**2
+    h_eff = np.sqrt(12.0 * np.maximum(z2, 0.0))
     return {
         "T": T,
         "p": p,
@@ -136,6 +172,8 @@ def block_quantities(
         "delta": delta,
         "q_local": 0.5 * tau * mom["q"],
         "q_nonlocal": coll[:, COLL_QNL] * norm,
+        "H_eff": h_eff,
+        "filling_factor": (4.0 / 3.0) * tau / h_eff,
     }
 
 
@@ -147,8 +185,11 @@ def steady_state(
     interval_length: float,
     relax_intervals: int,
     block_intervals: int,
+    about_zone_means: bool = False,
 ) -> dict[str, tuple[float, float]]:
     """Time averages after relaxation, with standard errors from block averages.
+
+    ``about_zone_means`` is passed to :func:`block_quantities`.
 
     Returns
     -------
@@ -164,7 +205,9 @@ def steady_state(
         )
     bl = _block_sums(loc, block_intervals)
     bc = _block_sums(coll, block_intervals)
-    per_block = block_quantities(bl, bc, n, tau, block_intervals * interval_length)
+    per_block = block_quantities(
+        bl, bc, n, tau, block_intervals * interval_length, about_zone_means
+    )
     # the mean is taken from the whole window (ratios of sums), the error from blocks
     whole = block_quantities(
         bl.sum(axis=0)[None],
@@ -172,6 +215,7 @@ def steady_state(
         n,
         tau,
         bl.shape[0] * block_intervals * interval_length,
+        about_zone_means,
     )
     nb = bl.shape[0]
     out = {}

@@ -227,3 +227,154 @@ def analyse(ds, t_fit: tuple[float, float] | None = None, t_lomb: float = 20.0) 
         "frequency_power": osc["power"],
         "onset": onset_decision(t, ds["rms_vx"].values[after]),
     }
+
+
+# --------------------------------------------------------------------------- CLI
+#: early fit window after the seed [orbits] (the linear phase, before saturation)
+EARLY_WINDOW = (5.0, 50.0)
+
+
+def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: float = 20.0):
+    """Small dataset summarising one ``ringsim overstability`` file (for the products).
+
+    Growth rates per k over the early window (clipped to the run) and over the second
+    half of the run; the Lomb frequency per k over the first ``t_lomb`` orbits; the
+    dominant k and rms v_x per orbit; the onset decision (:func:`onset_decision`).
+    """
+    import xarray as xr
+
+    t = ds["t"].values
+    after = t > 0
+    t, amp, rms = t[after], ds["amp_k"].values[after], ds["rms_vx"].values[after]
+    t_end = float(t.max())
+    e0, e1 = early[0], min(early[1], t_end)
+    if e1 - e0 < 3.0:  # a short run: fit from its start
+        e0 = 0.0
+    fits = {"early": growth_rates(t, amp, e0, e1), "late": growth_rates(t, amp, 0.5 * t_end, t_end)}
+    osc = oscillation_frequencies(t, ds["re_k"].values[after], t_max=min(t_lomb, t_end))
+    onset = onset_decision(t, rms)
+    per_orbit = max(1, int(round(1.0 / float(np.median(np.diff(t))))))
+    n_orb = t.size // per_orbit
+    amp_orbit = amp[: n_orb * per_orbit].reshape(n_orb, per_orbit, -1).mean(axis=1)
+    rms_orbit = np.sqrt((rms[: n_orb * per_orbit] ** 2).reshape(n_orb, per_orbit).mean(axis=1))
+    k = ds["k"].values
+    out = xr.Dataset(
+        coords={
+            "k": ("k", k, {"units": "1", "long_name": "radial wavenumber index (L_x / lambda)"}),
+            "wavelength": ("k", ds["wavelength"].values, {"units": "r", "long_name": "L_x / k"}),
+            "orbit": (
+                "orbit",
+                (np.arange(n_orb) + 0.5) * per_orbit * float(np.median(np.diff(t))),
+                {"units": "orbit", "long_name": "time after the seed (orbit midpoints)"},
+            ),
+        }
+    )
+    for name, fit in fits.items():
+        for key, units, long_name in (
+            ("rate", "Omega", "growth rate of |A_k|"),
+            ("rate_err", "Omega", "standard error of the growth rate"),
+            ("efold_orbits", "orbit", "e-folding time of |A_k| (negative: decay)"),
+        ):
+            out[f"{key}_{name}"] = (
+                ("k",),
+                np.asarray(fit[key], dtype=float),
+                {"units": units, "long_name": f"{long_name} ({name} window)"},
+            )
+    out["frequency"] = (
+        ("k",),
+        osc["freq"],
+        {"units": "Omega", "long_name": f"Lomb peak frequency of Re A_k, t <= {t_lomb:g} orbits"},
+    )
+    out["frequency_power"] = (("k",), osc["power"], {"units": "1", "long_name": "Lomb peak power"})
+    out["frequency_fap"] = (
+        ("k",),
+        osc["fap"],
+        {"units": "1", "long_name": "false-alarm probability of the Lomb peak"},
+    )
+    out["amp_orbit"] = (
+        ("orbit", "k"),
+        amp_orbit,
+        {"units": "r Omega", "long_name": "|A_k| averaged over each orbit"},
+    )
+    out["rms_vx_orbit"] = (
+        ("orbit",),
+        rms_orbit,
+        {"units": "r Omega", "long_name": "box rms v_x over each orbit"},
+    )
+    out["dominant_k_orbit"] = (
+        ("orbit",),
+        dominant_k(amp_orbit, k),
+        {"units": "1", "long_name": "k of the largest orbit-mean |A_k|"},
+    )
+    windows = {"early": (e0, e1), "late": (0.5 * t_end, t_end)}
+    scalars = {
+        "omegaz": (float(ds["omegaz"]), "1", "Omega_z / Omega"),
+        "tau": (float(ds["tau"]), "1", "realised optical depth"),
+        "n": (int(ds["n"]), "1", "particles"),
+        "lx": (float(ds.attrs["lx"]), "r", "radial box size"),
+        "ly": (float(ds.attrs["ly"]), "r", "azimuthal box size"),
+        "t_end": (t_end, "orbit", "orbits after the seed"),
+        "growing": (int(onset["growing"]), "1", "onset decision: 1 growing, 0 not"),
+        "rms_rate": (onset["rate"], "Omega", "growth rate of rms v_x (second half)"),
+        "rms_rate_err": (onset["rate_err"], "Omega", "standard error of rms_rate"),
+        "rms_significance": (onset["significance"], "1", "rms_rate / rms_rate_err"),
+        "overlap_count": (float(ds["overlap_count"]), "1", "overlapping pairs found"),
+    }
+    for name, (value, units, long_name) in scalars.items():
+        out[name] = ((), value, {"units": units, "long_name": long_name})
+    for name, (w0, w1) in windows.items():
+        out[f"window_{name}"] = (
+            ("bound",),
+            np.array([w0, w1]),
+            {"units": "orbit", "long_name": f"{name} fit window after the seed"},
+        )
+    out.attrs = {
+        "title": "ringsim overstability analysis",
+        "onset_criterion": onset["criterion"],
+        "source_git_commit": ds.attrs.get("git_commit", "unknown"),
+        "source_config": ds.attrs.get("config", ""),
+    }
+    return out
+
+
+def register(sub) -> None:
+    import argparse
+
+    p = sub.add_parser(
+        "onset",
+        help="analyse a large-box overstability run: growth rates, frequencies, onset",
+        description=(
+            "Read a ringsim overstability file and write a small netCDF summary: growth "
+            "rate and e-folding time of |A_k| per k in an early window (5-50 orbits after "
+            "the seed) and over the second half of the run, the Lomb peak frequency per k "
+            "(first 20 orbits), orbit means of |A_k| and rms v_x, the dominant k per orbit "
+            "and the onset decision (rms v_x growing by more than 3 standard errors over the "
+            "second half)."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("run", help="ringsim overstability output (netCDF)")
+    p.add_argument("--out", required=True, help="analysis netCDF (written atomically)")
+    p.add_argument("--lomb-orbits", type=float, default=20.0, help="orbits for the Lomb fit")
+    p.set_defaults(func=_main)
+
+
+def _main(args) -> int:
+    from pathlib import Path
+
+    from ringsim.io import provenance, read_netcdf, write_netcdf
+
+    if not Path(args.run).is_file():
+        raise FileNotFoundError(f"run file not found: {args.run}")
+    ds = read_netcdf(args.run)
+    out = analysis_dataset(ds, t_lomb=args.lomb_orbits)
+    out.attrs.update(provenance({"analysed": str(args.run)}, int(ds["seed"])))
+    write_netcdf(out, args.out)
+    k_dom = int(out["dominant_k_orbit"].values[-1])
+    print(
+        f"[ringsim] {args.run}: tau = {float(out['tau']):.3g}, omegaz = "
+        f"{float(out['omegaz']):g}: {'GROWING' if int(out['growing']) else 'not growing'} "
+        f"(rms rate {float(out['rms_rate']):+.4f} +- {float(out['rms_rate_err']):.4f} Omega), "
+        f"dominant k at the end = {k_dom} -> {args.out}"
+    )
+    return 0

@@ -14,6 +14,7 @@ min_version("8.0")
 REPO = Path(workflow.basedir)
 SCHEMA_FILE = REPO / "workflow" / "schemas" / "config.schema.yaml"
 PUBLISHED_TABLE1 = str(REPO / "src" / "ringsim" / "data" / "table1_published.csv")
+PUBLISHED_TABLE2 = str(REPO / "src" / "ringsim" / "data" / "table2_published.csv")
 
 
 # --------------------------------------------------------------------------- validation
@@ -153,13 +154,95 @@ def _check_config(cfg):
                     f"config key 'table1.{key}[{i}]' = {value} is not in 'steady.{key}' "
                     f"{st[key]} (allowed: values of the steady grid)"
                 )
+    tr = cfg["transport"]
+    for key in ("omegaz", "tau"):
+        for i, value in enumerate(tr[key]):
+            if not any(_close(value, v) for v in st[key]):
+                lines.append(
+                    f"config key 'transport.{key}[{i}]' = {value} is not in 'steady.{key}' "
+                    f"{st[key]} (allowed: values of the steady grid, which gives p_c(tau))"
+                )
+    for i, extra in enumerate(tr.get("extra", [])):
+        if not any(_close(extra["omegaz"], v) for v in tr["omegaz"]):
+            lines.append(
+                f"config key 'transport.extra[{i}].omegaz' = {extra['omegaz']} is not in "
+                f"'transport.omegaz' {tr['omegaz']}"
+            )
+        for j, value in enumerate(extra["tau"]):
+            if not any(_close(value, v) for v in st["tau"]):
+                lines.append(
+                    f"config key 'transport.extra[{i}].tau[{j}]' = {value} is not in "
+                    f"'steady.tau' {st['tau']} (allowed: values of the steady grid)"
+                )
+    t2 = cfg["table2"]
+    if not any(_close(t2["tau"], v) for v in tr["tau"]):
+        lines.append(
+            f"config key 'table2.tau' = {t2['tau']} is not in 'transport.tau' {tr['tau']}"
+        )
+    if not any(_close(t2["tau"], v) for v in t2["steady_tau"]):
+        lines.append(
+            f"config key 'table2.steady_tau' {t2['steady_tau']} must contain 'table2.tau' "
+            f"= {t2['tau']}"
+        )
+    for i, value in enumerate(t2["omegaz"]):
+        if not any(_close(value, v) for v in tr["omegaz"]):
+            lines.append(
+                f"config key 'table2.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
+                f"{tr['omegaz']}"
+            )
+    for name, point in cfg["examples"].items():
+        for key in ("omegaz", "tau"):
+            if not any(_close(point[key], v) for v in tr[key]):
+                lines.append(
+                    f"config key 'examples.{name}.{key}' = {point[key]} is not in "
+                    f"'transport.{key}' {tr[key]}"
+                )
+    seen = {}
+    for i, survey in enumerate(cfg["overstability"]["surveys"]):
+        oz = fmt(survey["omegaz"])
+        if oz in seen:
+            lines.append(
+                f"config key 'overstability.surveys[{i}].omegaz' = {survey['omegaz']} repeats "
+                f"surveys[{seen[oz]}] (allowed: one survey per Omega_z/Omega)"
+            )
+        seen[oz] = i
+    kmax = cfg["overstability"]["kmax"]
+    for oz, tau, lx, _ in _os_run_specs(cfg):
+        if round(lx / 4) < 2 * kmax:
+            lines.append(
+                f"config key 'overstability.kmax' = {kmax} is too large for the run with "
+                f"L_x = {lx} r (allowed: kmax <= round(L_x / 4) / 2 = {round(lx / 4) // 2})"
+            )
+            break
+    orbits_of = {}
+    for oz, tau, lx, orbits in _os_run_specs(cfg):
+        if orbits_of.setdefault((oz, tau, lx), orbits) != orbits:
+            lines.append(
+                f"overstability run omegaz={oz}, tau={tau}, lx={lx} is asked for with "
+                f"{orbits_of[(oz, tau, lx)]} and {orbits} orbits (surveys / fig02c / fig03 / "
+                "fig04b); give them the same orbits, or a different tau or lx"
+            )
     if lines:
         raise WorkflowError(
             f"invalid configuration ({', '.join(_config_files())}):\n  {_NL.join(lines)}"
         )
 
 
-_check_config(config)
+def _os_run_specs(cfg):
+    """(omegaz, tau, lx, orbits) of every large-box run the config asks for."""
+    os_cfg = cfg["overstability"]
+    specs = []
+    for survey in os_cfg["surveys"]:
+        for tau in survey["tau"]:
+            specs.append((fmt(survey["omegaz"]), fmt(tau), int(survey["lx"]), survey["orbits"]))
+    for key in ("fig02c", "fig03"):
+        run = os_cfg[key]
+        specs.append((fmt(run["omegaz"]), fmt(run["tau"]), int(run["lx"]), run["orbits"]))
+    run = os_cfg["fig04b"]
+    for oz in run["omegaz"]:
+        specs.append((fmt(oz), fmt(run["tau"]), int(run["lx"]), run["orbits"]))
+    return specs
+
 
 
 # --------------------------------------------------------------------------- naming
@@ -171,10 +254,16 @@ def fmt(value):
     return s if "." in s else f"{s}.0"
 
 
+_check_config(config)
+
+
 wildcard_constraints:
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
+    vc=r"\d+\.\d+",
     seed=r"\d+",
+    lx=r"\d+",
+    experiment=r"bulk|heat|tderiv",
 
 
 STEADY = config["steady"]
@@ -187,6 +276,36 @@ STEADY_MEASURED = "results/steady/measured/omegaz{oz}_tau{tau}_seed{seed}.nc"
 STEADY_COMBINED = "results/steady/steady_omegaz{oz}.nc"
 STEADY_RAW = "results/steady/raw/steady_omegaz{oz}_seeds.nc"
 
+TRANSPORT = config["transport"]
+TRANSPORT_OMEGAZ = [fmt(v) for v in TRANSPORT["omegaz"]]
+TRANSPORT_TAU = [fmt(v) for v in TRANSPORT["tau"]]
+TRANSPORT_SEEDS = [int(s) for s in TRANSPORT["seeds"]]
+#: v_c/v_B of the main grid (steady and transport runs)
+MAIN_VC = fmt(STEADY["vc_ratio"])
+TABLE2 = config["table2"]
+TABLE2_TAU = fmt(TABLE2["tau"])
+TABLE2_OMEGAZ = [fmt(v) for v in TABLE2["omegaz"]]
+TABLE2_VC = [fmt(v) for v in TABLE2["vc_ratio"]]
+TABLE2_EXTRA_VC = [vc for vc in TABLE2_VC if vc != MAIN_VC]
+TABLE2_STEADY_TAU = [fmt(v) for v in TABLE2["steady_tau"]]
+
+# transport runs: one file per run (fit + raw zone data), seeds combined per Omega_z
+TRANSPORT_RUN = "results/transport/vc{vc}/{experiment}/omegaz{oz}_tau{tau}_seed{seed}.nc"
+TRANSPORT_COMBINED = "results/transport/vc{vc}/{experiment}_omegaz{oz}.nc"
+# steady runs at a v_c/v_B other than the main grid's (Table II's beta)
+VC_STEADY_RUN = "results/table2/steady/vc{vc}/runs/omegaz{oz}_tau{tau}_seed{seed}.nc"
+VC_STEADY_MEASURED = "results/table2/steady/vc{vc}/measured/omegaz{oz}_tau{tau}_seed{seed}.nc"
+VC_STEADY_COMBINED = "results/table2/steady/vc{vc}/steady_omegaz{oz}.nc"
+VC_STEADY_RAW = "results/table2/steady/vc{vc}/raw/steady_omegaz{oz}_seeds.nc"
+
+OVERSTABILITY = config["overstability"]
+OS_RUN = "results/overstability/runs/omegaz{oz}_tau{tau}_lx{lx}.nc"
+OS_ANALYSIS = "results/overstability/analysis/omegaz{oz}_tau{tau}_lx{lx}.nc"
+OS_ORBITS = {(oz, tau, lx): orbits for oz, tau, lx, orbits in _os_run_specs(config)}
+OS_SURVEYS = [
+    (fmt(s["omegaz"]), [fmt(t) for t in s["tau"]], int(s["lx"])) for s in OVERSTABILITY["surveys"]
+]
+
 PAPER_PRODUCTS = {
     "table1": [
         "figures/table1.csv",
@@ -198,6 +317,12 @@ PAPER_PRODUCTS = {
     "fig06": ["figures/fig06.pdf", "figures/fig06.png"],
     "fig11": ["figures/fig11.pdf", "figures/fig11.png"],
     "fig12": ["figures/fig12.pdf", "figures/fig12.png"],
+    "table2": ["figures/table2.csv", "figures/table2.md", "figures/table2.tex"],
+    **{
+        name: [f"figures/{name}.pdf", f"figures/{name}.png"]
+        for name in ("fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16")
+    },
+    "fig17": ["figures/fig17.pdf", "figures/fig17.png"],
 }
 
 
@@ -219,8 +344,109 @@ def paper_targets():
     return [path for paths in PAPER_PRODUCTS.values() for path in paths]
 
 
+def transport_combined(experiment, vc=None, omegaz_values=None):
+    values = TRANSPORT_OMEGAZ if omegaz_values is None else [fmt(v) for v in omegaz_values]
+    return expand(TRANSPORT_COMBINED, vc=vc or MAIN_VC, experiment=experiment, oz=values)
+
+
+def transport_taus(oz):
+    """tau grid of the transport runs at Omega_z/Omega ``oz`` (grid plus its extras)."""
+    taus = list(TRANSPORT_TAU)
+    for extra in TRANSPORT.get("extra", []):
+        if fmt(extra["omegaz"]) == oz:
+            taus += [fmt(t) for t in extra["tau"] if fmt(t) not in taus]
+    return sorted(taus, key=float)
+
+
+def transport_run_inputs(wildcards):
+    """Per-seed run files combined into one (vc, experiment, Omega_z) dataset."""
+    taus = transport_taus(wildcards.oz) if wildcards.vc == MAIN_VC else [TABLE2_TAU]
+    return expand(
+        TRANSPORT_RUN,
+        vc=wildcards.vc,
+        experiment=wildcards.experiment,
+        oz=wildcards.oz,
+        tau=taus,
+        seed=TRANSPORT_SEEDS,
+    )
+
+
+def steady_for_vc(wildcards):
+    """Combined steady dataset at the run's v_c/v_B (gives p_c(tau) to ringsim bulk)."""
+    if wildcards.vc == MAIN_VC:
+        return STEADY_COMBINED.format(oz=wildcards.oz)
+    return VC_STEADY_COMBINED.format(vc=wildcards.vc, oz=wildcards.oz)
+
+
+def vc_steady_measured_inputs(wildcards):
+    return expand(
+        VC_STEADY_MEASURED,
+        vc=wildcards.vc,
+        oz=wildcards.oz,
+        tau=TABLE2_STEADY_TAU,
+        seed=STEADY_SEEDS,
+    )
+
+
+def table2_inputs():
+    """Steady and transport datasets of every (v_c/v_B, Omega_z) of Table II."""
+    files = []
+    for vc in TABLE2_VC:
+        for oz in TABLE2_OMEGAZ:
+            if vc == MAIN_VC:
+                files.append(STEADY_COMBINED.format(oz=oz))
+            else:
+                files.append(VC_STEADY_COMBINED.format(vc=vc, oz=oz))
+            files += [
+                TRANSPORT_COMBINED.format(vc=vc, experiment=e, oz=oz) for e in ("bulk", "heat")
+            ]
+    return files
+
+
+def example_run(experiment):
+    point = config["examples"][experiment]
+    return TRANSPORT_RUN.format(
+        vc=MAIN_VC,
+        experiment=experiment,
+        oz=fmt(point["omegaz"]),
+        tau=fmt(point["tau"]),
+        seed=TRANSPORT_SEEDS[0],
+    )
+
+
+def os_run(oz, tau, lx):
+    return OS_RUN.format(oz=fmt(oz), tau=fmt(tau), lx=int(lx))
+
+
+def os_orbits(wildcards):
+    key = (wildcards.oz, wildcards.tau, int(wildcards.lx))
+    if key not in OS_ORBITS:
+        raise WorkflowError(
+            f"no overstability run omegaz={key[0]}, tau={key[1]}, lx={key[2]} in the config "
+            "(overstability.surveys / fig02c / fig03 / fig04b)"
+        )
+    return OS_ORBITS[key]
+
+
+def survey_runs():
+    return [os_run(oz, tau, lx) for oz, taus, lx in OS_SURVEYS for tau in taus]
+
+
+def survey_analyses():
+    return [
+        OS_ANALYSIS.format(oz=oz, tau=tau, lx=lx) for oz, taus, lx in OS_SURVEYS for tau in taus
+    ]
+
+
 def all_targets():
-    return [*steady_combined(), *expand(STEADY_RAW, oz=STEADY_OMEGAZ), *paper_targets()]
+    return [
+        *steady_combined(),
+        *expand(STEADY_RAW, oz=STEADY_OMEGAZ),
+        *[f for e in ("bulk", "heat", "tderiv") for f in transport_combined(e)],
+        *table2_inputs(),
+        *survey_analyses(),
+        *paper_targets(),
+    ]
 
 
 # --------------------------------------------------------------------------- rule helpers

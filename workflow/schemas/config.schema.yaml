@@ -6,7 +6,7 @@ description: >
   rejected (additionalProperties: false), so a typo stops the workflow before any job.
 type: object
 additionalProperties: false
-required: [run_label, paper_quality, steady, table1]
+required: [run_label, paper_quality, steady, table1, transport, table2, examples, overstability]
 
 $defs:
   omegaz_value:
@@ -19,6 +19,50 @@ $defs:
     exclusiveMinimum: 0
     maximum: 20.0
     description: dynamical optical depth tau (> 0)
+  positive_number:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 100000
+  nonneg_number:
+    type: number
+    minimum: 0
+    maximum: 100000
+  omegaz_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {$ref: "#/$defs/omegaz_value"}
+  tau_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {$ref: "#/$defs/tau_value"}
+  seed_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0, maximum: 4294967295}
+  example_point:
+    type: object
+    additionalProperties: false
+    required: [omegaz, tau]
+    properties:
+      omegaz: {$ref: "#/$defs/omegaz_value"}
+      tau: {$ref: "#/$defs/tau_value"}
+  box_length:
+    type: integer
+    minimum: 20
+    maximum: 100000
+    description: radial box size L_x [r] (an integer, it appears in file names)
+  os_run:
+    type: object
+    additionalProperties: false
+    required: [omegaz, tau, lx, orbits]
+    properties:
+      omegaz: {$ref: "#/$defs/omegaz_value"}
+      tau: {$ref: "#/$defs/tau_value"}
+      lx: {$ref: "#/$defs/box_length"}
+      orbits: {$ref: "#/$defs/positive_number"}
   rule_resources:
     type: object
     additionalProperties: false
@@ -143,6 +187,150 @@ properties:
         uniqueItems: true
         items: {$ref: "#/$defs/tau_value"}
 
+  transport:
+    type: object
+    description: >
+      transport-coefficient runs (SPEC 5.2-5.4) with the Bridges law at steady.vc_ratio;
+      every omegaz and tau must also be in the steady grid (its p(tau) relation gives p_c)
+    additionalProperties: false
+    required: [omegaz, tau, n, seeds, bulk, heat, tderiv]
+    properties:
+      omegaz: {$ref: "#/$defs/omegaz_list"}
+      tau: {$ref: "#/$defs/tau_list"}
+      extra:
+        type: array
+        default: []
+        description: >
+          extra tau values for single Omega_z/Omega (e.g. the large tau that the
+          Omega_z/Omega = 1.0 overstability survey needs), each also in the steady grid
+        items:
+          type: object
+          additionalProperties: false
+          required: [omegaz, tau]
+          properties:
+            omegaz: {$ref: "#/$defs/omegaz_value"}
+            tau: {$ref: "#/$defs/tau_list"}
+      n:
+        type: integer
+        minimum: 50
+        maximum: 10000000
+        description: particles per run (square box; keep it below the overstable wavelengths)
+      seeds: {$ref: "#/$defs/seed_list"}
+      bulk:
+        type: object
+        description: bulk viscosity, ringsim bulk (SPEC 5.2)
+        additionalProperties: false
+        required: [relax, orbits, amplitude, kick_every]
+        properties:
+          relax: {$ref: "#/$defs/nonneg_number", description: orbits before the first kick}
+          orbits: {$ref: "#/$defs/positive_number", description: "orbits of kicked evolution"}
+          amplitude: {$ref: "#/$defs/positive_number", description: "A_v [r Omega] (paper: 2)"}
+          kick_every: {$ref: "#/$defs/positive_number", description: orbits between kicks}
+      heat:
+        type: object
+        description: heat conductivity, ringsim heat (SPEC 5.3)
+        additionalProperties: false
+        required: [relax, orbits, amplitude, block_orbits]
+        properties:
+          relax: {$ref: "#/$defs/nonneg_number", description: orbits of relaxation}
+          orbits: {$ref: "#/$defs/positive_number", description: orbits time-averaged}
+          amplitude:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            description: "A_eps of v_c(x) = v_B [1 + A_eps cos(2 pi x/L_x)] (paper: 0.2)"
+          block_orbits: {$ref: "#/$defs/positive_number", description: error block length}
+      tderiv:
+        type: object
+        description: temperature derivatives, ringsim tderiv (SPEC 5.4)
+        additionalProperties: false
+        required: [relax, steady_orbits, perturbations, cycle_orbits, factors]
+        properties:
+          relax: {$ref: "#/$defs/nonneg_number", description: orbits of relaxation}
+          steady_orbits: {$ref: "#/$defs/positive_number", description: "orbits of the unperturbed steady segment"}
+          perturbations:
+            type: integer
+            minimum: 2
+            maximum: 1000
+            description: perturbations per scaling factor
+          cycle_orbits: {$ref: "#/$defs/positive_number", description: orbits per perturbation}
+          factors:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 10}
+            description: velocity scaling factors f (paper 0.5-2.0, 11 values)
+
+  table2:
+    type: object
+    description: >
+      Table II (SPEC 5.5) at one tau: each vc_ratio other than steady.vc_ratio gets its own
+      steady runs at steady_tau (for beta; must include tau) and bulk/heat runs at tau
+    additionalProperties: false
+    required: [tau, omegaz, vc_ratio, steady_tau]
+    properties:
+      tau: {$ref: "#/$defs/tau_value"}
+      omegaz: {$ref: "#/$defs/omegaz_list"}
+      vc_ratio:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 100}
+      steady_tau: {$ref: "#/$defs/tau_list"}
+
+  examples:
+    type: object
+    description: >
+      the (omegaz, tau) points shown in the example figures 7-10; each must be in the
+      transport grid
+    additionalProperties: false
+    required: [bulk, heat, tderiv]
+    properties:
+      bulk: {$ref: "#/$defs/example_point"}
+      heat: {$ref: "#/$defs/example_point"}
+      tderiv: {$ref: "#/$defs/example_point"}
+
+  overstability:
+    type: object
+    description: large-box overstability runs (SPEC 6.1) and the beta_cr comparison (SPEC 7)
+    additionalProperties: false
+    required: [ly, relax, seed, kmax, surveys, fig02c, fig03, fig04b]
+    properties:
+      ly: {$ref: "#/$defs/positive_number", description: "azimuthal box size [r]"}
+      kmax:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        description: >
+          highest seeded and recorded radial wavenumber (the runs use round(L_x/4) zones,
+          which must be >= 2 kmax for every L_x; the paper: 30)
+      relax: {$ref: "#/$defs/nonneg_number", description: orbits before the seed}
+      seed: {type: integer, minimum: 0, maximum: 4294967295}
+      surveys:
+        type: array
+        minItems: 1
+        description: onset surveys, one per Omega_z/Omega (orbits after the seed)
+        items:
+          type: object
+          additionalProperties: false
+          required: [omegaz, tau, lx, orbits]
+          properties:
+            omegaz: {$ref: "#/$defs/omegaz_value"}
+            tau: {$ref: "#/$defs/tau_list"}
+            lx: {$ref: "#/$defs/box_length"}
+            orbits: {$ref: "#/$defs/positive_number"}
+      fig02c: {$ref: "#/$defs/os_run"}
+      fig03: {$ref: "#/$defs/os_run"}
+      fig04b:
+        type: object
+        additionalProperties: false
+        required: [omegaz, tau, lx, orbits]
+        properties:
+          omegaz: {$ref: "#/$defs/omegaz_list"}
+          tau: {$ref: "#/$defs/tau_value"}
+          lx: {$ref: "#/$defs/box_length"}
+          orbits: {$ref: "#/$defs/positive_number"}
+
   resources:
     type: object
     description: per-rule threads, memory (MB) and runtime (minutes)
@@ -161,3 +349,9 @@ properties:
       paper:
         $ref: "#/$defs/rule_resources"
         default: {threads: 1, mem_mb: 2000, runtime: 10}
+      transport:
+        $ref: "#/$defs/rule_resources"
+        default: {threads: 1, mem_mb: 2000, runtime: 60}
+      overstability:
+        $ref: "#/$defs/rule_resources"
+        default: {threads: 1, mem_mb: 4000, runtime: 240}

@@ -1,0 +1,346 @@
+"""Temperature derivatives (SPEC 5.4): relaxation after a uniform velocity scaling.
+
+``ringsim tderiv`` relaxes the system for ``--relax`` orbits, averages an unperturbed
+steady segment of ``--steady-orbits`` (giving T_st, p_st, nu_st), and then, for each
+factor f of ``--factors`` (default 11 values from 0.5 to 2.0) in turn, repeats
+``--perturbations`` times (default 8):
+
+* multiply every particle's shear-corrected velocity (v_x, v_y + (3/2) Omega x, v_z),
+  taken relative to its radial zone's mean, by f (:func:`velocity_scaling`), which
+  multiplies T by f^2 and keeps the orientation of the dispersion tensor;
+* follow the relaxation back towards T_st for ``--cycle-orbits`` orbits, recording the
+  box T, p, nu and Gamma_sim in each 0.05-orbit collection interval (velocity
+  dispersions about the zone means, so that a density wave does not count as heat).
+
+The derivatives come from linear fits of p, nu and the net cooling
+Gamma_sim - (9/4) Omega^2 tau nu against Delta T = T - T_st over the intervals with
+``lower < |Delta T / T_st| < upper`` (default 0.05 and 0.2; the upper limit keeps the
+fit near the steady state, the lower one drops the noise around it):
+Dp_DT = d ln p / d ln T, Dnu_DT = d ln nu / d ln T and the per-unit-mass net-cooling
+derivative E_T = (2 / (3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau
+(:func:`ringsim.transport.fit_temperature_derivatives`). The errors are jackknife errors
+over the perturbation index (each jackknife group holds the j-th perturbation of every
+factor), since successive intervals of one relaxation are correlated.
+
+The scaling of v_z without z excites a vertical breathing oscillation; as in the paper,
+averaging over the different f (with different oscillation phases and amplitudes) is
+what suppresses it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import numpy as np
+import xarray as xr
+
+from ringsim.config import TWO_PI, RunConfig
+from ringsim.experiments.common import (
+    Runner,
+    add_common_options,
+    orbits_to_intervals,
+    positive_float,
+    raw_dataset,
+    run_attributes,
+    run_config_from_args,
+)
+from ringsim.measure import block_quantities
+from ringsim.transport import fit_temperature_derivatives
+
+DEFAULT_FACTORS = tuple(float(f) for f in np.round(np.linspace(0.5, 2.0, 11), 6))
+DEFAULT_PERTURBATIONS = 8
+DEFAULT_CYCLE_ORBITS = 2.0
+DEFAULT_STEADY_ORBITS = 10.0
+DEFAULT_WINDOW = (0.05, 0.2)
+
+
+def velocity_scaling(factor: float, lx: float, n_zones: int):
+    """Velocity perturbation ``state -> velocities`` scaling the random velocities by f.
+
+    With the shear flow v_y = -(3/2) Omega x of the rotating frame (Omega = 1), the
+    shear-corrected velocity is c = (v_x, v_y + 1.5 x, v_z). The scaling acts on the
+    deviation of c from its radial-zone mean u_z (``n_zones`` zones across ``lx``):
+    c -> u_z + f (c - u_z). This multiplies T by f^2 but leaves any coherent mean flow
+    (a density wave present in the box) unchanged; scaling c itself would multiply the
+    wave amplitude by f at every perturbation and, with f > 1 repeated, ratchet a
+    weakly damped box mode up to amplitudes of several r Omega (seen at tau = 1,
+    Omega_z/Omega = 3.6, N = 1000). Momentum is conserved zone by zone.
+    """
+
+    def scale(state: np.ndarray) -> np.ndarray:
+        x = state[:, 0]
+        c = state[:, 3:].copy()
+        c[:, 1] += 1.5 * x
+        zone = np.clip(((x / lx + 0.5) * n_zones).astype(np.int64), 0, n_zones - 1)
+        counts = np.bincount(zone, minlength=n_zones).astype(float)
+        mean = np.zeros((n_zones, 3))
+        for k in range(3):
+            mean[:, k] = np.bincount(zone, weights=c[:, k], minlength=n_zones)
+        mean /= np.maximum(counts, 1.0)[:, None]
+        u = mean[zone]
+        c = u + factor * (c - u)
+        c[:, 1] -= 1.5 * x
+        return c
+
+    return scale
+
+
+def run_tderiv(
+    cfg: RunConfig,
+    relax: float,
+    steady_orbits: float = DEFAULT_STEADY_ORBITS,
+    factors: tuple[float, ...] = DEFAULT_FACTORS,
+    perturbations: int = DEFAULT_PERTURBATIONS,
+    cycle_orbits: float = DEFAULT_CYCLE_ORBITS,
+    window: tuple[float, float] = DEFAULT_WINDOW,
+    checkpoint: str | None = None,
+    checkpoint_every: float = 120.0,
+    progress: float = 0.0,
+) -> tuple[xr.Dataset, Runner]:
+    """Run the temperature-derivative experiment (module docstring).
+
+    Parameters
+    ----------
+    cfg : RunConfig
+    relax : float
+        Orbits of relaxation before the steady segment.
+    steady_orbits : float
+        Orbits of the unperturbed steady segment giving T_st, p_st and nu_st.
+    factors : tuple of float
+        Velocity scaling factors f (one "run" of ``perturbations`` cycles each).
+    perturbations : int
+        Perturbations per factor.
+    cycle_orbits : float
+        Orbits followed after each perturbation.
+    window : (lower, upper)
+        Window on |Delta T| / T_st used by the fits.
+
+    Returns
+    -------
+    (dataset, runner): ``Dp_DT``, ``Dnu_DT``, ``E_T`` with ``_err``, the per-interval
+    relaxation data with dimensions (factor, perturbation, step) and the raw sums.
+    """
+    lower, upper = window
+    if not 0.0 <= lower < upper:
+        raise ValueError(f"--window must satisfy 0 <= lower < upper, got {lower} {upper}")
+    if perturbations < 2:
+        raise ValueError(f"--perturbations must be at least 2 (jackknife), got {perturbations}")
+    factors = tuple(float(f) for f in factors)
+    if not factors or any(not (f > 0.0 and math.isfinite(f)) for f in factors):
+        raise ValueError(f"--factors must be positive numbers, got {factors}")
+    n_relax = orbits_to_intervals(cfg, relax, "--relax")
+    n_steady = orbits_to_intervals(cfg, steady_orbits, "--steady-orbits")
+    n_cycle = orbits_to_intervals(cfg, cycle_orbits, "--cycle-orbits")
+    if n_steady < 2 or n_cycle < 1:
+        raise ValueError("--steady-orbits needs >= 2 and --cycle-orbits >= 1 intervals")
+    settings = {
+        "experiment": "tderiv",
+        "relax": relax,
+        "steady_orbits": steady_orbits,
+        "factors": list(factors),
+        "perturbations": perturbations,
+        "cycle_orbits": cycle_orbits,
+    }
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    sim = runner.sim
+    start = n_relax + n_steady
+    runner.run_to(start)
+    for f in factors:
+        for _ in range(perturbations):
+            if sim.n_intervals == start:  # not yet perturbed (also right after a resume)
+                sim.perturb_velocities(velocity_scaling(f, sim.lx, cfg.n_zones))
+            runner.run_to(start + n_cycle)
+            start += n_cycle
+
+    n = cfg.box.n
+    tau = sim.tau
+    dt = TWO_PI / cfg.intervals_per_orbit
+    loc = np.array(sim.loc).reshape(sim.n_intervals, cfg.n_zones, -1)
+    coll = np.array(sim.coll).reshape(sim.n_intervals, cfg.n_zones, -1)
+    # Per-interval box quantities with dispersions about the zone means (a density
+    # wave's kinetic energy is not heat). The steady reference is the mean of the same
+    # per-interval quantities over the unperturbed segment: the zone means of a single
+    # interval carry sampling noise whose energy is removed from T, so T_st must be
+    # measured on the same interval length as the relaxation data.
+    per = block_quantities(loc, coll, n, tau, dt, about_zone_means=True)
+    seg = slice(n_relax, n_relax + n_steady)
+    block = max(1, min(cfg.intervals_per_orbit, n_steady // 2))
+    nb = n_steady // block
+
+    def steady_mean(values: np.ndarray) -> tuple[float, float]:
+        v = np.asarray(values)[seg]
+        means = v[: nb * block].reshape(nb, block).mean(axis=1)
+        err = float(np.std(means, ddof=1) / math.sqrt(nb)) if nb > 1 else math.nan
+        return float(v.mean()), err
+
+    st = {name: steady_mean(per[name]) for name in ("T", "p", "nu", "gamma_sim")}
+    T_st, p_st, nu_st = st["T"][0], st["p"][0], st["nu"][0]
+    shape = (len(factors), perturbations, n_cycle)
+    after = slice(n_relax + n_steady, sim.n_intervals)
+
+    def cube(values: np.ndarray) -> np.ndarray:
+        return np.asarray(values)[after].reshape(shape)
+
+    T = cube(per["T"])
+    p = cube(per["p"])
+    nu = cube(per["nu"])
+    gamma = cube(per["gamma_sim"])
+    cooling = gamma - 2.25 * tau * nu
+    groups = np.broadcast_to(np.arange(perturbations)[None, :, None], shape)
+    fit = fit_temperature_derivatives(
+        T.ravel(),
+        p.ravel(),
+        nu.ravel(),
+        cooling.ravel(),
+        T_st,
+        tau,
+        p_st=p_st,
+        nu_st=nu_st,
+        lower=lower,
+        upper=upper,
+        groups=groups.ravel(),
+    )
+
+    raw = raw_dataset(sim)
+    config = {"run": cfg.to_dict(), **settings, "window": [lower, upper]}
+    raw.attrs = run_attributes(sim, cfg.seed, config)
+    ds = raw.assign_coords(
+        factor=("factor", np.asarray(factors)),
+        perturbation=("perturbation", np.arange(perturbations)),
+        step=("step", np.arange(n_cycle)),
+        t_since=(
+            ("step",),
+            (np.arange(n_cycle) + 0.5) / cfg.intervals_per_orbit,
+            {"units": "orbit", "long_name": "interval midpoint after the perturbation"},
+        ),
+    )
+    ds["factor"].attrs = {"units": "1", "long_name": "velocity scaling factor f"}
+    cubes = {
+        "T_relax": (T, "(r Omega)^2", "box temperature after the scaling"),
+        "p_relax": (p, "(r Omega)^2", "box pressure after the scaling"),
+        "nu_relax": (nu, "r^2 Omega", "box shear viscosity after the scaling"),
+        "gamma_relax": (gamma, "r^2 Omega^3", "collisional dissipation after the scaling"),
+        "cooling_relax": (
+            cooling,
+            "r^2 Omega^3",
+            "net cooling Gamma_sim - (9/4) Omega^2 tau nu after the scaling",
+        ),
+    }
+    for name, (values, units, long_name) in cubes.items():
+        ds[name] = (
+            ("factor", "perturbation", "step"),
+            values,
+            {"units": units, "long_name": long_name},
+        )
+    results = {
+        "Dp_DT": ("1", "d ln p / d ln T"),
+        "Dnu_DT": ("1", "d ln nu / d ln T"),
+        "E_T": ("1", "(2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau"),
+    }
+    for name, (units, long_name) in results.items():
+        ds[name] = ((), fit[name], {"units": units, "long_name": long_name})
+        ds[f"{name}_err"] = (
+            (),
+            fit[f"{name}_err"],
+            {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
+        )
+    scalars = {
+        "tau": (tau, "1", "dynamical optical depth"),
+        "omegaz": (cfg.box.omegaz, "1", "vertical frequency Omega_z / Omega"),
+        "vc_ratio": (cfg.box.vc_ratio, "1", "v_c / v_B of the Bridges law"),
+        "n": (n, "1", "number of particles"),
+        "seed": (cfg.seed, "1", "random seed"),
+        "T_st": (T_st, "(r Omega)^2", "steady temperature (unperturbed segment)"),
+        "T_st_err": (st["T"][1], "(r Omega)^2", "standard error of T_st"),
+        "p_st": (p_st, "(r Omega)^2", "steady pressure (unperturbed segment)"),
+        "nu_st": (nu_st, "r^2 Omega", "steady shear viscosity (unperturbed segment)"),
+        "gamma_st": (st["gamma_sim"][0], "r^2 Omega^3", "steady dissipation"),
+        "dp_dT": (fit["dp_dT"], "Omega^0", "fitted slope dp/dT"),
+        "dnu_dT": (fit["dnu_dT"], "r^2 Omega / (r Omega)^2", "fitted slope dnu/dT"),
+        "dcooling_dT": (fit["dcooling_dT"], "Omega", "fitted slope of the net cooling"),
+        "n_points": (fit["n_points"], "1", "intervals inside the window"),
+        "window_lower": (lower, "1", "lower limit of |Delta T / T_st| used"),
+        "window_upper": (upper, "1", "upper limit of |Delta T / T_st| used"),
+        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
+        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
+        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+    }
+    for name, (value, units, long_name) in scalars.items():
+        ds[name] = ((), value, {"units": units, "long_name": long_name})
+    return ds, runner
+
+
+def _main(args: argparse.Namespace) -> int:
+    cfg = run_config_from_args(args)
+    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
+    ds, runner = run_tderiv(
+        cfg,
+        args.relax,
+        steady_orbits=args.steady_orbits,
+        factors=tuple(args.factors),
+        perturbations=args.perturbations,
+        cycle_orbits=args.cycle_orbits,
+        window=tuple(args.window),
+        checkpoint=checkpoint,
+        checkpoint_every=args.checkpoint_every,
+        progress=args.progress,
+    )
+    runner.publish(ds, args.out)
+    print(
+        f"[ringsim] wrote {args.out}: Dp_DT = {float(ds['Dp_DT']):.3f} +- "
+        f"{float(ds['Dp_DT_err']):.3f}, Dnu_DT = {float(ds['Dnu_DT']):.3f} +- "
+        f"{float(ds['Dnu_DT_err']):.3f}, E_T = {float(ds['E_T']):.3f} +- "
+        f"{float(ds['E_T_err']):.3f} ({int(ds['n_points'])} intervals in the window), "
+        f"overlaps = {int(ds['overlap_count'])}",
+        file=sys.stdout,
+    )
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "tderiv",
+        help="temperature derivatives Dp_DT, Dnu_DT, E_T from scaled velocities (SPEC 5.4)",
+        description=(
+            "Relax, average a steady segment, then repeatedly multiply the shear-corrected "
+            "velocities by f (each factor --perturbations times) and fit p, nu and "
+            "Gamma_sim - (9/4) tau nu against T - T_st during the relaxation back, using "
+            "only lower < |T - T_st| / T_st < upper."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    add_common_options(p)
+    g = p.add_argument_group("temperature derivatives")
+    g.add_argument(
+        "--factors",
+        type=positive_float,
+        nargs="+",
+        default=list(DEFAULT_FACTORS),
+        help="velocity scaling factors f",
+    )
+    g.add_argument(
+        "--perturbations", type=int, default=DEFAULT_PERTURBATIONS, help="perturbations per f"
+    )
+    g.add_argument(
+        "--cycle-orbits",
+        type=positive_float,
+        default=DEFAULT_CYCLE_ORBITS,
+        help="orbits followed after each perturbation",
+    )
+    g.add_argument(
+        "--steady-orbits",
+        type=positive_float,
+        default=DEFAULT_STEADY_ORBITS,
+        help="orbits of the unperturbed steady segment (T_st, p_st, nu_st)",
+    )
+    g.add_argument(
+        "--window",
+        type=float,
+        nargs=2,
+        default=list(DEFAULT_WINDOW),
+        metavar=("LOWER", "UPPER"),
+        help="window on |T - T_st| / T_st used in the fits",
+    )
+    p.set_defaults(func=_main, relax=10.0)
