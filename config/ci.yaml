@@ -13,7 +13,7 @@ paper_quality: false
 
 steady:
   omegaz: [1.0, 3.6]
-  tau: [0.25, 1.0]
+  tau: [0.25, 0.5, 1.0]
   n: 300
   orbits: 12
   relax: 4
@@ -28,7 +28,7 @@ table1:
 
 transport:
   omegaz: [1.0, 3.6]
-  tau: [0.25, 1.0]
+  tau: [0.5, 1.0]
   n: 300
   seeds: [1]
   bulk: {relax: 2, orbits: 6, amplitude: 2.0, kick_every: 2}
@@ -42,8 +42,8 @@ table2:
   steady_tau: [0.75, 1.0, 1.25]
 
 examples:
-  bulk: {omegaz: 3.6, tau: 0.25}
-  heat: {omegaz: 3.6, tau: 0.25}
+  bulk: {omegaz: 3.6, tau: 0.5}
+  heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
 overstability:

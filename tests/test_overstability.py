@@ -200,3 +200,26 @@ def test_resume_from_final_checkpoint_is_identical(tmp_path):
     assert runner.resumed
     np.testing.assert_array_equal(a["amp_k"].values, b["amp_k"].values)
     np.testing.assert_array_equal(a["rms_vx"].values, b["rms_vx"].values)
+
+
+def test_analysis_dataset_of_tiny_run(tiny, tmp_path):
+    from ringsim.io import write_netcdf
+    from ringsim.overstability_analysis import analysis_dataset, register
+
+    out = analysis_dataset(tiny, t_lomb=2.0)
+    assert out["rate_early"].dims == ("k",) and out.sizes["k"] == 5
+    assert out["rms_vx_orbit"].dims == ("orbit",) and out.sizes["orbit"] == 2
+    assert int(out["growing"]) in (0, 1) and float(out["lx"]) == 60.0
+    # the orbit rms is the rms of the interval values
+    after = tiny["t"].values > 0
+    rms = tiny["rms_vx"].values[after][:20]
+    np.testing.assert_allclose(out["rms_vx_orbit"].values[0], np.sqrt(np.mean(rms**2)))
+    # CLI: ringsim onset RUN --out ANALYSIS
+    run = tmp_path / "run.nc"
+    write_netcdf(tiny, run)
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers())
+    args = parser.parse_args(["onset", str(run), "--out", str(tmp_path / "a.nc")])
+    assert args.func(args) == 0
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
+        assert "onset_criterion" in ds.attrs and "git_commit" in ds.attrs

@@ -417,3 +417,387 @@ def test_figures_written_with_provenance(name, steady_files, tmp_path):
         assert "config/config.yaml" in im.text["Description"]
         assert combine.git_commit() in im.text["Description"]
     assert sorted(p.name for p in tmp_path.glob(f"*{name}*")) == [f"{name}.pdf", f"{name}.png"]
+
+
+# --------------------------------------------------------------------------- transport
+PUBLISHED2 = REPO / "src" / "ringsim" / "data" / "table2_published.csv"
+PUB_TAUS = [0.25, 0.5, 1.0, 1.5, 2.0]
+STEADY_COLS = ("wc_over_omega", "T", "p", "pl_over_p", "nu", "Dp_Dtau", "beta")
+TRANSPORT_COLS = {"bulk": ("zeta",), "heat": ("kappa",), "tderiv": ("Dp_DT", "Dnu_DT", "E_T")}
+
+
+def published_table1() -> dict[tuple[float, float], dict[str, float]]:
+    text = "".join(ln for ln in PUBLISHED.read_text().splitlines(True) if ln[:1] != "#")
+    return {
+        (float(r["omegaz_over_omega"]), float(r["tau"])): {
+            k: float(v) for k, v in r.items() if k not in ("omegaz_over_omega", "tau")
+        }
+        for r in csv.DictReader(io.StringIO(text))
+    }
+
+
+def combined(oz: float, taus, values: dict, vc: float = 1.0, rel_err: float = 0.01):
+    """A combined (omegaz, tau) dataset of one Omega_z: ``values[name]`` = list over tau."""
+    ds = xr.Dataset(coords={"omegaz": [oz], "tau": list(taus)})
+    for name, vals in values.items():
+        v = np.asarray(vals, float)[None, :]
+        ds[name] = (("omegaz", "tau"), v, {"units": "1", "long_name": name})
+        ds[f"{name}_err"] = (("omegaz", "tau"), rel_err * np.abs(v), {"units": "1"})
+    shape = (1, len(taus))
+    ds["vc_ratio"] = (("omegaz", "tau"), np.full(shape, vc), {"units": "1"})
+    ds["n_seeds"] = (("omegaz", "tau"), np.ones(shape, int), {"units": "1"})
+    ds.attrs = {"input_git_commits": "feedc0de" * 5}
+    return ds
+
+
+def assert_md_tables_well_formed(text: str) -> None:
+    """Every row of each Markdown table has as many cells as its header."""
+    width = None
+    for line in text.splitlines():
+        if not line.startswith("|"):
+            width = None
+            continue
+        n = line.count("|")
+        if width is None:
+            width = n
+        assert n == width, line
+
+
+def table1_transport_inputs(tmp_path, change=None):
+    """Steady, bulk, heat and tderiv datasets (Omega_z 3.6, 1.0) holding the published
+    Table I; ``change[(oz, tau, name)]`` replaces a value. The plain zeta is 0.8 of the
+    published one (only zeta_smoothed matches)."""
+    pub = published_table1()
+    change = change or {}
+    files = {"steady": [], "bulk": [], "heat": [], "tderiv": []}
+    for oz in (3.6, 1.0):
+
+        def col(name, factor=1.0, oz=oz):
+            return [
+                change.get((oz, t, name), factor * pub[(oz, t)][name.replace("_smoothed", "")])
+                for t in PUB_TAUS
+            ]
+
+        parts = {
+            "steady": {q: col(q) for q in STEADY_COLS},
+            "bulk": {"zeta": col("zeta", 0.8), "zeta_smoothed": col("zeta_smoothed")},
+            "heat": {"kappa": col("kappa")},
+            "tderiv": {q: col(q) for q in TRANSPORT_COLS["tderiv"]},
+        }
+        for kind, values in parts.items():
+            path = tmp_path / f"{kind}_omegaz{oz}.nc"
+            files[kind].append(write(combined(oz, PUB_TAUS, values), path))
+    return files
+
+
+def run_table1(tmp_path, files, *extra):
+    table1 = load_script("table1")
+    out = tmp_path / "out"
+    f = {n: out / n for n in ("t.csv", "t.md", "t.tex", "c.csv", "c.md")}
+    rc = table1.main(
+        [
+            "--config",
+            "config/ci.yaml",
+            "--label",
+            "synthetic",
+            "--paper-quality",
+            "--published",
+            str(PUBLISHED),
+            "--omegaz",
+            "3.6",
+            "1.0",
+            "--tau",
+            *map(str, PUB_TAUS),
+            "--bulk",
+            *files["bulk"],
+            "--heat",
+            *files["heat"],
+            "--tderiv",
+            *files["tderiv"],
+            *extra,
+            "--out-csv",
+            str(f["t.csv"]),
+            "--out-md",
+            str(f["t.md"]),
+            "--out-tex",
+            str(f["t.tex"]),
+            "--out-comparison-csv",
+            str(f["c.csv"]),
+            "--out-comparison-md",
+            str(f["c.md"]),
+            *files["steady"],
+        ]
+    )
+    assert rc == 0
+    return f
+
+
+def test_table1_transport_columns_match_published(tmp_path):
+    f = run_table1(tmp_path, table1_transport_inputs(tmp_path))
+    _, rows = _read_csv(f["t.csv"])
+    assert len(rows) == 10
+    r = next(r for r in rows if (r["omegaz_over_omega"], r["tau"]) == ("3.6", "1.0"))
+    assert float(r["zeta"]) == pytest.approx(8.27)  # smoothed variant by default
+    assert float(r["zeta_err"]) == pytest.approx(0.0827)
+    assert float(r["kappa"]) == pytest.approx(16.1)
+    assert float(r["E_T"]) == pytest.approx(2.50)
+    assert float(r["Dnu_DT"]) == pytest.approx(-0.12)
+
+    comments, cmp_rows = _read_csv(f["c.csv"])
+    quantities = {r["quantity"] for r in cmp_rows}
+    assert quantities == {
+        "wc_over_omega",
+        "T",
+        "p",
+        "pl_over_p",
+        "nu",
+        "zeta",
+        "kappa",
+        "Dp_Dtau",
+        "beta",
+        "Dp_DT",
+        "Dnu_DT",
+        "E_T",
+    }
+    assert len(cmp_rows) == 10 * 12
+    for r in cmp_rows:
+        assert float(r["deviation"]) == pytest.approx(0.0, abs=1e-9), r
+        assert float(r["deviation_percent"]) == pytest.approx(0.0, abs=1e-7), r
+        assert float(r["deviation_sigma"]) == pytest.approx(0.0, abs=1e-6), r
+        if r["quantity"] == "pl_over_p":
+            assert r["criterion"] == "" and r["meets_criterion"] == ""
+        else:
+            assert r["meets_criterion"] == "yes", r
+    assert any("criteria met: 110/110" in ln for ln in comments)
+    assert any("zeta: smoothed variant" in ln for ln in comments)
+    cmp_md = f["c.md"].read_text()
+    assert "**Criteria met: 110/110" in cmp_md and "**no**" not in cmp_md
+    assert "NOT paper quality" not in cmp_md
+    md = f["t.md"].read_text()
+    for text in (md, cmp_md):
+        assert_md_tables_well_formed(text)
+    assert "Zeta: smoothed variant" in md and "8.270 ± 0.083" in md
+    tex = f["t.tex"].read_text()
+    assert "smoothed variant" in tex and r"$16.10 \pm 0.16$" in tex
+
+
+def test_table1_transport_criteria_fail_and_missing(tmp_path):
+    change = {
+        (3.6, 1.0, "zeta_smoothed"): 8.27 * 1.2,  # +20 %: fails (15 %)
+        (1.0, 0.5, "Dp_DT"): 0.82 + 0.2,  # +0.20: fails (0.15 absolute)
+        (1.0, 1.0, "Dnu_DT"): 0.17 + 0.1,  # +0.10 (+59 %): meets the absolute criterion
+        (3.6, 2.0, "E_T"): 4.50 * 1.2,  # +20 %: meets (25 %)
+        (3.6, 0.5, "T"): 2.54 * 1.04,  # +4 %: fails (3 %)
+        (3.6, 1.5, "kappa"): float("nan"),  # missing point
+    }
+    f = run_table1(tmp_path, table1_transport_inputs(tmp_path, change))
+    comments, cmp_rows = _read_csv(f["c.csv"])
+    by = {(r["omegaz_over_omega"], r["tau"], r["quantity"]): r for r in cmp_rows}
+    z = by[("3.6", "1.0", "zeta")]
+    assert float(z["deviation_percent"]) == pytest.approx(20.0)
+    assert z["meets_criterion"] == "no"
+    d = by[("1.0", "0.5", "Dp_DT")]
+    assert float(d["deviation"]) == pytest.approx(0.2) and d["meets_criterion"] == "no"
+    n = by[("1.0", "1.0", "Dnu_DT")]
+    assert float(n["deviation"]) == pytest.approx(0.1) and n["meets_criterion"] == "yes"
+    assert float(n["deviation_percent"]) > 50
+    assert by[("3.6", "2.0", "E_T")]["meets_criterion"] == "yes"
+    assert by[("3.6", "0.5", "T")]["meets_criterion"] == "no"
+    k = by[("3.6", "1.5", "kappa")]
+    assert k["reproduced"] == "" and k["published"] == "27.7" and k["meets_criterion"] == ""
+    assert any("criteria met: 106/109" in ln for ln in comments)
+    cmp_md = f["c.md"].read_text()
+    assert "| ζ [r²Ω] | ±15 % | 10 | 9 | 1 |" in cmp_md
+    assert "| ∂ln ν/∂ln T | ±0.15 (abs.) | 10 | 10 | 0 |" in cmp_md
+    assert "| +0.20 |" in cmp_md and "**no**" in cmp_md
+    md = f["t.md"].read_text()
+    row = next(ln for ln in md.splitlines() if ln.startswith("| 3.6 | 1.5 |"))
+    assert " — " in row  # the missing kappa
+    assert r"---" in f["t.tex"].read_text()
+
+    # the plain zeta fit (0.8 of the published values) fails everywhere
+    f = run_table1(tmp_path / "plain", table1_transport_inputs(tmp_path), "--zeta-variant", "plain")
+    _, cmp_rows = _read_csv(f["c.csv"])
+    zeta = [r for r in cmp_rows if r["quantity"] == "zeta"]
+    assert all(float(r["deviation_percent"]) == pytest.approx(-20.0) for r in zeta)
+    assert all(r["meets_criterion"] == "no" for r in zeta)
+    assert "Zeta: plain variant" in f["t.md"].read_text()
+
+
+# --------------------------------------------------------------------------- table 2
+def table2_inputs(tmp_path, skip=()):
+    """Steady/bulk/heat datasets at v_c/v_B = 1, 5 and Omega_z/Omega = 1.0, 3.6.
+
+    v_c/v_B = 1 holds the published Table II (steady tau grid 0.5, 1, 1.5 with beta;
+    bulk/heat at tau 0.25, 1); v_c/v_B = 5 made-up values (steady at tau = 1 only, no
+    beta; bulk/heat at tau = 1).
+    """
+    pub = {1.0: (1.57, 1.42, 4.2, 13.6, 0.51), 3.6: (1.31, 3.87, 8.3, 16.1, 1.15)}
+    files = []
+    for vc in (1.0, 5.0):
+        for oz in (1.0, 3.6):
+            sqrt_T, nu, zeta, kappa, beta = pub[oz]
+            if vc == 5.0:
+                sqrt_T, nu, zeta, kappa = 2 * sqrt_T, 3 * nu, 2.5 * zeta, 4 * kappa
+            T = sqrt_T**2
+            if vc == 1.0:
+                steady_taus = [0.5, 1.0, 1.5]
+                steady = {"T": [1, T, 1], "p": [1, 2, 3], "nu": [1, nu, 1], "beta": [0, beta, 0]}
+                taus = [0.25, 1.0]
+                bulk = {"zeta": [1, 0.7 * zeta], "zeta_smoothed": [1, zeta]}
+                heat = {"kappa": [1, kappa]}
+            else:
+                steady_taus, taus = [1.0], [1.0]
+                steady = {"T": [T], "p": [2], "nu": [nu]}
+                bulk = {"zeta": [0.7 * zeta], "zeta_smoothed": [zeta]}
+                heat = {"kappa": [kappa]}
+            sets = {"steady": (steady_taus, steady), "bulk": (taus, bulk), "heat": (taus, heat)}
+            for kind, (tt, values) in sets.items():
+                if (kind, vc, oz) in skip:
+                    continue
+                path = tmp_path / f"vc{vc}_{kind}_omegaz{oz}.nc"
+                files.append(write(combined(oz, tt, values, vc=vc), path))
+    return files
+
+
+def run_table2(tmp_path, files, *extra):
+    table2 = load_script("table2")
+    out = tmp_path / "out"
+    f = {n: out / n for n in ("t2.csv", "t2.md", "t2.tex")}
+    rc = table2.main(
+        [
+            "--config",
+            "config/ci.yaml",
+            "--label",
+            "synthetic",
+            "--not-paper-quality",
+            "--published",
+            str(PUBLISHED2),
+            "--out-csv",
+            str(f["t2.csv"]),
+            "--out-md",
+            str(f["t2.md"]),
+            "--out-tex",
+            str(f["t2.tex"]),
+            *extra,
+            *files,
+        ]
+    )
+    assert rc == 0
+    return f
+
+
+def test_table2_rows_and_published_comparison(tmp_path):
+    files = table2_inputs(tmp_path)
+    f = run_table2(tmp_path, files[::-1])  # order of the inputs does not matter
+    commit = combine.git_commit()
+    for name, mark in (("t2.csv", "#"), ("t2.md", "<!--"), ("t2.tex", "%")):
+        head = [ln for ln in f[name].read_text().splitlines() if ln.startswith(mark)]
+        assert any("config/ci.yaml" in ln for ln in head), name
+        assert any(commit in ln for ln in head), name
+        assert any("NOT paper quality" in ln for ln in head), name
+        assert any("smoothed variant" in ln for ln in head), name
+
+    _, rows = _read_csv(f["t2.csv"])
+    assert [(r["vc_over_vB"], r["omegaz_over_omega"], r["tau"]) for r in rows] == [
+        ("1.0", "1.0", "1.0"),
+        ("1.0", "3.6", "1.0"),
+        ("5.0", "1.0", "1.0"),
+        ("5.0", "3.6", "1.0"),
+    ]
+    r = rows[1]  # v_c/v_B = 1, Omega_z/Omega = 3.6: the published values
+    for q, v in (("sqrt_T", 1.31), ("nu", 3.87), ("zeta", 8.3), ("kappa", 16.1), ("beta", 1.15)):
+        assert float(r[q]) == pytest.approx(v), q
+        assert float(r[f"{q}_deviation_sigma"]) == pytest.approx(0, abs=1e-9), q
+        assert float(r[f"{q}_deviation_percent"]) == pytest.approx(0, abs=1e-9), q
+    assert float(r["sqrt_T_err"]) == pytest.approx(0.01 * 1.31**2 / (2 * 1.31), rel=1e-5)
+    assert float(r["kappa_over_nu"]) == pytest.approx(16.1 / 3.87, rel=1e-5)
+    assert float(r["kappa_over_nu_err"]) == pytest.approx(
+        16.1 / 3.87 * math.sqrt(2) * 0.01, rel=1e-5
+    )
+    assert r["kappa_over_nu_published"] == "4.2"
+    assert float(r["kappa_over_nu_deviation_percent"]) == pytest.approx(
+        100 * (16.1 / 3.87 - 4.2) / 4.2, rel=1e-5
+    )
+    assert float(r["zeta_over_nu"]) == pytest.approx(8.3 / 3.87, rel=1e-5)
+    assert r["zeta_over_nu_published"] == "2.1"
+    assert r["n_seeds_heat"] == "1"
+    r5 = rows[3]  # v_c/v_B = 5: not published, no beta (single steady tau)
+    assert float(r5["sqrt_T"]) == pytest.approx(2 * 1.31)
+    assert float(r5["nu"]) == pytest.approx(3 * 3.87)
+    assert float(r5["zeta"]) == pytest.approx(2.5 * 8.3)
+    assert float(r5["kappa"]) == pytest.approx(4 * 16.1)
+    assert float(r5["zeta_over_nu"]) == pytest.approx(2.5 * 8.3 / (3 * 3.87), rel=1e-5)
+    assert r5["beta"] == "" and r5["nu_published"] == "" and r5["nu_deviation_sigma"] == ""
+
+    md = f["t2.md"].read_text()
+    assert_md_tables_well_formed(md)
+    lines = md.splitlines()
+    i = lines.index(next(ln for ln in lines if ln.startswith("| 1.0 | 3.6 | reproduced |")))
+    assert lines[i + 1].startswith("|  |  | published | 1.31 | 3.87 | 8.3 | 16.1 | 4.2 | 2.1 |")
+    assert "+0.0σ (+0.0 %)" in lines[i + 2]
+    row5 = next(ln for ln in lines if ln.startswith("| 5.0 | 3.6 | reproduced |"))
+    assert row5.rstrip().endswith("| — |")  # beta
+    assert "**NOT paper quality**" in md
+    tex = f["t2.tex"].read_text()
+    assert r"\label{tab:table2}" in tex and r"$3.870 \pm 0.039$" in tex and "published" in tex
+
+    # the plain zeta fit
+    f = run_table2(tmp_path / "plain", files, "--zeta-variant", "plain")
+    _, rows = _read_csv(f["t2.csv"])
+    assert float(rows[1]["zeta"]) == pytest.approx(0.7 * 8.3)
+    assert float(rows[1]["zeta_deviation_percent"]) == pytest.approx(-30.0)
+
+
+def test_table2_input_errors(tmp_path):
+    table2 = load_script("table2")
+    files = table2_inputs(tmp_path, skip={("heat", 5.0, 3.6)})
+    with pytest.raises(ValueError, match=r"no heat dataset .*v_c/v_B = 5, Omega_z/Omega = 3.6"):
+        run_table2(tmp_path, files)
+    # only v_c/v_B = 1: bulk and heat share tau = 0.25 and 1.0
+    (tmp_path / "x").mkdir()
+    files = [p for p in table2_inputs(tmp_path / "x") if "vc1.0" in Path(p).name]
+    with pytest.raises(ValueError, match="ambiguous.*pass --tau"):
+        run_table2(tmp_path, files)
+    f = run_table2(tmp_path, files, "--tau", "1.0")
+    assert len(_read_csv(f["t2.csv"])[1]) == 2
+    bad = write(combined(1.0, [1.0], {"x": [1.0]}), tmp_path / "bad.nc")
+    with pytest.raises(ValueError, match="cannot tell"):
+        table2.index_inputs([bad])
+
+
+def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
+    """coefficients.py rebuilds the published Table I from (omegaz, tau) datasets, and
+    ringsim.stability reads it (the extra _err columns are ignored) with the same result."""
+    from ringsim import stability
+
+    files = table1_transport_inputs(tmp_path)
+    out = tmp_path / "coefficients.csv"
+    rc = load_script("coefficients").main(
+        [
+            "--not-paper-quality",
+            "--out",
+            str(out),
+            *files["steady"],
+            "--bulk",
+            *files["bulk"],
+            "--heat",
+            *files["heat"],
+            "--tderiv",
+            *files["tderiv"],
+        ]
+    )
+    assert rc == 0
+    text = out.read_text()
+    assert "NOT paper quality" in text and "smoothed" in text
+    for oz in (3.6, 1.0):
+        ours = stability.load_coefficients(out, oz)
+        pub = stability.load_coefficients(PUBLISHED, oz)
+        assert [c.tau for c in ours] == [c.tau for c in pub]
+        for a, b in zip(ours, pub, strict=True):
+            assert a == b
+    mu = stability.most_unstable(
+        stability.interpolate(ours := stability.load_coefficients(out, 3.6), 1.0)
+    )
+    assert abs(mu["growth_rate"] - 0.0045) < 0.0003 and 80 < mu["wavelength"] < 100
+    assert len(ours) == len(PUB_TAUS)

@@ -412,3 +412,58 @@ def test_heat_experiment(tmp_path):
     cfg = RunConfig(box=BoxConfig(tau=0.5, n=300, law="bridges"), frames_per_orbit=100)
     with pytest.raises(ValueError, match="bridges_x"):
         heat.run_heat(cfg, 1.0, 0.0)
+
+
+def test_velocity_scaling_scales_dispersion_keeps_zone_means():
+    from ringsim.experiments.tderiv import velocity_scaling
+
+    rng = np.random.default_rng(4)
+    n, lx, zones = 4000, 40.0, 10
+    state = np.zeros((n, 6))
+    state[:, 0] = rng.uniform(-lx / 2, lx / 2, n)
+    c = rng.normal(0.0, 1.0, (n, 3))
+    wave = 2.0 * np.cos(2 * np.pi * state[:, 0] / lx)  # a coherent radial mean flow
+    c[:, 0] += wave
+    state[:, 3:] = c
+    state[:, 4] -= 1.5 * state[:, 0]  # rotating-frame velocity = c + shear flow
+    v = velocity_scaling(1.5, lx, zones)(state)
+    c_new = v.copy()
+    c_new[:, 1] += 1.5 * state[:, 0]
+    zone = np.clip(((state[:, 0] / lx + 0.5) * zones).astype(int), 0, zones - 1)
+    for z in range(zones):
+        sel = zone == z
+        # zone mean flow (the wave) unchanged, momentum conserved per zone
+        np.testing.assert_allclose(c_new[sel].mean(0), c[sel].mean(0), atol=1e-12)
+        # dispersion about the zone mean multiplied by f^2
+        np.testing.assert_allclose(c_new[sel].var(0), 2.25 * c[sel].var(0), rtol=1e-10)
+
+
+def test_tderiv_experiment(tmp_path):
+    import xarray as xr
+
+    from ringsim.experiments import tderiv
+
+    out = tmp_path / "tderiv.nc"
+    argv = ["tderiv", *TINY[:6], "--tau", "1.0", "--omegaz", "3.6", "--progress", "0"]
+    argv += ["--relax", "2", "--steady-orbits", "2", "--perturbations", "3"]
+    argv += ["--cycle-orbits", "1", "--factors", "0.6", "1.4", "--out", str(out)]
+    args = _parse(tderiv, argv)
+    assert args.func(args) == 0
+    assert not (tmp_path / "tderiv.nc.ckpt.npz").exists()
+    ds = xr.open_dataset(out)
+    assert ds["T_relax"].dims == ("factor", "perturbation", "step")
+    assert ds["T_relax"].shape == (2, 3, 20)
+    T = ds["T_relax"].values
+    T_st = float(ds["T_st"])
+    # the first interval after f = 0.6 is colder, after f = 1.4 hotter; both relax back
+    assert np.all(T[0, :, 0] < 0.95 * T_st) and np.all(T[1, :, 0] > 1.05 * T_st)
+    assert abs(T[:, :, -5:].mean() / T_st - 1) < 0.05
+    for name in ("Dp_DT", "Dnu_DT", "E_T"):
+        assert np.isfinite(float(ds[name])) and float(ds[f"{name}_err"]) > 0
+    # p rises with T (local pressure tau T), the net cooling grows with T (E_T > 0):
+    # Table I (tau = 1, Omega_z = 3.6): Dp_DT = 0.21, E_T = 2.5
+    assert 0.05 < float(ds["Dp_DT"]) < 0.6 and 0.5 < float(ds["E_T"]) < 6.0
+    assert int(ds["overlap_count"]) == 0
+    with pytest.raises(ValueError, match="perturbations"):
+        cfg_args = _parse(tderiv, [*argv[:-2], "--perturbations", "1", "--out", str(out)])
+        tderiv._main(cfg_args)

@@ -35,6 +35,32 @@ PRODUCTS = [
     "figures/fig11.png",
     "figures/fig12.pdf",
     "figures/fig12.png",
+    "figures/table2.csv",
+    "figures/table2.md",
+    "figures/table2.tex",
+    *(
+        f"figures/{name}.{ext}"
+        for name in (
+            "fig02c",
+            "fig03",
+            "fig04b",
+            "fig07",
+            "fig08",
+            "fig09",
+            "fig10",
+            "fig13",
+            "fig14",
+            "fig15",
+            "fig16",
+            "fig17",
+            "onset",
+            "betacr",
+        )
+        for ext in ("pdf", "png")
+    ),
+    "figures/betacr.csv",
+    "figures/betacr.md",
+    "figures/betacr.tex",
 ]
 #: the only lint we accept: no conda env / container per rule (the project is pip-installed)
 ALLOWED_LINTS = {"Specify a conda environment or container for each rule."}
@@ -99,6 +125,47 @@ def test_dry_run(name, tmp_path):
     assert counts["steady_measure"] == n_runs
     assert counts["steady_combine"] == len(cfg["omegaz"])
     for rule in ("table1", "fig06", "fig11", "fig12", "all"):
+        assert counts[rule] == 1, rule
+    full = load_config(name)
+    tr = full["transport"]
+    n_tau = {oz: len(tr["tau"]) for oz in tr["omegaz"]}
+    for extra in tr.get("extra", []):
+        n_tau[extra["omegaz"]] += len(set(extra["tau"]) - set(tr["tau"]))
+    n_transport = sum(n_tau.values()) * len(tr["seeds"])
+    t2 = full["table2"]
+    n_extra_vc = len([vc for vc in t2["vc_ratio"] if vc != full["steady"]["vc_ratio"]])
+    n_t2 = n_extra_vc * len(t2["omegaz"]) * len(tr["seeds"])
+    assert counts["tderiv_simulate"] == n_transport
+    assert counts["bulk_simulate"] == counts["heat_simulate"] == n_transport + n_t2
+    assert counts["transport_combine"] == 3 * len(tr["omegaz"]) + 2 * n_extra_vc * len(t2["omegaz"])
+    assert counts["table2_steady_simulate"] == (
+        n_extra_vc * len(t2["omegaz"]) * len(t2["steady_tau"]) * len(cfg["seeds"])
+    )
+    os_cfg = full["overstability"]
+    runs = {(s["omegaz"], t, s["lx"]) for s in os_cfg["surveys"] for t in s["tau"]}
+    runs |= {(os_cfg[k]["omegaz"], os_cfg[k]["tau"], os_cfg[k]["lx"]) for k in ("fig02c", "fig03")}
+    runs |= {
+        (oz, os_cfg["fig04b"]["tau"], os_cfg["fig04b"]["lx"]) for oz in os_cfg["fig04b"]["omegaz"]
+    }
+    assert counts["overstability_simulate"] == len(runs)
+    for rule in (
+        "table2",
+        "fig02c",
+        "fig03",
+        "fig04b",
+        "onset",
+        "betacr",
+        "coefficients",
+        "fig07",
+        "fig08",
+        "fig09",
+        "fig10",
+        "fig13",
+        "fig14",
+        "fig15",
+        "fig16",
+        "fig17",
+    ):
         assert counts[rule] == 1, rule
     assert not (tmp_path / "results").exists()
 
@@ -239,7 +306,7 @@ def _simulator_available() -> bool:
 @pytest.mark.skipif(not _simulator_available(), reason="ringsim steady/measure not available")
 def test_ci_workflow_end_to_end(tmp_path):
     start = time.monotonic()
-    res = snakemake(tmp_path, "--cores", "2", "--configfile", str(CONFIGS["ci"]), timeout=900)
+    res = snakemake(tmp_path, "--cores", "2", "--configfile", str(CONFIGS["ci"]), timeout=1500)
     elapsed = time.monotonic() - start
     out = res.stdout + res.stderr
     assert res.returncode == 0, out[-5000:]
@@ -273,6 +340,18 @@ def test_ci_workflow_end_to_end(tmp_path):
     assert w["published"] == "14.8" and w["reproduced"]
     # reduced statistics, but the impact frequency is robust: within 10 % of the paper
     assert abs(float(w["deviation_percent"])) < 10
+
+    # the beta_cr comparison: theory rows for (i)-(iii) and the runs' row (iv)
+    lines = (tmp_path / "figures/betacr.csv").read_text().splitlines()
+    rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
+    methods = {r["method"] for r in rows if r["table"] == "critical"}
+    assert {"i", "ii", "iii", "iv"} <= methods, methods
+    survey = [r for r in rows if r["table"] == "survey"]
+    assert len(survey) == sum(len(s["tau"]) for s in cfg["overstability"]["surveys"])
+    coeffs = (tmp_path / "results/stability/coefficients.csv").read_text()
+    assert "zeta" in coeffs and "NOT paper quality" in coeffs
+    for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
+        assert (tmp_path / log).is_dir(), log
 
     # up to date now; forcing one figure re-runs just that rule
     res = snakemake(tmp_path, "-n", "figures/fig11.pdf", "--configfile", str(CONFIGS["ci"]))

@@ -174,6 +174,12 @@ def _check_config(cfg):
                     f"config key 'transport.extra[{i}].tau[{j}]' = {value} is not in "
                     f"'steady.tau' {st['tau']} (allowed: values of the steady grid)"
                 )
+    for i, value in enumerate(cfg["table1"]["omegaz"]):
+        if not any(_close(value, v) for v in tr["omegaz"]):
+            lines.append(
+                f"config key 'table1.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
+                f"{tr['omegaz']} (Table I's transport columns come from those runs)"
+            )
     t2 = cfg["table2"]
     if not any(_close(t2["tau"], v) for v in tr["tau"]):
         lines.append(
@@ -302,6 +308,10 @@ OVERSTABILITY = config["overstability"]
 OS_RUN = "results/overstability/runs/omegaz{oz}_tau{tau}_lx{lx}.nc"
 OS_ANALYSIS = "results/overstability/analysis/omegaz{oz}_tau{tau}_lx{lx}.nc"
 OS_ORBITS = {(oz, tau, lx): orbits for oz, tau, lx, orbits in _os_run_specs(config)}
+#: the project's own coefficient table (Table I layout), input of the stability analysis
+COEFFICIENTS = "results/stability/coefficients.csv"
+#: which bulk-viscosity fit the products use (see ringsim bulk: plain or smoothed)
+ZETA_VARIANT = "smoothed"
 OS_SURVEYS = [
     (fmt(s["omegaz"]), [fmt(t) for t in s["tau"]], int(s["lx"])) for s in OVERSTABILITY["surveys"]
 ]
@@ -323,6 +333,17 @@ PAPER_PRODUCTS = {
         for name in ("fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16")
     },
     "fig17": ["figures/fig17.pdf", "figures/fig17.png"],
+    "fig02c": ["figures/fig02c.pdf", "figures/fig02c.png"],
+    "fig03": ["figures/fig03.pdf", "figures/fig03.png"],
+    "fig04b": ["figures/fig04b.pdf", "figures/fig04b.png"],
+    "onset": ["figures/onset.pdf", "figures/onset.png"],
+    "betacr": [
+        "figures/betacr.csv",
+        "figures/betacr.md",
+        "figures/betacr.tex",
+        "figures/betacr.pdf",
+        "figures/betacr.png",
+    ],
 }
 
 
@@ -414,8 +435,17 @@ def example_run(experiment):
     )
 
 
-def os_run(oz, tau, lx):
-    return OS_RUN.format(oz=fmt(oz), tau=fmt(tau), lx=int(lx))
+def os_run(omegaz, tau, lx, **_):
+    return OS_RUN.format(oz=fmt(omegaz), tau=fmt(tau), lx=int(lx))
+
+
+def os_analysis(omegaz, tau, lx, **_):
+    return OS_ANALYSIS.format(oz=fmt(omegaz), tau=fmt(tau), lx=int(lx))
+
+
+def fig04b_analyses():
+    run = OVERSTABILITY["fig04b"]
+    return [os_analysis(oz, run["tau"], run["lx"]) for oz in run["omegaz"]]
 
 
 def os_orbits(wildcards):

@@ -30,7 +30,8 @@ rule overstability_simulate:
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim overstability --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --lx {wildcards.lx} --ly {params.ly} --relax {params.relax} "
-        "--orbits {params.orbits} --seed {params.seed} --kmax {params.kmax} --raw no --progress 120 "
+        "--orbits {params.orbits} --seed {params.seed} --kmax {params.kmax} --raw no "
+        "--progress 120 "
         "--out {output.run} > {log} 2>&1"
 
 

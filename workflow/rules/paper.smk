@@ -13,6 +13,9 @@ localrules:
 rule table1:
     input:
         steady=table1_inputs(),
+        bulk=transport_combined("bulk", omegaz_values=config["table1"]["omegaz"]),
+        heat=transport_combined("heat", omegaz_values=config["table1"]["omegaz"]),
+        tderiv=transport_combined("tderiv", omegaz_values=config["table1"]["omegaz"]),
         published=PUBLISHED_TABLE1,
         script=script("table1.py"),
         helpers=script("_common.py"),
@@ -40,6 +43,7 @@ rule table1:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} "
         "--omegaz {params.omegaz} --tau {params.tau} "
+        "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out-comparison-csv {output.cmp_csv} --out-comparison-md {output.cmp_md} "
         "{input.steady} > {log} 2>&1"

@@ -21,6 +21,7 @@ rule fig07:
         run=example_run("bulk"),
         script=script("fig07.py"),
         helpers=script("_common.py"),
+        examples=script("_examples.py"),
     output:
         pdf='figures/fig07.pdf',
         png='figures/fig07.png',
@@ -46,6 +47,7 @@ rule fig08:
         run=example_run("heat"),
         script=script("fig08.py"),
         helpers=script("_common.py"),
+        examples=script("_examples.py"),
     output:
         pdf='figures/fig08.pdf',
         png='figures/fig08.png',
@@ -71,6 +73,7 @@ rule fig09:
         run=example_run("heat"),
         script=script("fig09.py"),
         helpers=script("_common.py"),
+        examples=script("_examples.py"),
     output:
         pdf='figures/fig09.pdf',
         png='figures/fig09.png',
@@ -96,6 +99,7 @@ rule fig10:
         run=example_run("tderiv"),
         script=script("fig10.py"),
         helpers=script("_common.py"),
+        examples=script("_examples.py"),
     output:
         pdf='figures/fig10.pdf',
         png='figures/fig10.png',
@@ -140,7 +144,8 @@ rule fig13:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} --bulk {input.bulk} --heat {input.heat} {input.steady} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
+        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule fig14:
@@ -167,7 +172,8 @@ rule fig14:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} --bulk {input.bulk} --heat {input.heat} {input.steady} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
+        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule fig15:
@@ -193,7 +199,8 @@ rule fig15:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} --published {input.published} {input.steady} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} "
+        "--published {input.published} {input.steady} > {log} 2>&1"
 
 
 rule fig16:
@@ -220,7 +227,8 @@ rule fig16:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} --published {input.published} --tderiv {input.tderiv} {input.steady} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
+        "--published {input.published} --tderiv {input.tderiv} > {log} 2>&1"
 
 
 rule fig17:
@@ -247,7 +255,8 @@ rule fig17:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} --bulk {input.bulk} --heat {input.heat} {input.steady} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
+        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule table2:
@@ -256,6 +265,7 @@ rule table2:
         published=PUBLISHED_TABLE2,
         script=script("table2.py"),
         helpers=script("_common.py"),
+        table1_script=script("table1.py"),
     output:
         csv='figures/table2.csv',
         md='figures/table2.md',
@@ -268,10 +278,13 @@ rule table2:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
+        tau=TABLE2_TAU,
     threads: res("paper", "threads")
     resources:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --published {input.published} --out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} {input.data} > {log} 2>&1"
+        "{params.quality} --published {input.published} --tau {params.tau} "
+        "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} {input.data} "
+        "> {log} 2>&1"

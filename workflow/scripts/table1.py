@@ -1,21 +1,28 @@
-"""Table I of Salo, Schmidt & Spahn (2001), steady-state columns, and the comparison.
+"""Table I of Salo, Schmidt & Spahn (2001), and the comparison with the published values.
 
 Writes the reproduced table (CSV, Markdown, LaTeX) and a side-by-side comparison with the
 published values (CSV, Markdown): reproduced +- standard error, published, deviation in
-units of the reproduced standard error (the published table gives no errors) and in per
-cent of the published value.
+units of the reproduced standard error (the published table gives no errors), in per
+cent of the published value and, for the log-derivatives, as the absolute difference;
+each value is flagged with whether it meets its acceptance criterion (``CRITERIA``), and
+a summary counts the points that do per quantity.
 
-Columns that the steady-state datasets do not (yet) contain -- zeta, kappa, Dp_Dtau, beta,
-Dp_DT, Dnu_DT, E_T come from other experiments -- stay empty; they are filled
-automatically once a variable of that name (with ``<name>_err``) is in the inputs.
+The steady-state datasets (positional inputs) give T, p, pl_over_p, nu, w_c and, when
+their tau grid has >= 3 points, Dp_Dtau and beta.  The combined transport datasets (one
+per Omega_z, ``--bulk``, ``--heat``, ``--tderiv``) add zeta, kappa and Dp_DT, Dnu_DT,
+E_T; ``--zeta-variant`` picks the plain zeta fit or the fit with the compression
+low-passed to the fundamental mode (``zeta_smoothed``, the default).  Columns without
+an input stay empty; missing points show as '—'.
 
     python workflow/scripts/table1.py --config config/ci.yaml --label ci \
         --published src/ringsim/data/table1_published.csv --omegaz 3.6 1.0 --tau 0.25 1.0 \
+        --bulk results/transport/vc1.0/bulk_omegaz3.6.nc ... --heat ... --tderiv ... \
         --out-csv figures/table1.csv ... results/steady/steady_omegaz3.6.nc ...
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
 import io
 import math
@@ -48,6 +55,107 @@ UNITS_NOTE = (
     "units: T, p in (r Omega)^2; nu, zeta, kappa in r^2 Omega; w_c in Omega; "
     "pl_over_p = p_local/p; errors are standard errors (seeds combined)"
 )
+#: what a missing point (NaN) shows as in the Markdown and LaTeX tables
+MISSING = "—"
+TEX_MISSING = "---"
+
+#: columns each transport experiment adds (datasets given with --bulk/--heat/--tderiv)
+TRANSPORT_COLUMNS = {"bulk": ("zeta",), "heat": ("kappa",), "tderiv": ("Dp_DT", "Dnu_DT", "E_T")}
+#: log-derivatives: compared by their absolute difference
+LOG_DERIVATIVES = ("Dp_Dtau", "beta", "Dp_DT", "Dnu_DT")
+#: acceptance criteria: quantity -> ("relative", max abs per cent) or ("absolute", max abs)
+CRITERIA = {
+    "wc_over_omega": ("relative", 3.0),
+    "T": ("relative", 3.0),
+    "p": ("relative", 3.0),
+    "nu": ("relative", 3.0),
+    "zeta": ("relative", 15.0),
+    "kappa": ("relative", 15.0),
+    "Dp_Dtau": ("absolute", 0.15),
+    "beta": ("absolute", 0.15),
+    "Dp_DT": ("absolute", 0.15),
+    "Dnu_DT": ("absolute", 0.15),
+    "E_T": ("relative", 25.0),
+}
+
+#: --zeta-variant: name -> (variable in the bulk datasets, description)
+ZETA_VARIANTS = {
+    "plain": ("zeta", "plain fit of p - p_c = -tau zeta Delta over all zones and intervals"),
+    "smoothed": (
+        "zeta_smoothed",
+        "fit with the compression low-passed to the fundamental mode (zone noise dilutes "
+        "the plain fit in small boxes)",
+    ),
+}
+DEFAULT_ZETA_VARIANT = "smoothed"
+
+
+def add_zeta_variant_option(parser) -> None:
+    parser.add_argument(
+        "--zeta-variant",
+        choices=sorted(ZETA_VARIANTS),
+        default=DEFAULT_ZETA_VARIANT,
+        help="which bulk-viscosity fit the zeta column shows: 'plain' (variable zeta) or "
+        "'smoothed' (zeta_smoothed, compression low-passed to the fundamental mode; "
+        f"default {DEFAULT_ZETA_VARIANT})",
+    )
+
+
+def zeta_variable(ds, variant: str, where: str = "the bulk datasets") -> str:
+    """Name of the zeta variable of ``variant`` in ``ds``; ValueError if it is missing."""
+    name = ZETA_VARIANTS[variant][0]
+    if name not in ds:
+        raise ValueError(
+            f"{where} have no variable {name!r} (--zeta-variant {variant}); "
+            f"variables: {', '.join(sorted(str(v) for v in ds.data_vars))}"
+        )
+    return name
+
+
+def zeta_variant_note(variant: str) -> str:
+    return f"zeta: {variant} variant, {ZETA_VARIANTS[variant][1]}"
+
+
+def criterion_text(q: str) -> str:
+    """Criterion of ``q`` as text ('' if it has none)."""
+    if q not in CRITERIA:
+        return ""
+    kind, tol = CRITERIA[q]
+    # no '|' (it would split a Markdown table cell)
+    return f"±{tol:g} (abs.)" if kind == "absolute" else f"±{tol:g} %"
+
+
+def meets_criterion(q: str, deviation: float, deviation_percent: float) -> bool | None:
+    """Whether a deviation meets the criterion of ``q``; None if not applicable."""
+    if q not in CRITERIA:
+        return None
+    kind, tol = CRITERIA[q]
+    value = deviation if kind == "absolute" else deviation_percent
+    if not _finite(value):
+        return None
+    return bool(abs(value) <= tol + 1e-9 * tol)
+
+
+def deviation(v, e, p) -> tuple[float, float, float]:
+    """(v - p, (v - p) / e, 100 (v - p) / p), NaN where not defined."""
+    dev = v - p if _finite(v) and _finite(p) else math.nan
+    sig = dev / e if _finite(dev) and _finite(e) and e > 0 else math.nan
+    pct = 100.0 * dev / p if _finite(dev) and p != 0 else math.nan
+    return dev, sig, pct
+
+
+class TableInfo:
+    """Title, units note and extra notes (e.g. the zeta variant) of the written products."""
+
+    def __init__(
+        self,
+        title: str = "Salo, Schmidt & Spahn (2001) Table I, steady-state columns, reproduced",
+        notes: list[str] | None = None,
+        units: str = UNITS_NOTE,
+    ):
+        self.title = title
+        self.notes = list(notes or [])
+        self.units = units
 
 
 # --------------------------------------------------------------------------- numbers
@@ -126,14 +234,20 @@ def _pick(ds, name: str, oz: float, tau: float) -> float:
     return float(value.values)
 
 
-def reproduced_rows(ds, omegaz: list[float], tau: list[float]) -> list[dict]:
+def reproduced_rows(
+    ds, omegaz: list[float], tau: list[float], sources: dict | None = None
+) -> list[dict]:
+    """Rows (omegaz, tau) of the table; ``sources`` maps a column to (dataset, variable)
+    where it does not come from the variable of the same name in ``ds``."""
+    sources = sources or {}
     rows = []
     for oz in omegaz:
         for t in tau:
             row = {"omegaz_over_omega": oz, "tau": t, "n_seeds": _pick(ds, "n_seeds", oz, t)}
             for q in QUANTITIES:
-                row[q] = _pick(ds, q, oz, t)
-                row[f"{q}_err"] = _pick(ds, f"{q}_err", oz, t)
+                src, name = sources.get(q, (ds, q))
+                row[q] = _pick(src, name, oz, t)
+                row[f"{q}_err"] = _pick(src, f"{name}_err", oz, t)
             rows.append(row)
     return rows
 
@@ -148,9 +262,7 @@ def comparison_rows(rows: list[dict], published: dict) -> list[dict]:
             p = pub.get(q, math.nan)
             if not (_finite(v) or _finite(p)):
                 continue
-            dev = v - p if _finite(v) and _finite(p) else math.nan
-            sig = dev / e if _finite(dev) and _finite(e) and e > 0 else math.nan
-            pct = 100.0 * dev / p if _finite(dev) and p != 0 else math.nan
+            dev, sig, pct = deviation(v, e, p)
             out.append(
                 {
                     "omegaz_over_omega": oz,
@@ -164,9 +276,44 @@ def comparison_rows(rows: list[dict], published: dict) -> list[dict]:
                     "deviation": dev,
                     "deviation_sigma": sig,
                     "deviation_percent": pct,
+                    "criterion": criterion_text(q),
+                    "meets_criterion": meets_criterion(q, dev, pct),
                 }
             )
     return out
+
+
+def criteria_summary(rows: list[dict]) -> list[dict]:
+    """Per quantity: points compared, meeting / failing the criterion, deviations."""
+    out = []
+    for q in QUANTITIES:
+        sel = [r for r in rows if r["quantity"] == q and _finite(r["deviation"])]
+        if not sel:
+            continue
+        sig = [abs(r["deviation_sigma"]) for r in sel if _finite(r["deviation_sigma"])]
+        pct = [abs(r["deviation_percent"]) for r in sel if _finite(r["deviation_percent"])]
+        flags = [r.get("meets_criterion") for r in sel]
+        out.append(
+            {
+                "quantity": q,
+                "criterion": criterion_text(q),
+                "compared": len(sel),
+                "met": sum(1 for f in flags if f is True),
+                "failed": sum(1 for f in flags if f is False),
+                "max_abs_sigma": max(sig) if sig else math.nan,
+                "mean_abs_percent": float(np.mean(pct)) if pct else math.nan,
+                "max_abs_deviation": max(abs(r["deviation"]) for r in sel),
+            }
+        )
+    return out
+
+
+def summary_line(summary: list[dict]) -> str:
+    """One line: how many compared points of each quantity meet their criterion."""
+    parts = [f"{s['quantity']} {s['met']}/{s['compared']}" for s in summary if s["criterion"]]
+    met = sum(s["met"] for s in summary if s["criterion"])
+    total = sum(s["compared"] for s in summary if s["criterion"])
+    return f"criteria met: {met}/{total} ({'; '.join(parts) or 'nothing compared'})"
 
 
 # --------------------------------------------------------------------------- writers
@@ -178,14 +325,25 @@ def _atomic_write(path: str | os.PathLike, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _header(prov: Provenance, title: str) -> list[str]:
-    return [title, *prov.lines(), UNITS_NOTE]
+def _header(prov: Provenance, title: str, info: TableInfo | None = None) -> list[str]:
+    info = info or TableInfo()
+    return [title, *prov.lines(), info.units, *info.notes]
 
 
-def write_csv(path, rows: list[dict], prov: Provenance) -> None:
+def md_pm(v, e) -> str:
+    """``value ± error`` for Markdown; a missing point shows as '—'."""
+    return fmt_pm(v, e) if _finite(v) else MISSING
+
+
+def tex_pm(v, e) -> str:
+    r"""``$value \pm error$`` for LaTeX; a missing point shows as '---'."""
+    return "$" + fmt_pm(v, e, pm=r" \pm ") + "$" if _finite(v) else TEX_MISSING
+
+
+def write_csv(path, rows: list[dict], prov: Provenance, info: TableInfo | None = None) -> None:
+    info = info or TableInfo()
     buf = io.StringIO()
-    title = "Salo, Schmidt & Spahn (2001) Table I, steady-state columns, reproduced"
-    for line in _header(prov, title):
+    for line in _header(prov, info.title, info):
         buf.write(f"# {line}\n")
     fields = ["omegaz_over_omega", "tau"]
     for q in QUANTITIES:
@@ -203,8 +361,9 @@ def write_csv(path, rows: list[dict], prov: Provenance) -> None:
     _atomic_write(path, buf.getvalue())
 
 
-def _md_provenance(prov: Provenance, title: str) -> list[str]:
-    lines = [f"<!-- {line} -->" for line in _header(prov, title)]
+def md_provenance(prov: Provenance, title: str, info: TableInfo | None = None) -> list[str]:
+    """Markdown comment header (provenance) and, if not paper quality, the warning."""
+    lines = [f"<!-- {line} -->" for line in _header(prov, title, info)]
     lines.append("")
     if not prov.paper_quality:
         lines.append("**NOT paper quality** — reduced configuration; numbers are indicative.")
@@ -212,9 +371,12 @@ def _md_provenance(prov: Provenance, title: str) -> list[str]:
     return lines
 
 
-def write_md(path, rows: list[dict], prov: Provenance) -> None:
-    title = "Salo, Schmidt & Spahn (2001) Table I, steady-state columns, reproduced"
-    lines = _md_provenance(prov, title)
+_md_provenance = md_provenance  # older name
+
+
+def write_md(path, rows: list[dict], prov: Provenance, info: TableInfo | None = None) -> None:
+    info = info or TableInfo()
+    lines = md_provenance(prov, info.title, info)
     lines.append(f"### Table I (reproduced) — config `{prov.config}`")
     lines.append("")
     head = ["Ω_z/Ω", "τ"] + [c[1] for c in COLUMNS]
@@ -222,13 +384,15 @@ def write_md(path, rows: list[dict], prov: Provenance) -> None:
     lines.append("|" + "|".join(["---:"] * len(head)) + "|")
     for row in rows:
         cells = [fmt_grid(row["omegaz_over_omega"]), fmt_grid(row["tau"])]
-        cells += [fmt_pm(row[q], row[f"{q}_err"]) for q in QUANTITIES]
+        cells += [md_pm(row[q], row[f"{q}_err"]) for q in QUANTITIES]
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
     lines.append(
         f"Errors: standard errors (seeds combined). {UNITS_NOTE.split(';')[0]}. "
-        "Empty (–): not measured by the steady-state experiment."
+        f"{MISSING}: not measured (no input gives this column) or missing point."
     )
+    for note in info.notes:
+        lines += ["", note[:1].upper() + note[1:] + "."]
     _atomic_write(path, "\n".join(lines) + "\n")
 
 
@@ -250,19 +414,26 @@ def _tex_escape(text: str) -> str:
     return "".join(_TEX_SPECIAL.get(ch, ch) for ch in text)
 
 
-def write_tex(path, rows: list[dict], prov: Provenance) -> None:
-    title = "Salo, Schmidt & Spahn (2001) Table I, steady-state columns, reproduced"
-    out = [f"% {line}" for line in _header(prov, title)]
+def tex_quality(prov: Provenance) -> str:
+    return "" if prov.paper_quality else r" (\textbf{not paper quality})"
+
+
+def write_tex(path, rows: list[dict], prov: Provenance, info: TableInfo | None = None) -> None:
+    info = info or TableInfo()
+    notes = "".join(" " + _tex_escape(n[:1].upper() + n[1:]) + "." for n in info.notes)
+    out = [f"% {line}" for line in _header(prov, info.title, info)]
     out += [
         r"\begin{table*}",
         r"\centering\footnotesize",
-        r"\caption{Steady-state quantities (Table~I of Salo, Schmidt \& Spahn 2001), "
+        r"\caption{Quantities of Table~I of Salo, Schmidt \& Spahn (2001), "
         r"reproduced. $T$, $p$ in $(r\Omega)^2$; $\nu$, $\zeta$, $\kappa$ in $r^2\Omega$; "
-        r"$w_c$ in $\Omega$. Errors are standard errors (seeds combined); -- : not "
-        r"measured by the steady-state runs. Config: \texttt{"
+        r"$w_c$ in $\Omega$. Errors are standard errors (seeds combined); --- : not "
+        r"measured or missing point."
+        + notes
+        + r" Config: \texttt{"
         + _tex_escape(prov.config)
         + "}"
-        + ("" if prov.paper_quality else r" (\textbf{not paper quality})")
+        + tex_quality(prov)
         + ".}",
         r"\label{tab:table1}",
         r"\begin{tabular}{" + "r" * (2 + len(COLUMNS)) + "}",
@@ -276,23 +447,45 @@ def write_tex(path, rows: list[dict], prov: Provenance) -> None:
             out.append(r"\hline")
         last_oz = row["omegaz_over_omega"]
         cells = [fmt_grid(row["omegaz_over_omega"]), fmt_grid(row["tau"])]
-        for q in QUANTITIES:
-            s = fmt_pm(row[q], row[f"{q}_err"], pm=r" \pm ")
-            cells.append("--" if s == "–" else f"${s}$")
+        cells += [tex_pm(row[q], row[f"{q}_err"]) for q in QUANTITIES]
         out.append(" & ".join(cells) + r" \\")
     out += [r"\hline", r"\end{tabular}", r"\end{table*}"]
     _atomic_write(path, "\n".join(out) + "\n")
 
 
-def write_comparison_csv(path, rows: list[dict], prov: Provenance) -> None:
+def _flag(value: bool | None, md: bool = False) -> str:
+    if value is None:
+        return ""
+    return "yes" if value else ("**no**" if md else "no")
+
+
+def _criterion_ascii(q: str) -> str:
+    if q not in CRITERIA:
+        return ""
+    kind, tol = CRITERIA[q]
+    if kind == "absolute":
+        return f"abs(deviation) <= {tol:g}"
+    return f"abs(deviation_percent) <= {tol:g}"
+
+
+def write_comparison_csv(
+    path, rows: list[dict], prov: Provenance, info: TableInfo | None = None
+) -> None:
+    info = info or TableInfo()
     buf = io.StringIO()
     title = "Table I: reproduced vs published (Salo, Schmidt & Spahn 2001)"
-    for line in _header(prov, title):
+    for line in _header(prov, title, info):
         buf.write(f"# {line}\n")
     buf.write(
         "# deviation = reproduced - published; deviation_sigma = deviation / reproduced_err "
         "(published errors unknown); deviation_percent = 100 * deviation / published\n"
     )
+    buf.write(
+        "# meets_criterion: steady T, p, nu, w_c within 3 %; zeta, kappa within 15 %; "
+        "Dp_Dtau, beta, Dp_DT, Dnu_DT within +-0.15 (absolute); E_T within 25 %\n"
+    )
+    summary = criteria_summary(rows)
+    buf.write(f"# {summary_line(summary)}\n")
     fields = [
         "omegaz_over_omega",
         "tau",
@@ -304,6 +497,8 @@ def write_comparison_csv(path, rows: list[dict], prov: Provenance) -> None:
         "deviation",
         "deviation_sigma",
         "deviation_percent",
+        "criterion",
+        "meets_criterion",
     ]
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(fields)
@@ -316,78 +511,163 @@ def write_comparison_csv(path, rows: list[dict], prov: Provenance) -> None:
                 cells.append(fmt_grid(row[f]))
             elif f == "published":
                 cells.append(row["published_text"] or fmt_csv(row[f]))
+            elif f == "criterion":
+                cells.append(_criterion_ascii(row["quantity"]))
+            elif f == "meets_criterion":
+                cells.append(_flag(row.get("meets_criterion")))
             else:
                 cells.append(fmt_csv(row[f]))
         w.writerow(cells)
     _atomic_write(path, buf.getvalue())
 
 
-def write_comparison_md(path, rows: list[dict], prov: Provenance) -> None:
+def _signed(x, fmt: str = "+.1f") -> str:
+    return format(x, fmt) if _finite(x) else MISSING
+
+
+def _unsigned(x, fmt: str = ".1f") -> str:
+    return format(x, fmt) if _finite(x) else MISSING
+
+
+def write_comparison_md(
+    path, rows: list[dict], prov: Provenance, info: TableInfo | None = None
+) -> None:
+    info = info or TableInfo()
     title = "Table I: reproduced vs published (Salo, Schmidt & Spahn 2001)"
-    lines = _md_provenance(prov, title)
+    lines = md_provenance(prov, title, info)
     lines.append(f"### Table I: reproduced vs published — config `{prov.config}`")
     lines.append("")
     lines.append(
-        "Δ = reproduced − published; Δ/σ in units of the reproduced standard error "
-        "(the published table gives no errors); Δ% relative to the published value."
+        "Δ = reproduced − published (absolute difference; the criterion of the "
+        "log-derivatives); Δ/σ in units of the reproduced standard error (the published "
+        "table gives no errors); Δ% relative to the published value. Criteria: T, p, ν, "
+        "w_c within 3 %; ζ, κ within 15 %; ∂ln p/∂ln τ, β, ∂ln p/∂ln T, ∂ln ν/∂ln T within "
+        f"±0.15; E_T within 25 %. {MISSING}: not available."
     )
+    for note in info.notes:
+        lines += ["", note[:1].upper() + note[1:] + "."]
     lines.append("")
-    head = ["Ω_z/Ω", "τ", "quantity", "reproduced ± err", "published", "Δ/σ", "Δ (%)"]
+    head = [
+        "Ω_z/Ω",
+        "τ",
+        "quantity",
+        "reproduced ± err",
+        "published",
+        "Δ",
+        "Δ/σ",
+        "Δ (%)",
+        "criterion",
+        "met",
+    ]
     lines.append("| " + " | ".join(head) + " |")
-    lines.append("|---:|---:|:---|---:|---:|---:|---:|")
+    lines.append("|---:|---:|:---|---:|---:|---:|---:|---:|:---|:---|")
     md_names = {c[0]: c[1] for c in COLUMNS}
     for row in rows:
+        q = row["quantity"]
+        dev_fmt = "+.2f" if q in LOG_DERIVATIVES else "+.3g"
         cells = [
             fmt_grid(row["omegaz_over_omega"]),
             fmt_grid(row["tau"]),
-            md_names[row["quantity"]],
-            fmt_pm(row["reproduced"], row["reproduced_err"]),
-            row["published_text"] or fmt_value(row["published"]) or "–",
-            f"{row['deviation_sigma']:+.1f}" if _finite(row["deviation_sigma"]) else "–",
-            f"{row['deviation_percent']:+.1f}" if _finite(row["deviation_percent"]) else "–",
+            md_names[q],
+            md_pm(row["reproduced"], row["reproduced_err"]),
+            row["published_text"] or fmt_value(row["published"]) or MISSING,
+            _signed(row["deviation"], dev_fmt),
+            _signed(row["deviation_sigma"]),
+            _signed(row["deviation_percent"]),
+            criterion_text(q),
+            _flag(row.get("meets_criterion"), md=True),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     # summary per quantity
+    summary = criteria_summary(rows)
     lines += ["", "#### Summary per quantity", ""]
-    lines.append("| quantity | points compared | max abs(Δ/σ) | mean abs(Δ%) |")
-    lines.append("|:---|---:|---:|---:|")
-    for q in QUANTITIES:
-        sel = [r for r in rows if r["quantity"] == q and _finite(r["deviation"])]
-        if not sel:
-            continue
-        sig = [abs(r["deviation_sigma"]) for r in sel if _finite(r["deviation_sigma"])]
-        pct = [abs(r["deviation_percent"]) for r in sel if _finite(r["deviation_percent"])]
+    lines.append(
+        "| quantity | criterion | points compared | met | failed | max abs(Δ/σ) "
+        "| mean abs(Δ%) | max abs(Δ) |"
+    )
+    lines.append("|:---|:---|---:|---:|---:|---:|---:|---:|")
+    for s in summary:
         lines.append(
-            f"| {md_names[q]} | {len(sel)} | "
-            f"{(f'{max(sig):.1f}' if sig else '–')} | {(f'{np.mean(pct):.1f}' if pct else '–')} |"
+            f"| {md_names[s['quantity']]} | {s['criterion'] or 'none'} | {s['compared']} | "
+            f"{s['met'] if s['criterion'] else MISSING} | "
+            f"{s['failed'] if s['criterion'] else MISSING} | "
+            f"{_unsigned(s['max_abs_sigma'])} | {_unsigned(s['mean_abs_percent'])} | "
+            f"{_unsigned(s['max_abs_deviation'], '.3g')} |"
         )
+    line = summary_line(summary)
+    lines += ["", f"**{line[:1].upper() + line[1:]}**"]
     _atomic_write(path, "\n".join(lines) + "\n")
 
 
-def main(argv: list[str] | None = None) -> int:
+# --------------------------------------------------------------------------- main
+def transport_sources(args) -> tuple[dict, list, list[str]]:
+    """Columns from the --bulk/--heat/--tderiv datasets: (sources, datasets, notes)."""
+    sources, datasets, notes = {}, [], []
+    for kind, columns in TRANSPORT_COLUMNS.items():
+        files = getattr(args, kind) or []
+        if not files:
+            continue
+        tds = load_steady(files)
+        datasets.append(tds)
+        for q in columns:
+            if q == "zeta":
+                name = zeta_variable(tds, args.zeta_variant, f"--{kind} datasets")
+                notes.append(zeta_variant_note(args.zeta_variant))
+            else:
+                name = q
+                if name not in tds:
+                    raise ValueError(f"--{kind} datasets have no variable {name!r}")
+            sources[q] = (tds, name)
+    return sources, datasets, notes
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = base_parser(__doc__.splitlines()[0])
     parser.add_argument("--published", required=True, help="published Table I (CSV)")
     parser.add_argument("--omegaz", type=float, nargs="+", required=True)
     parser.add_argument("--tau", type=float, nargs="+", required=True)
+    for kind, columns in TRANSPORT_COLUMNS.items():
+        parser.add_argument(
+            f"--{kind}",
+            nargs="+",
+            default=[],
+            metavar="FILE",
+            help=f"combined {kind} datasets, one per Omega_z (give {', '.join(columns)})",
+        )
+    add_zeta_variant_option(parser)
     parser.add_argument("--out-csv", required=True)
     parser.add_argument("--out-md", required=True)
     parser.add_argument("--out-tex", required=True)
     parser.add_argument("--out-comparison-csv", required=True)
     parser.add_argument("--out-comparison-md", required=True)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
 
     ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
-    rows = reproduced_rows(ds, args.omegaz, args.tau)
+    sources, extra, notes = transport_sources(args)
+    all_inputs = [*args.inputs, *args.bulk, *args.heat, *args.tderiv]
+    prov = Provenance(argparse.Namespace(**{**vars(args), "inputs": all_inputs}), [ds, *extra])
+    info = TableInfo(notes=notes)
+    if extra:
+        kinds = [k for k in TRANSPORT_COLUMNS if getattr(args, k)]
+        info.title = (
+            "Salo, Schmidt & Spahn (2001) Table I, reproduced (steady state; "
+            f"transport experiments: {', '.join(kinds)})"
+        )
+    rows = reproduced_rows(ds, args.omegaz, args.tau, sources)
     published = read_published(args.published)
     cmp_rows = comparison_rows(rows, published)
 
-    write_csv(args.out_csv, rows, prov)
-    write_md(args.out_md, rows, prov)
-    write_tex(args.out_tex, rows, prov)
-    write_comparison_csv(args.out_comparison_csv, cmp_rows, prov)
-    write_comparison_md(args.out_comparison_md, cmp_rows, prov)
+    write_csv(args.out_csv, rows, prov, info)
+    write_md(args.out_md, rows, prov, info)
+    write_tex(args.out_tex, rows, prov, info)
+    write_comparison_csv(args.out_comparison_csv, cmp_rows, prov, info)
+    write_comparison_md(args.out_comparison_md, cmp_rows, prov, info)
     print(f"table1: {len(rows)} rows, {len(cmp_rows)} comparison entries")
+    print(f"table1: {summary_line(criteria_summary(cmp_rows))}")
     return 0
 
 

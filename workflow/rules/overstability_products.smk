@@ -1,0 +1,183 @@
+# Products of the overstability experiment (SPEC 6.1) and the beta_cr comparison (SPEC 7):
+# Figs. 2c, 3, 4b, the onset-survey figure, the project's own coefficient table (input of
+# the linear stability analysis) and the beta_cr table and figure (the last rule).
+
+
+localrules:
+    coefficients,
+    fig02c,
+    fig03,
+    fig04b,
+    onset,
+    betacr,
+
+
+rule coefficients:
+    input:
+        steady=steady_combined(TRANSPORT["omegaz"]),
+        bulk=transport_combined("bulk"),
+        heat=transport_combined("heat"),
+        tderiv=transport_combined("tderiv"),
+        script=script("coefficients.py"),
+        helpers=script("_common.py"),
+    output:
+        csv=COEFFICIENTS,
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/coefficients.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+        zeta=ZETA_VARIANT,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --zeta-variant {params.zeta} --out {output.csv} {input.steady} "
+        "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} > {log} 2>&1"
+
+
+rule fig02c:
+    input:
+        run=os_run(**OVERSTABILITY["fig02c"]),
+        script=script("fig02c.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        pdf="figures/fig02c.pdf",
+        png="figures/fig02c.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/fig02c.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
+
+
+rule fig03:
+    input:
+        analysis=os_analysis(**OVERSTABILITY["fig03"]),
+        coefficients=COEFFICIENTS,
+        published=PUBLISHED_TABLE1,
+        script=script("fig03.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        pdf="figures/fig03.pdf",
+        png="figures/fig03.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/fig03.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --coefficients {input.coefficients} --published {input.published} "
+        "--out {output.pdf} --out {output.png} {input.analysis} > {log} 2>&1"
+
+
+rule fig04b:
+    input:
+        analyses=fig04b_analyses(),
+        script=script("fig04b.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        pdf="figures/fig04b.pdf",
+        png="figures/fig04b.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/fig04b.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
+
+
+rule onset:
+    input:
+        analyses=survey_analyses(),
+        script=script("onset.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        pdf="figures/onset.pdf",
+        png="figures/onset.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/onset.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
+
+
+rule betacr:
+    input:
+        analyses=survey_analyses(),
+        coefficients=COEFFICIENTS,
+        published=PUBLISHED_TABLE1,
+        steady=steady_combined(),
+        script=script("betacr.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        csv="figures/betacr.csv",
+        md="figures/betacr.md",
+        tex="figures/betacr.tex",
+        pdf="figures/betacr.pdf",
+        png="figures/betacr.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/betacr.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --coefficients {input.coefficients} --published {input.published} "
+        "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
+        "--out {output.pdf} --out {output.png} {input.analyses} --steady {input.steady} "
+        "> {log} 2>&1"

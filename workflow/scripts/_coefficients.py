@@ -1,0 +1,527 @@
+"""Private helpers of the transport-coefficient figures (Figs. 13-17 of SSS01).
+
+- command line: the extra dataset options (``--bulk``, ``--heat``, ``--tderiv``,
+  ``--published``, ``--zeta-variant``) and :func:`parse_args`, which hands the steady
+  datasets that a greedy ``--bulk/--heat/--tderiv FILE ...`` list swallowed back to the
+  positional inputs (the workflow writes ``--heat H1.nc H2.nc STEADY1.nc STEADY2.nc``);
+- data: :func:`gather` puts the steady, bulk, heat and tderiv variables on one
+  (omegaz, tau) grid, :func:`read_published` reads the published Table I,
+  :func:`log_derivative` the logarithmic tau derivative of one component;
+- plotting: error bars that skip missing points, the published-point style, notes;
+- dense-gas theory: ratios kappa/nu and zeta/nu of Enskog (Chapman & Cowling 1970),
+  Lun et al. (1984), Garzo & Dufty (1999) and the reconstructed Jenkins & Richman (1985)
+  form, from ``shared/notes/dense_gas_transport.md`` (each function says the section and
+  how far the notes verify it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+import os
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+TAU_LABEL = r"optical depth $\tau$"
+WC_LABEL = r"impact frequency $w_c/\Omega$"
+PUBLISHED_LABEL = "SSS01 Table I"
+PUBLISHED_COLOR = "0.3"
+
+#: variable that identifies each kind of combined dataset
+KEY_VARIABLE = {"bulk": "zeta", "heat": "kappa", "tderiv": "Dp_DT"}
+#: variables every combined steady-state dataset has
+STEADY_SIGNATURE = ("nu", "wc_over_omega")
+
+ZETA_VARIANT_TEXT = {
+    "smoothed": r"$\zeta$: smoothed fit (compression low-passed to the box's fundamental mode)",
+    "plain": r"$\zeta$: plain fit (zone-by-zone compression)",
+}
+
+
+# --------------------------------------------------------------------------- arguments
+def add_dataset_options(
+    parser: argparse.ArgumentParser,
+    *,
+    bulk: bool = False,
+    heat: bool = False,
+    tderiv: bool = False,
+    published: str | None = None,
+) -> argparse.ArgumentParser:
+    """Add ``--out`` and the requested dataset options to a ``base_parser``.
+
+    ``published="required"`` makes ``--published TABLE1.csv`` required; ``"optional"``
+    defaults it to the package's copy of the published Table I.
+    """
+    parser.add_argument("--out", action="append", required=True, help="output file(s)")
+    if bulk:
+        parser.add_argument(
+            "--bulk", nargs="+", required=True, help="combined bulk-viscosity datasets"
+        )
+        parser.add_argument(
+            "--zeta-variant",
+            choices=["plain", "smoothed"],
+            default="smoothed",
+            help="bulk-viscosity fit plotted: 'smoothed' (compression low-passed to the "
+            "box's fundamental mode; zone noise dilutes the plain fit in small boxes) or "
+            "'plain' (default: smoothed)",
+        )
+    if heat:
+        parser.add_argument(
+            "--heat", nargs="+", required=True, help="combined heat-conductivity datasets"
+        )
+    if tderiv:
+        parser.add_argument(
+            "--tderiv", nargs="+", required=True, help="combined temperature-derivative datasets"
+        )
+    if published == "required":
+        parser.add_argument("--published", required=True, help="published Table I (CSV)")
+    elif published == "optional":
+        parser.add_argument(
+            "--published",
+            default=None,
+            help="published Table I (CSV); default: the copy in the ringsim package",
+        )
+    return parser
+
+
+def published_path(path: str | None) -> str:
+    """The given published-table path, or the ringsim package's copy."""
+    if path:
+        return path
+    from importlib.resources import files
+
+    return str(files("ringsim") / "data" / "table1_published.csv")
+
+
+def _variables(path: str) -> set[str] | None:
+    """Names of the variables of a netCDF file, None when it cannot be read."""
+    if not os.path.isfile(path):
+        return None
+    try:
+        with xr.open_dataset(path) as ds:
+            return set(ds.variables)
+    except Exception:  # not a dataset: leave the argument where it is
+        return None
+
+
+def split_greedy(argv: Sequence[str], kinds: Sequence[str]) -> list[str]:
+    """Move steady datasets that follow ``--bulk/--heat/--tderiv FILE ...`` to the end.
+
+    argparse lets an option with ``nargs="+"`` take every following non-option word, so
+    the positional steady datasets written after the last such list would be taken as
+    bulk/heat/tderiv files. A file in such a list that lacks the list's key variable
+    (``zeta``, ``kappa``, ``Dp_DT``) but has the steady variables (``nu``,
+    ``wc_over_omega``) is moved behind ``--``, i.e. back to the positional inputs.
+    """
+    options = {f"--{k}": KEY_VARIABLE[k] for k in kinds}
+    kept: list[str] = []
+    moved: list[str] = []
+    current = None
+    for i, word in enumerate(argv):
+        if word == "--":
+            kept.extend(argv[i:])
+            break
+        if word.startswith("-"):
+            current = options.get(word)
+            kept.append(word)
+            continue
+        if current is not None:
+            names = _variables(word)
+            if (
+                names is not None
+                and current not in names
+                and all(v in names for v in STEADY_SIGNATURE)
+            ):
+                moved.append(word)
+                continue
+        kept.append(word)
+    if moved:
+        if "--" in kept:
+            kept.extend(moved)
+        else:
+            kept += ["--", *moved]
+    return kept
+
+
+def parse_args(
+    parser: argparse.ArgumentParser, argv: Sequence[str] | None, kinds: Sequence[str] = ()
+) -> argparse.Namespace:
+    """Parse the command line, returning swallowed steady datasets to the inputs."""
+    import sys
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    return parser.parse_args(split_greedy(argv, kinds))
+
+
+def add_inputs_to_provenance(prov, *path_lists) -> None:
+    """List the bulk/heat/tderiv/published files among the provenance's inputs too."""
+    for paths in path_lists:
+        if not paths:
+            continue
+        for p in [paths] if isinstance(paths, str) else paths:
+            if str(p) not in prov.inputs:
+                prov.inputs.append(str(p))
+
+
+# --------------------------------------------------------------------------- data
+def zeta_names(variant: str) -> dict[str, str]:
+    """Dataset variable of the total/local/nonlocal bulk viscosity for the variant."""
+    suffix = "_smoothed" if variant == "smoothed" else ""
+    return {
+        "total": f"zeta{suffix}",
+        "local": f"zeta_local{suffix}",
+        "nonlocal": f"zeta_nonlocal{suffix}",
+    }
+
+
+def _pick(ds: xr.Dataset | None, names: Sequence[str]) -> xr.Dataset:
+    """The (omegaz, tau) variables ``names`` (and their errors) that ``ds`` has."""
+    if ds is None:
+        return xr.Dataset()
+    keep = []
+    for name in names:
+        for n in (name, f"{name}_err"):
+            if n in ds and ds[n].dims == ("omegaz", "tau"):
+                keep.append(n)
+    out = ds[keep]
+    # exact grid values (the coordinates of the different experiments come from the
+    # same config, but guard against float noise in the combination)
+    return out.assign_coords(
+        omegaz=np.round(out.omegaz.values.astype(float), 9),
+        tau=np.round(out.tau.values.astype(float), 9),
+    )
+
+
+def gather(parts: Sequence[tuple[xr.Dataset | None, Sequence[str]]]) -> xr.Dataset:
+    """Variables from several datasets on one (omegaz, tau) grid (outer join, NaN-filled).
+
+    ``parts`` is a list of (dataset, variable names); only the named variables and their
+    ``_err`` are taken, so bookkeeping variables of the experiments (``n``, ``orbits``,
+    ...) cannot clash. Renamed variables are taken as ``(dataset, {new: old})``.
+    """
+    picked = []
+    for ds, names in parts:
+        if ds is None:
+            continue
+        if isinstance(names, dict):
+            sub = _pick(ds, list(names.values()))
+            rename = {}
+            for new, old in names.items():
+                for a, b in ((old, new), (f"{old}_err", f"{new}_err")):
+                    if a in sub:
+                        rename[a] = b
+            sub = sub.rename(rename)
+        else:
+            sub = _pick(ds, names)
+        picked.append(sub)
+    merged = xr.merge(picked, join="outer", compat="no_conflicts", combine_attrs="drop")
+    return merged.sortby(["omegaz", "tau"])
+
+
+def read_published(path: str | os.PathLike) -> dict[float, dict[str, np.ndarray]]:
+    """Published Table I per Omega_z/Omega: column -> values sorted by tau.
+
+    Lines starting with '#' are comments; empty cells are NaN.
+    """
+    with open(path) as fh:
+        text = "".join(line for line in fh if not line.lstrip().startswith("#"))
+    rows: dict[float, list[dict[str, float]]] = {}
+    for row in csv.DictReader(io.StringIO(text)):
+        values = {}
+        for key, raw in row.items():
+            raw = (raw or "").strip()
+            try:
+                values[key] = float(raw) if raw else math.nan
+            except ValueError:
+                values[key] = math.nan
+        rows.setdefault(round(values["omegaz_over_omega"], 6), []).append(values)
+    out: dict[float, dict[str, np.ndarray]] = {}
+    for oz, items in rows.items():
+        items.sort(key=lambda r: r["tau"])
+        out[oz] = {k: np.array([r[k] for r in items], float) for k in items[0]}
+    return out
+
+
+def published_for(published: dict | None, omegaz: float) -> dict[str, np.ndarray] | None:
+    """Published columns at one Omega_z/Omega (None when the table has none)."""
+    if not published:
+        return None
+    for oz, cols in published.items():
+        if abs(oz - float(omegaz)) < 1e-6:
+            return cols
+    return None
+
+
+def log_derivative(
+    tau: np.ndarray, y: np.ndarray, err: np.ndarray, min_points: int = 3
+) -> tuple[np.ndarray, np.ndarray]:
+    """d ln y / d ln tau along the tau grid, with its propagated error.
+
+    Uses :func:`ringsim.transport.density_derivatives` (the same local quadratic in
+    (ln tau, ln y) through each point and its neighbours as the datasets' ``beta`` and
+    ``Dp_Dtau``) on the points where y is finite and positive; the others, and every
+    point when fewer than ``min_points`` remain, are NaN.
+    """
+    from ringsim.transport import density_derivatives
+
+    tau, y, err = (np.asarray(a, float) for a in (tau, y, err))
+    err = np.where(np.isfinite(err), err, 0.0)
+    out, out_err = np.full(tau.size, np.nan), np.full(tau.size, np.nan)
+    ok = np.isfinite(tau) & (tau > 0) & np.isfinite(y) & (y > 0)
+    if ok.sum() < max(min_points, 2):
+        return out, out_err
+    idx = np.flatnonzero(ok)
+    res = density_derivatives(tau[idx], y[idx], y[idx], err[idx], err[idx])
+    order = np.argsort(tau[idx])
+    out[idx[order]] = res["beta"]
+    out_err[idx[order]] = res["beta_err"]
+    return out, out_err
+
+
+# --------------------------------------------------------------------------- plotting
+def draw(ax, x, y, yerr=None, xerr=None, *, log_y=False, log_x=False, **kw) -> np.ndarray:
+    """Error-bar plot of the finite points (positive ones on log axes); returns y shown."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    if log_y:
+        ok &= y > 0
+    if log_x:
+        ok &= x > 0
+    if not ok.any():
+        return np.array([])
+
+    def sub(e):
+        if e is None:
+            return None
+        e = np.asarray(e, float)[ok]
+        return np.where(np.isfinite(e), e, 0.0)
+
+    kw.setdefault("ms", 4)
+    kw.setdefault("lw", 1.2)
+    kw.setdefault("capsize", 1.5)
+    kw.setdefault("elinewidth", 0.8)
+    ax.errorbar(x[ok], y[ok], yerr=sub(yerr), xerr=sub(xerr), **kw)
+    return y[ok]
+
+
+def draw_published(ax, x, y, marker: str, *, log_y=False, log_x=False, label=None) -> np.ndarray:
+    """Published values: open grey symbols, no line."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    if log_y:
+        ok &= y > 0
+    if log_x:
+        ok &= x > 0
+    if not ok.any():
+        return np.array([])
+    ax.plot(
+        x[ok],
+        y[ok],
+        linestyle="none",
+        marker=marker,
+        ms=6.5,
+        mfc="none",
+        mec=PUBLISHED_COLOR,
+        mew=1.0,
+        zorder=5,
+        label=label,
+    )
+    return y[ok]
+
+
+def published_handle(marker: str = "o", label: str = PUBLISHED_LABEL):
+    from matplotlib.lines import Line2D
+
+    return Line2D(
+        [],
+        [],
+        linestyle="none",
+        marker=marker,
+        ms=6.5,
+        mfc="none",
+        mec=PUBLISHED_COLOR,
+        label=label,
+    )
+
+
+def note(ax, text: str, loc: str = "center", **kw) -> None:
+    """A boxed grey note in axes coordinates (e.g. why a panel has no simulation data)."""
+    pos = {
+        "center": (0.5, 0.5, "center", "center"),
+        "upper": (0.5, 0.94, "center", "top"),
+        "lower": (0.5, 0.06, "center", "bottom"),
+        "lower right": (0.97, 0.05, "right", "bottom"),
+        "upper right": (0.97, 0.95, "right", "top"),
+        "upper left": (0.03, 0.95, "left", "top"),
+    }[loc]
+    kw.setdefault("fontsize", 7.5)
+    ax.text(
+        pos[0],
+        pos[1],
+        text,
+        transform=ax.transAxes,
+        ha=pos[2],
+        va=pos[3],
+        color="0.25",
+        bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.6", "lw": 0.6},
+        zorder=10,
+        **kw,
+    )
+
+
+def concat(chunks) -> np.ndarray:
+    chunks = [np.asarray(c, float).ravel() for c in chunks if np.size(c)]
+    return np.concatenate(chunks) if chunks else np.array([])
+
+
+def would_be_log(values) -> bool:
+    """Whether ``_common.log_axis_if_wide`` would make an axis with these values log."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v) & (v > 0)]
+    return bool(v.size and v.max() / v.min() > 8)
+
+
+# --------------------------------------------------------------------------- dense-gas theory
+#: converged dilute hard-sphere lambda0/eta0 for q = -lambda grad T, T = <c^2>/3
+#: (= (15/4) * 1.025 / 1.016 to rounding; notes section 0)
+LAMBDA0_OVER_ETA0_CONVERGED = 3.784
+#: first-Sonine dilute lambda0/eta0 (notes section 0)
+LAMBDA0_OVER_ETA0_SONINE1 = 15.0 / 4.0
+
+
+def g0_carnahan_starling(phi):
+    """Contact value of the pair distribution, g0 = (1 - phi/2) / (1 - phi)^3.
+
+    Carnahan-Starling (notes section 0; SPEC 5.6). It does not diverge at random close
+    packing, so curves beyond phi ~ 0.5 are only indicative (notes section 5).
+    """
+    phi = np.asarray(phi, float)
+    return (1.0 - 0.5 * phi) / (1.0 - phi) ** 3
+
+
+def enskog_ratios(phi) -> dict[str, np.ndarray]:
+    """Enskog dense elastic hard spheres (Chapman & Cowling 1970, section 16.5).
+
+    Status: coefficients DERIVED (notes section 1: re-derived from the e = 1 limit of the
+    Lun et al. / Garzo-Dufty expressions and rescaled to the converged dilute values;
+    they reproduce the quoted 0.7614, 1.002 and 0.7574). With y = 4 phi g0 (Carnahan-
+    Starling g0) and the converged dilute eta0, lambda0 (SPEC 5.6):
+
+        eta/eta0       = 4 phi (1/y + 0.8 + 0.7614 y)
+        xi/eta0        = 1.002 * 4 phi * y                 (bulk viscosity)
+        lambda/lambda0 = 4 phi (1/y + 1.2 + 0.7574 y)
+
+    so zeta/nu = xi/eta and kappa/nu = 3.784 (lambda/lambda0)/(eta/eta0). The 3.784 is
+    lambda0/eta0 for q = -lambda grad T with T = <c^2>/3, the convention of the
+    simulation's kappa (q = -kappa tau d_x T, T = (1/3) tr <cc>, q_l = (tau/2) <c^2 c_x>;
+    ``ringsim.transport``), so kappa/nu = lambda/eta with no extra factor.
+    Limits: kappa/nu -> 3.784 and zeta/nu -> 0 for phi -> 0.
+    """
+    phi = np.asarray(phi, float)
+    y = 4.0 * phi * g0_carnahan_starling(phi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eta = 1.0 / y + 0.8 + 0.7614 * y  # common factor 4 phi dropped
+        xi = 1.002 * y
+        lam = 1.0 / y + 1.2 + 0.7574 * y
+        return {"kappa_over_nu": LAMBDA0_OVER_ETA0_CONVERGED * lam / eta, "zeta_over_nu": xi / eta}
+
+
+def _c0_family(phi, e, d_eta, d_kappa) -> dict[str, np.ndarray]:
+    """The unified c* = 0 kinetic-theory family of notes section 4 (ratios to eta0, lambda0).
+
+        mu/eta0        = (1 + 1.6 er x)(1 + 1.6 er (3 er - 2) x) / (g0 D_eta)
+                         + (768/(25 pi)) er phi x
+        kappa/lambda0  = (1 + 2.4 er x)(1 + 2.4 er^2 (4 er - 3) x) / (g0 D_kappa)
+                         + (512/(25 pi)) er phi x
+        zeta/eta0      = (256/(5 pi)) er phi x
+
+    with er = (1 + e)/2, x = phi g0; dilute first-Sonine lambda0/eta0 = 15/4.
+    """
+    phi = np.asarray(phi, float)
+    g0 = g0_carnahan_starling(phi)
+    x = phi * g0
+    er = 0.5 * (1.0 + e)
+    mu = (1 + 1.6 * er * x) * (1 + 1.6 * er * (3 * er - 2) * x) / (g0 * d_eta)
+    mu = mu + 768.0 / (25.0 * math.pi) * er * phi * x
+    kap = (1 + 2.4 * er * x) * (1 + 2.4 * er**2 * (4 * er - 3) * x) / (g0 * d_kappa)
+    kap = kap + 512.0 / (25.0 * math.pi) * er * phi * x
+    zeta = 256.0 / (5.0 * math.pi) * er * phi * x
+    return {"kappa_over_nu": LAMBDA0_OVER_ETA0_SONINE1 * kap / mu, "zeta_over_nu": zeta / mu}
+
+
+def lun1984_ratios(phi, e: float) -> dict[str, np.ndarray]:
+    """Lun, Savage, Jeffrey & Chepurniy (1984), inelastic dense hard spheres.
+
+    Status: VERIFIED (notes section 2: read in MFIX ``calc_mu_s.f``, ``gt_pde_lun``,
+    with MFIX's adjustable (2 + alpha)/3 set to 1 as in the original theory; the unified
+    row of section 4 equals the MFIX expressions to round-off). D_eta = er (2 - er),
+    D_kappa = er (41 - 33 er)/8, er = (1 + e)/2; no cooling-rate terms. First-Sonine
+    dilute normalisation (kappa/nu -> 3.75 at e = 1, phi -> 0).
+    """
+    er = 0.5 * (1.0 + e)
+    return _c0_family(phi, e, er * (2.0 - er), er * (41.0 - 33.0 * er) / 8.0)
+
+
+def jenkins_richman1985_ratios(phi, e: float) -> dict[str, np.ndarray]:
+    """Jenkins & Richman (1985), Grad 13-moment theory for inelastic disks/spheres.
+
+    Status: RECONSTRUCTED (notes section 4: the JR85 paper could not be read; the quoted
+    shear-viscosity form is Garzo-Dufty at c* = 0 and exactly Enskog at e = 1, the
+    matching conductivity is GD99 at c* = 0 and was not checked against JR85).
+    D_eta = (13 + 12 e - e^2)/24, D_kappa = (1 + e)(9 + 7 e)/32 in the unified family,
+    bulk viscosity as Lun et al. First-Sonine dilute normalisation.
+    """
+    return _c0_family(phi, e, (13.0 + 12.0 * e - e * e) / 24.0, (1.0 + e) * (9.0 + 7.0 * e) / 32.0)
+
+
+def garzo_dufty1999_ratios(phi, e: float) -> dict[str, np.ndarray]:
+    """Garzo & Dufty (1999, PRE 59, 5895): inelastic Enskog, first Sonine about the HCS.
+
+    Status: VERIFIED (notes section 3: read line by line in MFIX ``calc_mu_s.f``,
+    ``gt_pde_gd``; the paper itself was not read). Reduced quantities (chi = g0):
+
+        c*    = 32 (1-e)(1-2e^2) / (81 - 17e + 30 e^2 (1-e))
+        zeta0 = (5/12) chi (1-e^2)(1 + 3c*/32)
+        nu_eta= chi (1 - (1-e)^2/4)(1 - c*/64)
+        gamma = (128/(5 pi)) phi^2 chi (1+e)(1 - c*/32)           (bulk viscosity/eta0)
+        eta_k = [1 - (2/5)(1+e)(1-3e) phi chi] / (nu_eta - zeta0/2)
+        eta   = eta_k [1 + (4/5) phi chi (1+e)] + (3/5) gamma     (shear viscosity/eta0)
+        p*    = 1 + 2 (1+e) phi chi
+        nu_k  = (chi/3)(1+e)[1 + (33/16)(1-e) + (19-3e) c*/1024]
+        kap_k = (2/3)[1 + (1+p*) c*/2 + (3/5) phi chi (1+e)^2
+                       (2e - 1 + ((1+e)/2 - 5/(3(1+e))) c*)] / (nu_k - 2 zeta0)
+        kap   = kap_k [1 + (6/5) phi chi (1+e)] + (256/25)(phi^2/pi) chi (1+e)(1 + 7c*/32)
+
+    (kap = thermal conductivity / lambda0). kappa/nu = (15/4) kap/eta, zeta/nu =
+    gamma/eta. Reduces to first-Sonine Enskog at e = 1 (notes, DERIVED).
+    """
+    phi = np.asarray(phi, float)
+    chi = g0_carnahan_starling(phi)
+    x = phi * chi
+    cs = 32.0 * (1 - e) * (1 - 2 * e * e) / (81.0 - 17.0 * e + 30.0 * e * e * (1 - e))
+    zeta0 = 5.0 / 12.0 * chi * (1 - e * e) * (1 + 3 * cs / 32)
+    nu_eta = chi * (1 - (1 - e) ** 2 / 4) * (1 - cs / 64)
+    gamma = 128.0 / (5.0 * math.pi) * phi**2 * chi * (1 + e) * (1 - cs / 32)
+    eta_k = (1 - 0.4 * (1 + e) * (1 - 3 * e) * x) / (nu_eta - zeta0 / 2)
+    eta = eta_k * (1 + 0.8 * x * (1 + e)) + 0.6 * gamma
+    p_star = 1 + 2 * (1 + e) * x
+    nu_k = chi / 3 * (1 + e) * (1 + 33.0 / 16.0 * (1 - e) + (19 - 3 * e) * cs / 1024)
+    bracket = 2 * e - 1 + ((1 + e) / 2 - 5.0 / (3.0 * (1 + e))) * cs
+    kap_k = (2.0 / 3.0) * (1 + 0.5 * (1 + p_star) * cs + 0.6 * x * (1 + e) ** 2 * bracket)
+    kap_k = kap_k / (nu_k - 2 * zeta0)
+    kap = kap_k * (1 + 1.2 * x * (1 + e)) + 256.0 / 25.0 * phi**2 / math.pi * chi * (1 + e) * (
+        1 + 7 * cs / 32
+    )
+    return {"kappa_over_nu": LAMBDA0_OVER_ETA0_SONINE1 * kap / eta, "zeta_over_nu": gamma / eta}
+
+
+#: dissipative theories for Fig. 17: (ratio function, legend name, notes status)
+DISSIPATIVE_THEORIES = {
+    "gd99": (garzo_dufty1999_ratios, "Garzó & Dufty 1999", "VERIFIED"),
+    "jr85": (jenkins_richman1985_ratios, "Jenkins & Richman 1985", "RECONSTRUCTED"),
+    "lun84": (lun1984_ratios, "Lun et al. 1984", "VERIFIED"),
+}

@@ -1,0 +1,183 @@
+"""Shared helpers of the overstability products (Figs. 2c, 3, 4b, onset, beta_cr).
+
+Reading ``ringsim onset`` analysis files, the linear-stability predictions of
+:mod:`ringsim.stability` for a shearing box (discrete wavelengths L_x / k), the onset
+bracket of a tau survey, and small Markdown/LaTeX table writers.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ringsim import stability
+
+#: the three theory variants of SPEC 7: (key, label, isothermal, zeta_equals_nu)
+VARIANTS = [
+    ("i", "(i) isothermal, zeta = nu", True, True),
+    ("ii", "(ii) isothermal, measured zeta", True, False),
+    ("iii", "(iii) non-isothermal, measured coefficients", False, False),
+]
+
+
+def load_analyses(paths: Sequence[str | os.PathLike]) -> list[xr.Dataset]:
+    """The analysis datasets, sorted by (omegaz, lx, tau)."""
+    out = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            d = ds.load()
+        d.attrs["path"] = str(p)
+        out.append(d)
+    return sorted(out, key=lambda d: (float(d["omegaz"]), float(d["lx"]), float(d["tau"])))
+
+
+def by_omegaz(analyses: Sequence[xr.Dataset]) -> dict[float, list[xr.Dataset]]:
+    groups: dict[float, list[xr.Dataset]] = {}
+    for d in analyses:
+        groups.setdefault(round(float(d["omegaz"]), 6), []).append(d)
+    return groups
+
+
+def fastest_mode(d: xr.Dataset, window: str = "early") -> dict[str, float]:
+    """The k with the largest fitted growth rate of |A_k| in a window of one run."""
+    rate = d[f"rate_{window}"].values
+    err = d[f"rate_err_{window}"].values
+    j = int(np.nanargmax(rate))
+    return {
+        "k": int(d["k"].values[j]),
+        "wavelength": float(d["wavelength"].values[j]),
+        "rate": float(rate[j]),
+        "rate_err": float(err[j]),
+    }
+
+
+def onset_bracket(runs: Sequence[xr.Dataset]) -> dict[str, float | str]:
+    """Onset tau of a survey: between the last non-growing and the first growing run.
+
+    Returns ``tau_low`` (largest tau not growing below the first growing one), ``tau_high``
+    (smallest growing tau), ``tau`` (their midpoint) and ``status``: ``bracketed``,
+    ``all growing`` (tau_high only), ``none growing`` (tau_low only) or ``non-monotonic``
+    (a non-growing run above a growing one; the bracket uses the first growing tau).
+    """
+    taus = np.array([float(d["tau"]) for d in runs])
+    grow = np.array([bool(int(d["growing"])) for d in runs])
+    order = np.argsort(taus)
+    taus, grow = taus[order], grow[order]
+    nan = math.nan
+    if not grow.any():
+        return {"tau_low": float(taus.max()), "tau_high": nan, "tau": nan, "status": "none growing"}
+    first = int(np.argmax(grow))
+    if first == 0:
+        return {"tau_low": nan, "tau_high": float(taus[0]), "tau": nan, "status": "all growing"}
+    low, high = float(taus[first - 1]), float(taus[first])
+    status = "bracketed" if grow[first:].all() else "non-monotonic"
+    return {"tau_low": low, "tau_high": high, "tau": 0.5 * (low + high), "status": status}
+
+
+def load_table(path: str | os.PathLike, omegaz: float) -> list[stability.Coefficients] | None:
+    """Coefficient rows of one Omega_z/Omega from a Table-I-style CSV (None if absent)."""
+    try:
+        rows = stability.load_coefficients(path, omegaz)
+    except ValueError:
+        return None
+    return rows if len(rows) >= 2 else None
+
+
+def box_modes(
+    table: Sequence[stability.Coefficients],
+    tau: float,
+    lx: float,
+    kmax: int,
+    isothermal: bool = False,
+    zeta_equals_nu: bool = False,
+) -> dict[str, np.ndarray] | None:
+    """Predicted growth rate and frequency of the box modes lambda = L_x / k, k = 1..kmax.
+
+    None when ``tau`` is outside the table (no extrapolation).
+    """
+    try:
+        c = stability.interpolate(table, tau)
+    except ValueError:
+        return None
+    k = np.arange(1, kmax + 1)
+    wavenumber = 2.0 * np.pi * k / lx
+    growth, freq = stability.growth_rate(c, wavenumber, isothermal, zeta_equals_nu)
+    return {"k": k, "wavelength": lx / k, "growth": growth, "frequency": freq}
+
+
+def fastest_box_mode(modes: dict[str, np.ndarray] | None) -> dict[str, float]:
+    if modes is None:
+        return {"k": math.nan, "wavelength": math.nan, "growth": math.nan, "frequency": math.nan}
+    j = int(np.argmax(modes["growth"]))
+    return {name: float(values[j]) for name, values in modes.items()}
+
+
+def fmt_num(value: float, digits: int = 3, signed: bool = False) -> str:
+    if value is None or not np.isfinite(value):
+        return "—"
+    return f"{value:+.{digits}g}" if signed else f"{value:.{digits}g}"
+
+
+def fmt_err(value: float, err: float, decimals: int = 4) -> str:
+    if not np.isfinite(value):
+        return "—"
+    if not np.isfinite(err):
+        return f"{value:.{decimals}f}"
+    return f"{value:+.{decimals}f} ± {err:.{decimals}f}"
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def latex_table(header: Sequence[str], rows: Sequence[Sequence[str]], caption: str) -> str:
+    def esc(text: str) -> str:
+        text = str(text).replace("±", r"$\pm$").replace("—", "--")
+        for a, b in (("_", r"\_"), ("%", r"\%"), ("&", r"\&"), ("#", r"\#")):
+            text = text.replace(a, b)
+        return text
+
+    cols = "l" * len(header)
+    body = [" & ".join(esc(c) for c in row) + r" \\" for row in rows]
+    return "\n".join(
+        [
+            r"\begin{table}",
+            r"\centering",
+            rf"\caption{{{esc(caption)}}}",
+            rf"\begin{{tabular}}{{{cols}}}",
+            r"\hline",
+            " & ".join(esc(h) for h in header) + r" \\",
+            r"\hline",
+            *body,
+            r"\hline",
+            r"\end{tabular}",
+            r"\end{table}",
+        ]
+    )
+
+
+def write_text(path: str | os.PathLike, text: str) -> None:
+    """Write a text product atomically."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    tmp.write_text(text if text.endswith("\n") else text + "\n")
+    os.replace(tmp, out)
+
+
+
+def plain_log_ticks(ax, axis: str = "y") -> None:
+    """Plain-number labels (2, 3, 5, ...) on a logarithmic axis spanning little range."""
+    from matplotlib.ticker import FuncFormatter
+
+    target = ax.yaxis if axis == "y" else ax.xaxis
+    plain = FuncFormatter(lambda v, _pos: f"{v:g}")
+    target.set_major_formatter(plain)
+    target.set_minor_formatter(plain)

@@ -1,0 +1,121 @@
+"""The project's own coefficient table, in the layout of the published Table I.
+
+Collects, at every (Omega_z/Omega, tau) of the transport grid, the steady-state columns
+(w_c, T, p, p_local/p, nu, and the density derivatives Dp_Dtau, beta from the steady tau
+grid) and the transport columns (zeta, kappa, Dp_DT, Dnu_DT, E_T) into one CSV with the
+columns of ``src/ringsim/data/table1_published.csv`` (plus an ``_err`` column for each
+quantity). This is the input of the hydrodynamic stability analysis
+(``ringsim stability --coefficients FILE``, the beta_cr comparison and Fig. 3); a row is
+written only where every column is finite (the stability matrix needs all of them).
+
+    python workflow/scripts/coefficients.py --config CFG --label LABEL \\
+        (--paper-quality|--not-paper-quality) --zeta-variant smoothed --out coefficients.csv \\
+        --bulk bulk_omegaz*.nc --heat heat_omegaz*.nc --tderiv tderiv_omegaz*.nc \\
+        steady_omegaz*.nc
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import Provenance, base_parser, load_steady  # noqa: E402
+
+#: (CSV column, dataset group, variable) in the order of the published Table I
+COLUMNS = [
+    ("wc_over_omega", "steady", "wc_over_omega"),
+    ("T", "steady", "T"),
+    ("p", "steady", "p"),
+    ("pl_over_p", "steady", "pl_over_p"),
+    ("nu", "steady", "nu"),
+    ("zeta", "bulk", "zeta"),
+    ("kappa", "heat", "kappa"),
+    ("Dp_Dtau", "steady", "Dp_Dtau"),
+    ("beta", "steady", "beta"),
+    ("Dp_DT", "tderiv", "Dp_DT"),
+    ("Dnu_DT", "tderiv", "Dnu_DT"),
+    ("E_T", "tderiv", "E_T"),
+]
+
+
+def _value(ds, name: str, omegaz: float, tau: float) -> tuple[float, float]:
+    """(value, error) of ``name`` at the grid point, NaN when absent."""
+    if ds is None or name not in ds:
+        return math.nan, math.nan
+    try:
+        v = float(ds[name].sel(omegaz=omegaz, tau=tau, method="nearest"))
+        point = ds[name].sel(omegaz=omegaz, tau=tau, method="nearest")
+        if abs(float(point.omegaz) - omegaz) > 1e-6 or abs(float(point.tau) - tau) > 1e-6:
+            return math.nan, math.nan
+    except KeyError:
+        return math.nan, math.nan
+    err_name = f"{name}_err"
+    e = float(ds[err_name].sel(omegaz=omegaz, tau=tau, method="nearest")) if err_name in ds else 0.0
+    return v, e
+
+
+def coefficient_rows(groups: dict, zeta_variant: str) -> list[dict[str, float]]:
+    """Rows (dicts with the CSV columns) at every transport grid point with all values."""
+    grid = groups["bulk"]
+    rows = []
+    for omegaz in grid.omegaz.values:
+        for tau in grid.tau.values:
+            row: dict[str, float] = {"omegaz_over_omega": float(omegaz), "tau": float(tau)}
+            for column, group, name in COLUMNS:
+                if column == "zeta" and zeta_variant == "smoothed":
+                    name = "zeta_smoothed"
+                v, e = _value(groups[group], name, float(omegaz), float(tau))
+                row[column], row[f"{column}_err"] = v, e
+            if all(math.isfinite(row[c]) for c, _, _ in COLUMNS):
+                rows.append(row)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser(__doc__.splitlines()[0])
+    parser.add_argument("--bulk", nargs="+", required=True, help="combined bulk datasets")
+    parser.add_argument("--heat", nargs="+", required=True, help="combined heat datasets")
+    parser.add_argument("--tderiv", nargs="+", required=True, help="combined tderiv datasets")
+    parser.add_argument("--zeta-variant", choices=["plain", "smoothed"], default="smoothed")
+    parser.add_argument("--out", required=True, help="output CSV")
+    args = parser.parse_args(argv)
+    groups = {
+        "steady": load_steady(args.inputs),
+        "bulk": load_steady(args.bulk),
+        "heat": load_steady(args.heat),
+        "tderiv": load_steady(args.tderiv),
+    }
+    prov = Provenance(args, list(groups.values()))
+    rows = coefficient_rows(groups, args.zeta_variant)
+    header = [
+        "# ringsim coefficient table in the layout of Salo, Schmidt & Spahn (2001) Table I",
+        "# (input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
+        "# nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
+        "# unit mass. Every quantity has an _err column (standard error).",
+        f"# zeta: the {args.zeta_variant} fit of ringsim bulk",
+        *(f"# {line}" for line in prov.lines()),
+    ]
+    columns = ["omegaz_over_omega", "tau"]
+    for column, _, _ in COLUMNS:
+        columns += [column, f"{column}_err"]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        fh.write(",".join(columns) + "\n")
+        for row in rows:
+            fh.write(",".join(f"{row[c]:.6g}" for c in columns) + "\n")
+    os.replace(tmp, out)
+    points = sorted({(r["omegaz_over_omega"], r["tau"]) for r in rows})
+    print(f"wrote {out}: {len(rows)} rows {points}")
+    if not rows:
+        print("warning: no grid point has every coefficient (need >= 3 tau for beta)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,71 @@
+"""Fig. 4b: evolution of the total rms radial velocity for Omega_z/Omega = 3.6, 2.0, 1.0.
+
+Large boxes without self-gravity (SPEC 6.1), the same tau and box for every
+Omega_z/Omega: the whole-box rms <v_x^2>^(1/2) (one-orbit means) against time after the
+seed; the dominant radial wavenumber at the end of each run is given in the legend.
+(The paper's Fig. 4a, the self-gravitating runs, needs the self-gravity solver and is
+not drawn.)
+
+    python workflow/scripts/fig04b.py --config CFG --label LABEL \\
+        (--paper-quality|--not-paper-quality) --out fig04b.pdf --out fig04b.png ANALYSIS.nc ...
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import (  # noqa: E402
+    Provenance,
+    base_parser,
+    fmt_grid,
+    omegaz_style,
+    save,
+    setup_matplotlib,
+    stamp,
+)
+from _overstability import load_analyses, plain_log_ticks  # noqa: E402
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser(__doc__.splitlines()[0])
+    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    args = parser.parse_args(argv)
+    runs = sorted(load_analyses(args.inputs), key=lambda d: -float(d["omegaz"]))
+    prov = Provenance(args, [])
+    plt = setup_matplotlib()
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    for i, d in enumerate(runs):
+        oz = float(d["omegaz"])
+        style = omegaz_style(oz, i)
+        k_end = int(d["dominant_k_orbit"].values[-1])
+        ax.plot(
+            d["orbit"].values,
+            d["rms_vx_orbit"].values,
+            color=style["color"],
+            lw=1.2,
+            label=rf"$\Omega_z/\Omega$ = {fmt_grid(oz)}"
+            + (" (growing)" if int(d["growing"]) else "")
+            + f", k = {k_end} at the end",
+        )
+    ax.set_yscale("log")
+    plain_log_ticks(ax)
+    ax.set_xlabel("time after the seed [orbits]")
+    ax.set_ylabel(r"rms $\langle v_x^2\rangle^{1/2}$ [$r\Omega$]")
+    d0 = runs[0]
+    ax.set_title(
+        rf"(b) no self-gravity, $\tau$ = {float(d0['tau']):.3g}, "
+        f"$L_x \\times L_y$ = {float(d0['lx']):g} r x {float(d0['ly']):g} r",
+        fontsize=8,
+    )
+    ax.legend(fontsize=7)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    stamp(fig, prov)
+    save(fig, args.out, prov)
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,183 @@
+"""Fig. 14 of Salo, Schmidt & Spahn (2001): ratios of the transport coefficients.
+
+kappa/nu (upper row) and zeta/nu (lower row) of the total coefficients, against the
+optical depth tau for every Omega_z/Omega (left) and all of them together against the
+impact frequency w_c/Omega (right; w_c from the steady state at the same (Omega_z, tau)).
+nu and w_c come from the steady-state datasets, zeta from ``ringsim bulk`` (plain or
+smoothed fit, ``--zeta-variant``; the figure says which), kappa from ``ringsim heat``.
+Errors of numerator and denominator are combined in quadrature. Open grey symbols: the
+same ratios from the published SSS01 Table I (at its tau and w_c); thin dashed lines:
+the large-tau values kappa/nu ~ 4 and zeta/nu ~ 2 quoted in the paper's text.
+
+    python workflow/scripts/fig14.py --config CONFIG --label LABEL --not-paper-quality \
+        --out fig14.pdf --out fig14.png --bulk bulk_omegaz*.nc --heat heat_omegaz*.nc \
+        steady_omegaz*.nc
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _coefficients import (  # noqa: E402
+    PUBLISHED_LABEL,
+    TAU_LABEL,
+    WC_LABEL,
+    ZETA_VARIANT_TEXT,
+    add_dataset_options,
+    add_inputs_to_provenance,
+    concat,
+    draw,
+    draw_published,
+    gather,
+    note,
+    parse_args,
+    published_for,
+    published_handle,
+    published_path,
+    read_published,
+    would_be_log,
+    zeta_names,
+)
+from _common import (  # noqa: E402
+    Provenance,
+    base_parser,
+    load_steady,
+    log_axis_if_wide,
+    omegaz_label,
+    omegaz_style,
+    ratio_err,
+    save,
+    series,
+    setup_matplotlib,
+    stamp,
+)
+
+RATIOS = {
+    "kappa": {"label": r"$\kappa/\nu$", "asymptote": 4.0},
+    "zeta": {"label": r"$\zeta/\nu$", "asymptote": 2.0},
+}
+
+
+def ratios(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """kappa/nu and zeta/nu (totals) with errors along tau at one Omega_z."""
+    nu, nue = series(ds, "nu", oz)
+    return {q: ratio_err(*series(ds, q, oz), nu, nue) for q in RATIOS}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser("Fig. 14: kappa/nu and zeta/nu vs tau and w_c")
+    add_dataset_options(parser, bulk=True, heat=True, published="optional")
+    args = parse_args(parser, argv, ("bulk", "heat"))
+    steady, bulk, heat = load_steady(args.inputs), load_steady(args.bulk), load_steady(args.heat)
+    prov = Provenance(args, [steady, bulk, heat])
+    add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
+    zn = zeta_names(args.zeta_variant)
+    ds = gather(
+        [(steady, ["nu", "wc_over_omega"]), (bulk, {"zeta": zn["total"]}), (heat, ["kappa"])]
+    )
+    published = read_published(published_path(args.published))
+    plt = setup_matplotlib()
+    from matplotlib.lines import Line2D
+
+    omegaz = [float(v) for v in ds.omegaz.values]
+    tau = np.asarray(ds.tau.values, float)
+    data = {oz: ratios(ds, oz) for oz in omegaz}
+    wc = {oz: series(ds, "wc_over_omega", oz) for oz in omegaz}
+    pubs = {oz: published_for(published, oz) for oz in omegaz}
+    pubs = {oz: p for oz, p in pubs.items() if p is not None}
+
+    def pub_ratio(p, q):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return p[q] / p["nu"]
+
+    x_tau = concat([tau, *(p["tau"] for p in pubs.values())])
+    x_wc = concat([w for w, _ in wc.values()] + [p["wc_over_omega"] for p in pubs.values()])
+    fig, axes = plt.subplots(2, 2, figsize=(8.6, 6.6))
+    for i, q in enumerate(RATIOS):
+        yvals = concat([data[oz][q][0] for oz in omegaz] + [pub_ratio(p, q) for p in pubs.values()])
+        log_y = would_be_log(yvals)
+        for j, (xname, xall) in enumerate((("tau", x_tau), ("wc", x_wc))):
+            ax = axes[i, j]
+            log_x = would_be_log(xall)
+            log_axis_if_wide(ax, "x", xall)
+            log_axis_if_wide(ax, "y", yvals)
+            for k, oz in enumerate(omegaz):
+                st = omegaz_style(oz, k)
+                r, re = data[oz][q]
+                x, xe = (tau, None) if xname == "tau" else wc[oz]
+                draw(
+                    ax,
+                    x,
+                    r,
+                    re,
+                    xe,
+                    log_y=log_y,
+                    log_x=log_x,
+                    color=st["color"],
+                    marker=st["marker"],
+                    linestyle="-" if xname == "tau" else "none",
+                )
+                if oz in pubs:
+                    p = pubs[oz]
+                    px = p["tau"] if xname == "tau" else p["wc_over_omega"]
+                    draw_published(ax, px, pub_ratio(p, q), st["marker"], log_y=log_y, log_x=log_x)
+            ax.axhline(RATIOS[q]["asymptote"], color="0.55", lw=0.8, linestyle="--", zorder=0)
+            ax.set_xlabel(TAU_LABEL if xname == "tau" else WC_LABEL)
+            ax.set_ylabel(f"{RATIOS[q]['label']}  (total coefficients)")
+            if not np.isfinite(concat([data[oz][q][0] for oz in omegaz])).any():
+                note(ax, "no simulation ratios (missing coefficients)")
+    # label of the asymptote lines
+    for i, q in enumerate(RATIOS):
+        text = rf"{RATIOS[q]['label']} $\approx$ {RATIOS[q]['asymptote']:g}"
+        axes[i, 1].annotate(
+            rf"SSS01 text: {text} at large $\tau$",
+            xy=(0.02, RATIOS[q]["asymptote"]),
+            xycoords=("axes fraction", "data"),
+            xytext=(0, 3),
+            textcoords="offset points",
+            ha="left",
+            va="bottom",
+            fontsize=6.5,
+            color="0.4",
+        )
+
+    handles = [
+        Line2D(
+            [],
+            [],
+            color=omegaz_style(oz, k)["color"],
+            marker=omegaz_style(oz, k)["marker"],
+            ms=4,
+            label=f"simulation, {omegaz_label(oz)}",
+        )
+        for k, oz in enumerate(omegaz)
+    ]
+    handles += [
+        published_handle(omegaz_style(oz, k)["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
+        for k, oz in enumerate(omegaz)
+        if oz in pubs
+    ]
+    axes[0, 0].legend(handles=handles, frameon=False, loc="best", fontsize=7)
+    for ax, letter in zip(axes.flat, "abcd", strict=True):
+        ax.set_title(f"({letter})", loc="left", fontsize=8.5)
+    axes[0, 0].set_title("vs optical depth", fontsize=8.5)
+    axes[0, 1].set_title("all vs impact frequency", fontsize=8.5)
+    fig.suptitle(
+        r"Fig. 14: ratios of the transport coefficients $\kappa/\nu$ and $\zeta/\nu$", fontsize=9.5
+    )
+    fig.text(
+        0.5, 0.935, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
+    )
+    fig.tight_layout(rect=(0, 0.055, 1, 0.935))
+    stamp(fig, prov)
+    save(fig, args.out, prov)
+    print(f"fig14: zeta {args.zeta_variant}: {', '.join(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
