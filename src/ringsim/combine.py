@@ -344,17 +344,19 @@ def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
     Computed per Omega_z along the tau grid of the seed-combined steady states (local
     quadratic in log-log through each point and its neighbours, errors propagated) when
     the grid has at least three values; ``beta_check`` = dln Gamma/dln tau - (beta + 1)
-    should vanish because Gamma_sim = (9/4) Omega^2 tau nu.
+    should vanish because Gamma_sim = (9/4) Omega^2 tau nu. ``DT_Dtau`` = dln T/dln tau
+    converts these derivatives along the steady states into constant-T ones.
     """
     from ringsim.transport import density_derivatives
 
-    if ds.sizes.get("tau", 0) < 3 or not all(v in ds for v in ("p", "nu", "gamma_sim")):
+    if ds.sizes.get("tau", 0) < 3 or not all(v in ds for v in ("p", "nu", "gamma_sim", "T")):
         return ds
     names = {
         "Dp_Dtau": ("1", "density derivative of the pressure, dln p / dln tau"),
         "beta": ("1", "density derivative of the shear viscosity, dln nu / dln tau"),
         "Dgamma_Dtau": ("1", "dln Gamma_sim / dln tau (should equal beta + 1)"),
         "beta_check": ("1", "dln Gamma_sim / dln tau - (beta + 1)"),
+        "DT_Dtau": ("1", "dln T / dln tau along the steady states"),
     }
     out = {k: np.full((ds.sizes["omegaz"], ds.sizes["tau"]), np.nan) for k in names}
     errs = {k: np.full_like(v, np.nan) for k, v in out.items()}
@@ -370,6 +372,12 @@ def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
             gamma=row.gamma_sim.values,
             gamma_err=row.gamma_sim_err.values,
         )
+        # dln T / dln tau with the same estimator (p -> T); it converts the steady-state
+        # (total) derivatives into constant-T partial ones: Dp_Dtau|_T = Dp_Dtau - Dp_DT DT_Dtau
+        t_res = density_derivatives(
+            row.tau.values, row["T"].values, row.nu.values, row["T_err"].values, row.nu_err.values
+        )
+        res["DT_Dtau"], res["DT_Dtau_err"] = t_res["Dp_Dtau"], t_res["Dp_Dtau_err"]
         for k in names:
             out[k][a, order] = res[k]
             if f"{k}_err" in res:

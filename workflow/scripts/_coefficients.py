@@ -373,6 +373,58 @@ def note(ax, text: str, loc: str = "center", **kw) -> None:
     )
 
 
+def omegaz_legend_handles(omegaz, published_omegaz, extra=()) -> tuple[list, int]:
+    """Legend handles, one column per Omega_z: simulation above, published below.
+
+    ``extra`` handles get a column each. Returns (handles in column-major order, ncol).
+    """
+    from _common import omegaz_label, omegaz_style
+    from matplotlib.lines import Line2D
+
+    blank = Line2D([], [], linestyle="none", label=" ")
+    any_pub = any(oz in published_omegaz for oz in omegaz)
+    handles = []
+    for k, oz in enumerate(omegaz):
+        st = omegaz_style(oz, k)
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=st["color"],
+                marker=st["marker"],
+                ms=4,
+                label=f"simulation, {omegaz_label(oz)}",
+            )
+        )
+        if any_pub:
+            handles.append(
+                published_handle(st["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
+                if oz in published_omegaz
+                else blank
+            )
+    for h in extra:
+        handles += [h, blank] if any_pub else [h]
+    return handles, len(omegaz) + len(extra)
+
+
+def top_legend(fig, handles, y: float = 0.955, ncol: int = 3) -> float:
+    """Figure legend centred under the suptitle; returns the free top for tight_layout."""
+    if not handles:
+        return y
+    ncol = max(1, min(ncol, len(handles)))
+    fig.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, y),
+        ncol=ncol,
+        frameon=False,
+        fontsize=7.5,
+        columnspacing=1.8,
+    )
+    rows = -(-len(handles) // ncol)
+    return y - (rows * 0.15 + 0.02) / fig.get_figheight()
+
+
 def concat(chunks) -> np.ndarray:
     chunks = [np.asarray(c, float).ravel() for c in chunks if np.size(c)]
     return np.concatenate(chunks) if chunks else np.array([])

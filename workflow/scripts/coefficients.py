@@ -69,6 +69,17 @@ def coefficient_rows(groups: dict, zeta_variant: str) -> list[dict[str, float]]:
                     name = "zeta_smoothed"
                 v, e = _value(groups[group], name, float(omegaz), float(tau))
                 row[column], row[f"{column}_err"] = v, e
+            # Dp_Dtau at constant T (the model's partial derivative; the published column
+            # is of this kind): the steady-state (total) derivative minus Dp_DT dlnT/dlnt
+            row["Dp_Dtau_total"], row["Dp_Dtau_total_err"] = row["Dp_Dtau"], row["Dp_Dtau_err"]
+            if "DT_Dtau" in groups["steady"]:  # (absent: the steady data are already partial)
+                d_t, d_t_err = _value(groups["steady"], "DT_Dtau", float(omegaz), float(tau))
+                row["Dp_Dtau"] = row["Dp_Dtau_total"] - row["Dp_DT"] * d_t
+                row["Dp_Dtau_err"] = math.sqrt(
+                    row["Dp_Dtau_total_err"] ** 2
+                    + (d_t * row["Dp_DT_err"]) ** 2
+                    + (row["Dp_DT"] * d_t_err) ** 2
+                )
             if all(math.isfinite(row[c]) for c, _, _ in COLUMNS):
                 rows.append(row)
     return rows
@@ -95,12 +106,16 @@ def main(argv: list[str] | None = None) -> int:
         "# (input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
         "# nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
         "# unit mass. Every quantity has an _err column (standard error).",
+        "# Dp_Dtau is at constant T (steady-state derivative - Dp_DT dlnT/dlntau, the kind",
+        "# of the published column; Dp_Dtau_total is the uncorrected one); beta is the",
+        "# derivative along the steady states, as in the paper.",
         f"# zeta: the {args.zeta_variant} fit of ringsim bulk",
         *(f"# {line}" for line in prov.lines()),
     ]
     columns = ["omegaz_over_omega", "tau"]
     for column, _, _ in COLUMNS:
         columns += [column, f"{column}_err"]
+    columns += ["Dp_Dtau_total", "Dp_Dtau_total_err"]
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp")

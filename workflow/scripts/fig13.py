@@ -109,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
         }
         for q in QUANTITY_STYLE
     }
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.3), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.3), sharex=True, sharey=True)
     ax_parts, ax_tot = axes
     parts_vals = concat(data[q][c][0] for q in data for c in ("local", "nonlocal"))
     tot_vals = concat([data[q]["total"][0] for q in data])
@@ -118,10 +118,10 @@ def main(argv: list[str] | None = None) -> int:
     all_vals = concat([parts_vals, tot_vals])
     # shared y: log when the (positive) values span a wide range
     log_y = would_be_log(all_vals)
-    log_x = would_be_log(tau)
+    x_all = concat([tau] + ([pub["tau"]] if pub is not None else []))
+    log_x = would_be_log(x_all)
     log_axis_if_wide(ax_parts, "y", all_vals)
-    for ax in axes:
-        log_axis_if_wide(ax, "x", tau)
+    log_axis_if_wide(ax_parts, "x", x_all)
 
     hidden = 0
     for q, st in QUANTITY_STYLE.items():
@@ -195,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     leg = ax_parts.legend(handles=q_handles, frameon=False, loc="upper left")
     ax_parts.add_artist(leg)
-    ax_parts.legend(handles=comp_handles, frameon=False, loc="lower right")
+    ax_parts.legend(handles=comp_handles, frameon=False, loc="best", handlelength=3.2)
     tot_handles = [*q_handles]
     if pub is not None:
         tot_handles.append(published_handle("o", f"{PUBLISHED_LABEL} (same symbol shapes)"))
@@ -205,10 +205,8 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         rf"Fig. 13: transport coefficients vs optical depth, {omegaz_label(oz)}", fontsize=9.5
     )
-    fig.text(
-        0.5, 0.935, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
-    )
-    fig.tight_layout(rect=(0, 0.06, 1, 0.93))
+    fig.text(0.5, 0.915, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
+    fig.tight_layout(rect=(0, 0.06, 1, 0.915))
     stamp(fig, prov)
     save(fig, args.out, prov)
     print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")

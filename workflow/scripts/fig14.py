@@ -23,7 +23,6 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
-    PUBLISHED_LABEL,
     TAU_LABEL,
     WC_LABEL,
     ZETA_VARIANT_TEXT,
@@ -34,11 +33,12 @@ from _coefficients import (  # noqa: E402
     draw_published,
     gather,
     note,
+    omegaz_legend_handles,
     parse_args,
     published_for,
-    published_handle,
     published_path,
     read_published,
+    top_legend,
     would_be_log,
     zeta_names,
 )
@@ -47,7 +47,6 @@ from _common import (  # noqa: E402
     base_parser,
     load_steady,
     log_axis_if_wide,
-    omegaz_label,
     omegaz_style,
     ratio_err,
     save,
@@ -130,38 +129,15 @@ def main(argv: list[str] | None = None) -> int:
             ax.set_ylabel(f"{RATIOS[q]['label']}  (total coefficients)")
             if not np.isfinite(concat([data[oz][q][0] for oz in omegaz])).any():
                 note(ax, "no simulation ratios (missing coefficients)")
-    # label of the asymptote lines
-    for i, q in enumerate(RATIOS):
-        text = rf"{RATIOS[q]['label']} $\approx$ {RATIOS[q]['asymptote']:g}"
-        axes[i, 1].annotate(
-            rf"SSS01 text: {text} at large $\tau$",
-            xy=(0.02, RATIOS[q]["asymptote"]),
-            xycoords=("axes fraction", "data"),
-            xytext=(0, 3),
-            textcoords="offset points",
-            ha="left",
-            va="bottom",
-            fontsize=6.5,
-            color="0.4",
-        )
-
-    handles = [
-        Line2D(
-            [],
-            [],
-            color=omegaz_style(oz, k)["color"],
-            marker=omegaz_style(oz, k)["marker"],
-            ms=4,
-            label=f"simulation, {omegaz_label(oz)}",
-        )
-        for k, oz in enumerate(omegaz)
-    ]
-    handles += [
-        published_handle(omegaz_style(oz, k)["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
-        for k, oz in enumerate(omegaz)
-        if oz in pubs
-    ]
-    axes[0, 0].legend(handles=handles, frameon=False, loc="best", fontsize=7)
+    asymptote = Line2D(
+        [],
+        [],
+        color="0.55",
+        lw=0.8,
+        linestyle="--",
+        label=r"SSS01 text: large-$\tau$ values $\kappa/\nu\approx 4$, $\zeta/\nu\approx 2$",
+    )
+    handles, ncol = omegaz_legend_handles(omegaz, pubs, [asymptote])
     for ax, letter in zip(axes.flat, "abcd", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     axes[0, 0].set_title("vs optical depth", fontsize=8.5)
@@ -169,10 +145,9 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         r"Fig. 14: ratios of the transport coefficients $\kappa/\nu$ and $\zeta/\nu$", fontsize=9.5
     )
-    fig.text(
-        0.5, 0.935, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
-    )
-    fig.tight_layout(rect=(0, 0.055, 1, 0.935))
+    fig.text(0.5, 0.94, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
+    top = top_legend(fig, handles, y=0.925, ncol=ncol)
+    fig.tight_layout(rect=(0, 0.055, 1, top))
     stamp(fig, prov)
     save(fig, args.out, prov)
     print(f"fig14: zeta {args.zeta_variant}: {', '.join(args.out)}")

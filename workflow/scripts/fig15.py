@@ -29,7 +29,6 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
-    PUBLISHED_LABEL,
     TAU_LABEL,
     WC_LABEL,
     add_dataset_options,
@@ -39,10 +38,11 @@ from _coefficients import (  # noqa: E402
     draw_published,
     log_derivative,
     note,
+    omegaz_legend_handles,
     parse_args,
     published_for,
-    published_handle,
     read_published,
+    top_legend,
     would_be_log,
 )
 from _common import (  # noqa: E402
@@ -51,7 +51,6 @@ from _common import (  # noqa: E402
     base_parser,
     load_steady,
     log_axis_if_wide,
-    omegaz_label,
     omegaz_style,
     save,
     series,
@@ -124,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
                 if ntau < MIN_TAU or q not in ds
                 else "simulation: no finite values"
             )
-            note(ax, why, loc="lower right")
+            ax.set_title(why, loc="right", fontsize=7, color="#a04000")
         ax.axhline(1.0, color="0.6", lw=0.7, linestyle=":", zorder=0)
         ax.set_xlabel(TAU_LABEL)
         ax.set_ylabel(UPPER[q])
@@ -163,22 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_xlabel(WC_LABEL)
         ax.set_ylabel(f"{LOWER[base][0]} (local), {LOWER[base][1]} (nonlocal)", fontsize=8)
 
-    oz_handles = [
-        Line2D(
-            [],
-            [],
-            color=omegaz_style(oz, k)["color"],
-            marker=omegaz_style(oz, k)["marker"],
-            ms=4,
-            label=f"simulation, {omegaz_label(oz)}",
-        )
-        for k, oz in enumerate(omegaz)
-    ]
-    oz_handles += [
-        published_handle(omegaz_style(oz, k)["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
-        for k, oz in enumerate(omegaz)
-        if oz in pubs
-    ]
+    oz_handles, ncol = omegaz_legend_handles(omegaz, pubs)
     comp_handles = [
         Line2D(
             [],
@@ -192,14 +176,17 @@ def main(argv: list[str] | None = None) -> int:
         )
         for c in ("local", "nonlocal")
     ]
-    axes[0, 0].legend(handles=oz_handles, frameon=False, loc="upper left", fontsize=7)
     axes[1, 0].legend(handles=comp_handles, frameon=False, loc="best", handlelength=3.2)
-    for ax, letter in zip(axes.flat, "abcd", strict=True):
-        ax.set_title(f"({letter})", loc="left", fontsize=8.5)
-    axes[0, 0].set_title("totals vs optical depth", fontsize=8.5)
-    axes[1, 0].set_title("local and nonlocal parts vs impact frequency", fontsize=8.5)
+    for ax, letter, what in zip(
+        axes.flat,
+        "abcd",
+        ("totals", "totals", "local and nonlocal parts", "local and nonlocal parts"),
+        strict=True,
+    ):
+        ax.set_title(f"({letter}) {what}", loc="left", fontsize=8.5)
     fig.suptitle(r"Fig. 15: density derivatives of shear viscosity and pressure", fontsize=9.5)
-    fig.tight_layout(rect=(0, 0.055, 1, 0.97))
+    top = top_legend(fig, oz_handles, y=0.955, ncol=ncol)
+    fig.tight_layout(rect=(0, 0.055, 1, top))
     stamp(fig, prov)
     save(fig, args.out, prov)
     print(f"fig15: {', '.join(args.out)}")

@@ -22,7 +22,6 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
-    PUBLISHED_LABEL,
     TAU_LABEL,
     WC_LABEL,
     add_dataset_options,
@@ -32,10 +31,11 @@ from _coefficients import (  # noqa: E402
     draw_published,
     gather,
     note,
+    omegaz_legend_handles,
     parse_args,
     published_for,
-    published_handle,
     read_published,
+    top_legend,
     would_be_log,
 )
 from _common import (  # noqa: E402
@@ -43,7 +43,6 @@ from _common import (  # noqa: E402
     base_parser,
     load_steady,
     log_axis_if_wide,
-    omegaz_label,
     omegaz_style,
     save,
     series,
@@ -69,7 +68,6 @@ def main(argv: list[str] | None = None) -> int:
     ds = gather([(steady, ["wc_over_omega"]), (tderiv, list(QUANTITIES))])
     published = read_published(args.published)
     plt = setup_matplotlib()
-    from matplotlib.lines import Line2D
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
@@ -113,23 +111,7 @@ def main(argv: list[str] | None = None) -> int:
             ax.set_xlabel(TAU_LABEL if xname == "tau" else WC_LABEL)
             ax.set_ylabel(QUANTITIES[q])
 
-    handles = [
-        Line2D(
-            [],
-            [],
-            color=omegaz_style(oz, k)["color"],
-            marker=omegaz_style(oz, k)["marker"],
-            ms=4,
-            label=f"simulation, {omegaz_label(oz)}",
-        )
-        for k, oz in enumerate(omegaz)
-    ]
-    handles += [
-        published_handle(omegaz_style(oz, k)["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
-        for k, oz in enumerate(omegaz)
-        if oz in pubs
-    ]
-    axes[0, 0].legend(handles=handles, frameon=False, loc="best", fontsize=7)
+    handles, ncol = omegaz_legend_handles(omegaz, pubs)
     for ax, letter in zip(axes.flat, "abcdef", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     axes[0, 1].set_title("vs optical depth", fontsize=8.5)
@@ -138,7 +120,8 @@ def main(argv: list[str] | None = None) -> int:
         "Fig. 16: temperature derivatives of pressure, shear viscosity and net energy loss",
         fontsize=9.5,
     )
-    fig.tight_layout(rect=(0, 0.055, 1, 0.97))
+    top = top_legend(fig, handles, y=0.955, ncol=ncol)
+    fig.tight_layout(rect=(0, 0.055, 1, top))
     stamp(fig, prov)
     save(fig, args.out, prov)
     print(f"fig16: {', '.join(args.out)}")

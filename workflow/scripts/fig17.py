@@ -44,7 +44,6 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
     DISSIPATIVE_THEORIES,
-    PUBLISHED_LABEL,
     WC_LABEL,
     ZETA_VARIANT_TEXT,
     add_dataset_options,
@@ -56,11 +55,12 @@ from _coefficients import (  # noqa: E402
     garzo_dufty1999_ratios,
     gather,
     note,
+    omegaz_legend_handles,
     parse_args,
     published_for,
-    published_handle,
     published_path,
     read_published,
+    top_legend,
     would_be_log,
     zeta_names,
 )
@@ -69,7 +69,6 @@ from _common import (  # noqa: E402
     base_parser,
     load_steady,
     log_axis_if_wide,
-    omegaz_label,
     omegaz_style,
     ratio_err,
     save,
@@ -231,7 +230,7 @@ def main(argv: list[str] | None = None) -> int:
             color="0.45",
             lw=1.0,
             linestyle=":",
-            label=r"$e = 1$ (all three: first-Sonine Enskog)",
+            label=r"$e = 1$ (first-Sonine Enskog; the limit of every theory here)",
         )
         for key in theories:  # theory-major order: one legend column per theory
             for n, e in enumerate(args.restitution):
@@ -259,24 +258,8 @@ def main(argv: list[str] | None = None) -> int:
         ax_d.set_ylim(bottom=0.0 if q == "zeta" else None)
 
     # legends
-    sim_handles = [
-        Line2D(
-            [],
-            [],
-            color=omegaz_style(oz, k)["color"],
-            marker=omegaz_style(oz, k)["marker"],
-            ms=4,
-            lw=0.9,
-            label=f"simulation, {omegaz_label(oz)}",
-        )
-        for k, oz in enumerate(omegaz)
-    ]
-    pub_handles = [
-        published_handle(omegaz_style(oz, k)["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
-        for k, oz in enumerate(omegaz)
-        if oz in pubs
-    ]
-    axes[0, 0].legend(handles=sim_handles + pub_handles, frameon=False, loc="best", fontsize=6.5)
+    oz_handles, ncol = omegaz_legend_handles(omegaz, pubs)
+    top = top_legend(fig, oz_handles, y=0.958, ncol=ncol)
     axes[0, 1].annotate(
         rf"$w_c/\Omega = {WC_ASYMPTOTIC:g}$",
         xy=(WC_ASYMPTOTIC, 0.96),
@@ -330,13 +313,11 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         r"Fig. 17: $\kappa/\nu$ and $\zeta/\nu$, simulations vs dense-gas kinetic theory",
         fontsize=9.5,
-        y=0.988,
+        y=0.99,
     )
-    fig.text(
-        0.5, 0.962, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
-    )
+    fig.text(0.5, 0.966, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
     nleg = (len(labels) + 1) // 2
-    fig.subplots_adjust(left=0.1, right=0.98, top=0.915, bottom=0.1 + 0.012 * nleg)
+    fig.subplots_adjust(left=0.1, right=0.98, top=top - 0.048, bottom=0.1 + 0.012 * nleg)
     for i, title in enumerate(titles):  # row titles, centred over each row
         left, right = axes[i, 0].get_position(), axes[i, 1].get_position()
         fig.text(

@@ -621,6 +621,30 @@ def transport_sources(args) -> tuple[dict, list, list[str]]:
     return sources, datasets, notes
 
 
+def constant_temperature_dp_dtau(rows: list[dict], ds) -> bool:
+    """Turn Dp_Dtau into the constant-T derivative where Dp_DT is known (in place).
+
+    The steady states give the total derivative along the steady-state sequence,
+    dln p/dln tau = (dln p/dln tau)_T + Dp_DT dln T/dln tau. The hydrodynamic model
+    needs the partial one, and the published column is of that kind (it matches the
+    total derivative of the published p only after this correction). ``DT_Dtau`` comes
+    from the combined steady dataset. Returns whether any row was converted.
+    """
+    done = False
+    for row in rows:
+        d_t = _pick(ds, "DT_Dtau", row["omegaz_over_omega"], row["tau"])
+        d_t_err = _pick(ds, "DT_Dtau_err", row["omegaz_over_omega"], row["tau"])
+        dp_dt, dp_dt_err = row.get("Dp_DT", math.nan), row.get("Dp_DT_err", math.nan)
+        total, total_err = row.get("Dp_Dtau", math.nan), row.get("Dp_Dtau_err", math.nan)
+        if not all(_finite(x) for x in (d_t, dp_dt, total)):
+            continue
+        row["Dp_Dtau"] = total - dp_dt * d_t
+        terms = [total_err, d_t * dp_dt_err, dp_dt * d_t_err]
+        row["Dp_Dtau_err"] = math.sqrt(sum(x * x for x in terms if _finite(x)))
+        done = True
+    return done
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = base_parser(__doc__.splitlines()[0])
     parser.add_argument("--published", required=True, help="published Table I (CSV)")
@@ -658,6 +682,12 @@ def main(argv: list[str] | None = None) -> int:
             f"transport experiments: {', '.join(kinds)})"
         )
     rows = reproduced_rows(ds, args.omegaz, args.tau, sources)
+    if "Dp_DT" in sources and constant_temperature_dp_dtau(rows, ds):
+        info.notes.append(
+            "Dp_Dtau is the constant-T derivative: dln p/dln tau along the steady states "
+            "minus Dp_DT dln T/dln tau (the published column is of this kind); beta is the "
+            "derivative along the steady states, as in the paper"
+        )
     published = read_published(args.published)
     cmp_rows = comparison_rows(rows, published)
 
