@@ -801,3 +801,30 @@ def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
     )
     assert abs(mu["growth_rate"] - 0.0045) < 0.0003 and 80 < mu["wavelength"] < 100
     assert len(ours) == len(PUB_TAUS)
+
+
+def test_temperature_density_derivative_and_constant_t_conversion(tmp_path):
+    """T = tau^-0.5 and p = tau^1.5 T on the grid: DT_Dtau = -0.5 and the constant-T
+    Dp_Dtau = Dp_Dtau - Dp_DT DT_Dtau (with Dp_DT = 1 for p = tau T) recovers 1.5."""
+    taus = (0.5, 1.0, 2.0)
+    paths = []
+    for tau in taus:
+        T = tau**-0.5
+        vals = {"T": T, "p": tau * T * tau**0.5, "nu": tau, "gamma_sim": 2.25 * tau * tau}
+        paths.append(write(make_measured(3.6, tau, 1, vals), tmp_path / f"s{tau}.nc"))
+    ds = combine.combine_runs(paths)
+    np.testing.assert_allclose(ds["DT_Dtau"].values, -0.5, atol=1e-9)
+    np.testing.assert_allclose(ds["Dp_Dtau"].values, 1.0, atol=1e-9)  # total: p = tau
+    table1 = load_script("table1")
+    rows = [
+        {
+            "omegaz_over_omega": 3.6,
+            "tau": 1.0,
+            "Dp_Dtau": 1.0,
+            "Dp_Dtau_err": 0.01,
+            "Dp_DT": 1.0,
+            "Dp_DT_err": 0.0,
+        }
+    ]
+    assert table1.constant_temperature_dp_dtau(rows, ds)
+    assert abs(rows[0]["Dp_Dtau"] - 1.5) < 1e-9
