@@ -223,3 +223,15 @@ def test_analysis_dataset_of_tiny_run(tiny, tmp_path):
     assert args.func(args) == 0
     with xr.open_dataset(tmp_path / "a.nc") as ds:
         assert "onset_criterion" in ds.attrs and "git_commit" in ds.attrs
+
+
+def test_onset_decision_ignores_a_negligible_drift():
+    # e-folding time ~ 3e4 orbits: significant with tiny noise, but < 1 % growth in 400
+    t = np.arange(0, 400, 0.05)
+    rng = np.random.default_rng(1)
+    rms = np.exp(TWO_PI * 5e-6 * t) * (1 + 1e-4 * rng.standard_normal(t.size))
+    res = onset_decision(t, rms)
+    assert res["significance"] > 3 and res["growth_over_window"] < 0.05
+    assert not res["growing"]
+    res = onset_decision(t, rms, min_growth=0.0)
+    assert res["growing"]

@@ -180,12 +180,17 @@ def onset_decision(
     t_start: float | None = None,
     n_sigma: float = 3.0,
     block_orbits: float | None = 1.0,
+    min_growth: float = 0.05,
 ) -> dict:
     """Is the box rms <v_x^2>^(1/2) growing?
 
     Criterion: the least-squares growth rate of ln rms over the second half of the run
     (``t >= t_start``, default the midpoint between the first and last time), fitted
-    to 1-orbit block means, exceeds ``n_sigma`` (default 3) standard errors above 0.
+    to 1-orbit block means, exceeds ``n_sigma`` (default 3) standard errors above 0,
+    *and* the fitted growth over that window, rate x duration, exceeds ``min_growth``
+    (default 0.05, i.e. 5 % growth of the rms). The second condition keeps a
+    statistically significant but negligible drift (e.g. an e-folding time of 10^4
+    orbits in a 500-orbit run) from counting as overstability.
     The first half is skipped because the seed itself first decays (the seeded modes
     that are stable damp within a few orbits) and the layer readjusts.
 
@@ -198,15 +203,19 @@ def onset_decision(
     fit = growth_rates(t, np.asarray(rms, dtype=float), t_min=t_start, block_orbits=block_orbits)
     rate, err = float(fit["rate"]), float(fit["rate_err"])
     signif = rate / err if err > 0 else (math.inf if rate > 0 else 0.0)
+    duration = TWO_PI * (float(np.max(t)) - t_start)  # in 1/Omega, like the rate
+    growth = rate * duration
     return {
-        "growing": bool(rate > 0 and signif > n_sigma),
+        "growing": bool(rate > 0 and signif > n_sigma and growth > min_growth),
+        "growth_over_window": growth,
         "rate": rate,
         "rate_err": err,
         "efold_orbits": float(fit["efold_orbits"]),
         "significance": signif,
         "t_start": float(t_start),
         "criterion": f"least-squares d ln(rms v_x)/dt over t >= {t_start:g} orbits "
-        f"({block_orbits} orbit blocks) > {n_sigma:g} standard errors above 0",
+        f"({block_orbits} orbit blocks) > {n_sigma:g} standard errors above 0 and a "
+        f"fitted growth of ln(rms v_x) over that window > {min_growth:g}",
     }
 
 
@@ -318,6 +327,11 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         "rms_rate": (onset["rate"], "Omega", "growth rate of rms v_x (second half)"),
         "rms_rate_err": (onset["rate_err"], "Omega", "standard error of rms_rate"),
         "rms_significance": (onset["significance"], "1", "rms_rate / rms_rate_err"),
+        "rms_growth_over_window": (
+            onset["growth_over_window"],
+            "1",
+            "fitted growth of ln(rms v_x) over the second half",
+        ),
         "overlap_count": (float(ds["overlap_count"]), "1", "overlapping pairs found"),
     }
     for name, (value, units, long_name) in scalars.items():
