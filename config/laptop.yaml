@@ -1,13 +1,15 @@
 # ringsim workflow configuration: "laptop" statistics (a few CPU-hours on 2 cores).
 #
-# The paper's steady-state experiment at reduced statistics: N = 1000 particles, 15 + 45
-# orbits per run, two seeds, tau up to 4 for Omega_z/Omega = 1.0, 2.0, 3.6. This is the
+# The paper at reduced statistics: steady states with N = 1000 particles, 15 + 45 orbits,
+# two seeds, tau up to 5 for Omega_z/Omega = 1.0, 2.0, 3.6; transport runs with one seed;
+# the large-box onset surveys (100 orbits at Omega_z/Omega = 3.6, 500 at 1.0). This is the
 # configuration whose products are committed under figures/ (see each file's header).
+# About 1.8 CPU-hours (benchmarks/workflow_cost.py).
 # The full-statistics configuration is config/config.yaml (cluster-sized).
 #   snakemake --cores all --configfile config/laptop.yaml
 # Every key is set here: Snakemake merges a --configfile over config/config.yaml.
 
-run_label: "laptop (N=1000, 45 orbits averaged, 2 seeds)"
+run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 60 orbits x 1 seed)"
 paper_quality: true
 
 steady:
