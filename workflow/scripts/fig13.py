@@ -195,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     leg = ax_parts.legend(handles=q_handles, frameon=False, loc="upper left")
     ax_parts.add_artist(leg)
-    ax_parts.legend(handles=comp_handles, frameon=False, loc="lower right", handlelength=3.2)
+    ax_parts.legend(handles=comp_handles, frameon=False, loc="center left", handlelength=3.2)
     tot_handles = [*q_handles]
     if pub is not None:
         tot_handles.append(published_handle("o", f"{PUBLISHED_LABEL} (same symbol shapes)"))
