@@ -88,6 +88,14 @@ def load_table(path: str | os.PathLike, omegaz: float) -> list[stability.Coeffic
     return rows if len(rows) >= 2 else None
 
 
+def clamp_tau(table: Sequence[stability.Coefficients], tau: float) -> float:
+    """A realised box tau (N rounded) within 1 % outside the table is moved to its end."""
+    lo, hi = min(r.tau for r in table), max(r.tau for r in table)
+    if lo * 0.99 <= tau < lo or hi < tau <= hi * 1.01:
+        return min(max(tau, lo), hi)
+    return tau
+
+
 def box_modes(
     table: Sequence[stability.Coefficients],
     tau: float,
@@ -98,10 +106,11 @@ def box_modes(
 ) -> dict[str, np.ndarray] | None:
     """Predicted growth rate and frequency of the box modes lambda = L_x / k, k = 1..kmax.
 
-    None when ``tau`` is outside the table (no extrapolation).
+    None when ``tau`` is outside the table (no extrapolation; a realised tau within 1 %
+    of an end of the table uses that end).
     """
     try:
-        c = stability.interpolate(table, tau)
+        c = stability.interpolate(table, clamp_tau(table, tau))
     except ValueError:
         return None
     k = np.arange(1, kmax + 1)
@@ -170,7 +179,6 @@ def write_text(path: str | os.PathLike, text: str) -> None:
     tmp = out.with_name(f".{out.name}.tmp")
     tmp.write_text(text if text.endswith("\n") else text + "\n")
     os.replace(tmp, out)
-
 
 
 def plain_log_ticks(ax, axis: str = "y") -> None:

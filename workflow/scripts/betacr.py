@@ -51,6 +51,7 @@ from _overstability import (  # noqa: E402
     VARIANTS,
     box_modes,
     by_omegaz,
+    clamp_tau,
     fastest_box_mode,
     fastest_mode,
     fmt_err,
@@ -345,7 +346,7 @@ def figure(groups, results, tables_by_oz, prov, outputs):
             modes = box_modes(table, tau, lx, kmax) if table else None
             if modes is not None:
                 lam = np.geomspace(lx / kmax, lx, 200)
-                c = stability.interpolate(table, tau)
+                c = stability.interpolate(table, clamp_tau(table, tau))
                 g, _ = stability.growth_rate(c, 2 * np.pi / lam)
                 ax.plot(lam, g, color=colour, lw=1.2)
             rate = d["rate_early"].values

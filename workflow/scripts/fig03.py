@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, fmt_grid, save, setup_matplotlib, stamp  # noqa: E402
-from _overstability import load_analyses, load_table  # noqa: E402
+from _overstability import clamp_tau, load_analyses, load_table  # noqa: E402
 
 from ringsim import stability  # noqa: E402
 
@@ -67,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
             notes.append(f"{source}: no coefficients for this Omega_z")
             continue
         try:
-            c = stability.interpolate(table, tau)
+            c = stability.interpolate(table, clamp_tau(table, tau))
         except ValueError:
             notes.append(f"{source}: tau = {tau:.3g} outside its table")
             continue
