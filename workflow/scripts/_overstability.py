@@ -56,6 +56,17 @@ def fastest_mode(d: xr.Dataset, window: str = "early") -> dict[str, float]:
     }
 
 
+#: runs longer than this [orbits] are characterised by their second half, not 5-50 orbits
+LONG_RUN_ORBITS = 150.0
+
+
+def run_window(d: xr.Dataset) -> str:
+    """The fit window that characterises a run: ``early`` (5-50 orbits after the seed)
+    for runs up to :data:`LONG_RUN_ORBITS`, ``late`` (second half) for longer ones, whose
+    slow modes only emerge from the noise late (e.g. 500-orbit runs at Omega_z/Omega = 1)."""
+    return "early" if float(d["t_end"]) <= LONG_RUN_ORBITS else "late"
+
+
 def onset_bracket(runs: Sequence[xr.Dataset]) -> dict[str, float | str]:
     """Onset tau of a survey: between the last non-growing and the first growing run.
 

@@ -11,7 +11,8 @@ Per Omega_z/Omega of the onset surveys:
   the published Table I (``--published``) where they cover the tau range;
 * (iv) the large-box runs: the onset bracket (largest non-growing and smallest growing
   tau; criterion of ``ringsim onset``), beta there (from the steady tau grid), and per
-  surveyed tau the fastest-growing box mode (growth rate of |A_k| in the early window)
+  surveyed tau the fastest-growing box mode (growth rate of |A_k| 5-50 orbits after the
+  seed, or over the second half for runs longer than 150 orbits)
   next to the fastest box mode predicted by (iii).
 
 Outputs: a table (CSV with a ``table`` column: ``critical`` rows and ``survey`` rows;
@@ -61,6 +62,7 @@ from _overstability import (  # noqa: E402
     load_table,
     markdown_table,
     onset_bracket,
+    run_window,
     write_text,
 )
 
@@ -78,7 +80,12 @@ def beta_at(steady, omegaz: float, tau: float) -> float:
         return math.nan
     taus, values = row.tau.values, row.values
     ok = np.isfinite(values)
-    if ok.sum() < 2 or not (taus[ok].min() <= tau <= taus[ok].max()):
+    if ok.sum() < 2:
+        return math.nan
+    lo, hi = taus[ok].min(), taus[ok].max()
+    if lo * 0.99 <= tau <= hi * 1.01:  # realised box tau a hair outside: the end value
+        tau = min(max(tau, lo), hi)
+    else:
         return math.nan
     return float(np.interp(tau, taus[ok], values[ok]))
 
@@ -148,7 +155,7 @@ def analyse_group(omegaz, runs, tables, steady):
     survey = []
     for d in runs:
         tau = float(d["tau"])
-        fm = fastest_mode(d, "early")
+        fm = fastest_mode(d, run_window(d))
         row = {
             "table": "survey",
             "omegaz": omegaz,
@@ -349,8 +356,8 @@ def figure(groups, results, tables_by_oz, prov, outputs):
                 c = stability.interpolate(table, clamp_tau(table, tau))
                 g, _ = stability.growth_rate(c, 2 * np.pi / lam)
                 ax.plot(lam, g, color=colour, lw=1.2)
-            rate = d["rate_early"].values
-            err = d["rate_err_early"].values
+            rate = d[f"rate_{run_window(d)}"].values
+            err = d[f"rate_err_{run_window(d)}"].values
             ax.errorbar(
                 d["wavelength"].values,
                 rate,
@@ -367,12 +374,12 @@ def figure(groups, results, tables_by_oz, prov, outputs):
         ax.set_ylabel(r"growth rate [$\Omega$]")
         name = "ringsim" if source == "own" else "SSS01 Table I"
         ax.set_title(
-            f"({'abcdefgh'[2 * row]}) {omegaz_label(omegaz)}: runs (points, early window) "
+            f"({'abcdefgh'[2 * row]}) {omegaz_label(omegaz)}: runs (points) "
             f"vs (iii) with {name} coefficients (lines)",
             fontsize=7.5,
         )
         ax.legend(fontsize=6, ncol=2, loc="lower left")
-        ymax = np.nanmax([np.nanmax(d["rate_early"].values) for d in runs])
+        ymax = np.nanmax([np.nanmax(d[f"rate_{run_window(d)}"].values) for d in runs])
         ax.set_ylim(-max(0.01, 2 * abs(ymax)), max(0.004, 1.6 * ymax))
 
         ax = axes[row, 1]
@@ -394,7 +401,7 @@ def figure(groups, results, tables_by_oz, prov, outputs):
                     lw=1.2,
                     label=f"{label} [{'ringsim' if src == 'own' else 'SSS01'}]",
                 )
-        fm = [fastest_mode(d, "early") for d in runs]
+        fm = [fastest_mode(d, run_window(d)) for d in runs]
         grow = np.array([bool(int(d["growing"])) for d in runs])
         rate = np.array([f["rate"] for f in fm])
         err = np.array([f["rate_err"] for f in fm])
@@ -474,8 +481,10 @@ def main(argv: list[str] | None = None) -> int:
     notes = (
         "tau_cr: where the largest growth rate over the box wavelengths L_x/kmax..L_x "
         "first becomes positive (ringsim.stability.critical_tau); runs: onset criterion of "
-        "ringsim onset (rms v_x growing by > 3 standard errors over the second half); "
-        "run rates: fastest |A_k| in the early window (5-50 orbits after the seed); "
+        "ringsim onset (rms v_x growing by > 3 standard errors and by > 5 % over the "
+        "second half); "
+        "run rates: fastest |A_k| in the early window (5-50 orbits after the seed) for runs "
+        "of up to 150 orbits, over the second half for longer runs; "
         "predicted rates: fastest box mode of (iii). 'own' = this project's coefficients "
         "(results/stability/coefficients.csv), SSS01 = the published Table I."
     )

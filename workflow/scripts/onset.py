@@ -4,7 +4,8 @@ One row per Omega_z/Omega of the surveys: (left) the whole-box rms <v_x^2>^(1/2)
 orbit means, against time after the seed for every surveyed tau (solid: judged
 growing, dashed: not growing, by the criterion of ``ringsim onset``); (right) the growth
 rate of the rms over the second half of each run with its standard error, and the
-fastest |A_k| growth rate of the early window, against tau.
+fastest |A_k| growth rate (5-50 orbits after the seed, or the second half for runs longer
+than 150 orbits), against tau.
 
     python workflow/scripts/onset.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out onset.pdf --out onset.png ANALYSIS.nc ...
@@ -26,7 +27,14 @@ from _common import (  # noqa: E402
     setup_matplotlib,
     stamp,
 )
-from _overstability import by_omegaz, fastest_mode, load_analyses, onset_bracket, plain_log_ticks  # noqa: E402
+from _overstability import (  # noqa: E402
+    by_omegaz,
+    fastest_mode,
+    load_analyses,
+    onset_bracket,
+    plain_log_ticks,
+    run_window,
+)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -67,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
         tau = np.array([float(d["tau"]) for d in runs])
         rate = np.array([float(d["rms_rate"]) for d in runs])
         err = np.array([float(d["rms_rate_err"]) for d in runs])
-        fm = [fastest_mode(d, "early") for d in runs]
+        fm = [fastest_mode(d, run_window(d)) for d in runs]
         ax.errorbar(tau, rate, yerr=err, fmt="ko-", ms=4, lw=0.8, label="rms v_x, second half")
         ax.errorbar(
             tau,
@@ -77,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
             color="#d62728",
             ms=4,
             lw=0.8,
-            label="fastest |A_k|, 5-50 orbits",
+            label="fastest |A_k| (5-50 orbits; 2nd half if > 150 orbits)",
         )
         b = onset_bracket(runs)
         if np.isfinite(b["tau_low"]) and np.isfinite(b["tau_high"]):
