@@ -467,3 +467,27 @@ def test_tderiv_experiment(tmp_path):
     with pytest.raises(ValueError, match="perturbations"):
         cfg_args = _parse(tderiv, [*argv[:-2], "--perturbations", "1", "--out", str(out)])
         tderiv._main(cfg_args)
+
+
+def test_potential_energy_terms_of_the_heat_balance():
+    """W = Omega_z^2 tau <z c_z>, q_pot = (tau/2) Omega_z^2 (<z^2 c_x> - <z^2><c_x>)."""
+    from ringsim.experiments.heat import first_harmonic, potential_energy_terms
+    from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ, N_LOC
+
+    nz, dx, omegaz = 20, 2.0, 3.6
+    x = (np.arange(nz) + 0.5) * dx
+    k = 2 * np.pi / (nz * dx)
+    loc = np.zeros((nz, N_LOC))
+    count = 1000.0
+    loc[:, LOC_COUNT] = count
+    loc[:, LOC_ZCZ] = count * 0.01 * np.cos(k * x)  # <z c_z>
+    loc[:, LOC_Z2] = count * 2.0  # <z^2>
+    loc[:, LOC_C] = count * 0.1  # <c_x>
+    loc[:, LOC_Z2CX] = count * (0.2 + 0.3 * np.sin(k * x))  # <z^2 c_x>
+    tau = np.full(nz, 1.5)
+    out = potential_energy_terms(loc, tau, omegaz, dx)
+    np.testing.assert_allclose(out["W"], omegaz**2 * 1.5 * 0.01 * np.cos(k * x))
+    np.testing.assert_allclose(out["q_pot"], 0.5 * omegaz**2 * 1.5 * (0.3 * np.sin(k * x)))
+    # d_x q_pot of the sine is k times a cosine (centred differences: sin(k dx)/(k dx))
+    expected = 0.5 * omegaz**2 * 1.5 * 0.3 * np.sin(k * dx) / dx
+    assert abs(abs(first_harmonic(out["dqpot_dx"])) - expected) < 1e-9

@@ -35,6 +35,8 @@ LOC_COLUMNS = [
     "z",
     "z2",
     "mass",
+    "z_cz",
+    "z2_cx",
 ]
 COLL_COLUMNS = [
     "impacts",

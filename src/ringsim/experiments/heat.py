@@ -8,7 +8,10 @@ kappa_nonlocal are fitted to q = -kappa tau d_x T with d_x T from periodic centr
 differences (:func:`ringsim.transport.fit_heat_conductivity`); the errors are the
 standard errors of the same fits made on consecutive blocks of ``--block-orbits``.
 The per-zone energy balance tau nu [-(3/2) Omega + d_x du_y]^2 + d_x(tau kappa d_x T)
-- Gamma_sim is stored with its terms.
+- Gamma_sim is stored with its terms, and also with the exchange W with vertical
+potential energy (:func:`potential_energy_terms`), which the kinetic-only balance of
+SPEC 5.3 leaves out; ``balance_closure`` and ``balance_closure_potential`` give the
+fraction of the k = 1 net gain that the measured heat flux removes without and with W.
 
 The paper's variant for a constant eps_n (a small sinusoidal variation of eps_n) is not
 available: the restitution kernels have no position-dependent constant law.
@@ -32,10 +35,44 @@ from ringsim.experiments.common import (
     run_attributes,
     run_config_from_args,
 )
-from ringsim.transport import fit_heat_conductivity, time_averaged_profiles
+from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ
+from ringsim.transport import fit_heat_conductivity, periodic_derivative, time_averaged_profiles
 
 DEFAULT_AMPLITUDE = 0.2
 DEFAULT_BLOCK_ORBITS = 2.0
+
+
+def potential_energy_terms(
+    loc: np.ndarray, tau_zone: np.ndarray, omegaz: float, dx: float
+) -> dict[str, np.ndarray]:
+    """Vertical potential-energy terms of the per-zone energy balance.
+
+    In a vertically confined layer the kinetic energy exchanges with the potential energy
+    Omega_z^2 z^2 / 2, which is comparable to T per particle in a dense layer, and hot
+    zones are thicker. The kinetic-energy balance of a zone is then
+    G - Gamma - d_x q - W = 0 with the conversion rate W = Omega_z^2 tau <z c_z>; in a
+    steady state W = d_x q_pot with q_pot = (tau / 2) Omega_z^2 <z^2 c_x> (central in c_x).
+
+    Parameters
+    ----------
+    loc : ndarray, shape (n_zones, N_LOC)
+        Zone sums over the averaging window.
+    tau_zone : ndarray, shape (n_zones,)
+        Time-averaged zone optical depth.
+    omegaz, dx : float
+        Vertical frequency [Omega] and zone width [r].
+    """
+    count = loc[:, LOC_COUNT]
+    zcz = loc[:, LOC_ZCZ] / count
+    z2cx = loc[:, LOC_Z2CX] / count - (loc[:, LOC_Z2] / count) * (loc[:, LOC_C] / count)
+    w = omegaz**2 * tau_zone * zcz
+    q_pot = 0.5 * omegaz**2 * tau_zone * z2cx
+    return {"W": w, "q_pot": q_pot, "dqpot_dx": periodic_derivative(q_pot, dx)}
+
+
+def first_harmonic(profile: np.ndarray) -> complex:
+    """Complex amplitude of the k = 1 Fourier component of a periodic zone profile."""
+    return complex(np.fft.rfft(profile)[1] * 2.0 / profile.size)
 
 
 def run_heat(
@@ -122,6 +159,12 @@ def run_heat(
             fit[f"{name}_err"],
             {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
         )
+    window = np.array(sim.loc)[n_relax:].sum(axis=0)
+    pot = potential_energy_terms(window, mean["tau"], cfg.box.omegaz, dx)
+    net1 = first_harmonic(whole["balance_gain"] - mean["gamma"])
+    dq1 = -first_harmonic(whole["balance_heat_direct"])
+    closure = (dq1 / net1).real if net1 != 0 else float("nan")
+    closure_pot = (dq1 / (net1 - first_harmonic(pot["W"]))).real if net1 != 0 else float("nan")
     zone_vars = {
         "tau_zone": (mean["tau"], "1", "time-averaged zone optical depth"),
         "T_zone": (mean["T"], "(r Omega)^2", "time-averaged zone temperature"),
@@ -158,6 +201,21 @@ def run_heat(
             "r^2 Omega^3",
             "gain - d_x q - Gamma_sim",
         ),
+        "balance_potential": (
+            pot["W"],
+            "r^2 Omega^3",
+            "conversion to vertical potential energy W = Omega_z^2 tau <z c_z>",
+        ),
+        "q_potential_zone": (
+            pot["q_pot"],
+            "(r Omega)^3",
+            "radial flux of vertical potential energy (tau/2) Omega_z^2 <z^2 c_x>",
+        ),
+        "balance_residual_potential": (
+            whole["balance_residual_direct"] - pot["W"],
+            "r^2 Omega^3",
+            "gain - d_x q - Gamma_sim - W (kinetic-energy balance with the potential exchange)",
+        ),
     }
     for name, (values, u, long_name) in zone_vars.items():
         ds[name] = (("zone",), values, {"units": u, "long_name": long_name})
@@ -168,6 +226,16 @@ def run_heat(
     )
     ds = ds.assign_coords(block=np.arange(blocks["T"].shape[0]))
     scalars = {
+        "balance_closure": (
+            closure,
+            "1",
+            "k = 1 part of d_x q / (gain - Gamma_sim): 1 if the kinetic balance closes",
+        ),
+        "balance_closure_potential": (
+            closure_pot,
+            "1",
+            "k = 1 part of d_x q / (gain - Gamma_sim - W), with the potential-energy exchange",
+        ),
         "tau": (sim.tau, "1", "dynamical optical depth"),
         "omegaz": (cfg.box.omegaz, "1", "vertical frequency Omega_z / Omega"),
         "vc_ratio": (cfg.box.vc_ratio, "1", "v_c / v_B of the Bridges law"),

@@ -19,7 +19,9 @@ LOC_C2C = 11  # 3 columns: sum |c|^2 c_x, |c|^2 c_y, |c|^2 c_z
 LOC_Z = 14  # sum z
 LOC_Z2 = 15  # sum z^2
 LOC_MASS = 16  # sum m_i / mean mass (mass-weighted counts)
-N_LOC = 17
+LOC_ZCZ = 17  # sum z c_z (exchange of kinetic and vertical potential energy)
+LOC_Z2CX = 18  # sum z^2 c_x (radial transport of vertical potential energy)
+N_LOC = 19
 
 
 @njit(cache=True)
@@ -53,3 +55,5 @@ def sample_local(state, radius, mass, lx, loc):
         row[LOC_Z] += state[i, 2]
         row[LOC_Z2] += state[i, 2] * state[i, 2]
         row[LOC_MASS] += mass[i] / mean_mass
+        row[LOC_ZCZ] += state[i, 2] * cz
+        row[LOC_Z2CX] += state[i, 2] * state[i, 2] * cx
