@@ -165,6 +165,20 @@ def main(argv: list[str] | None = None) -> int:
         label=r"$-H^{\rm fit}_{\rm sim}=-\partial_x(\tau\kappa\,\partial_x T)$ (fitted $\kappa$)",
         zorder=5,
     )
+    has_pot = "balance_potential" in ds
+    if has_pot:
+        # kinetic-energy balance including the exchange with vertical potential energy
+        net_pot = net - f * ds.balance_potential.values
+        axb.plot(
+            x,
+            net_pot,
+            "D:",
+            ms=3.5,
+            color="#ff7f0e",
+            lw=1.2,
+            label=r"$G_{\rm sim}-\Gamma_{\rm sim}-W$ (with potential energy)",
+            zorder=3,
+        )
     rms = np.sqrt(np.nanmean(minus_heat_direct**2))
     axb.text(
         0.98,
@@ -172,13 +186,20 @@ def main(argv: list[str] | None = None) -> int:
         rf"rms $G-\Gamma+H$: {np.sqrt(np.nanmean(res_direct**2)):.2g} (measured $q$), "
         rf"{np.sqrt(np.nanmean(res_fit**2)):.2g} (fitted $\kappa$)"
         "\n"
-        rf"rms $H$ (measured $q$): {rms:.2g};  mean $\Gamma_{{\rm sim}}$: {np.nanmean(gamma):.3g}",
+        rf"rms $H$ (measured $q$): {rms:.2g};  mean $\Gamma_{{\rm sim}}$: {np.nanmean(gamma):.3g}"
+        + (
+            "\n"
+            + rf"k=1 closure $\partial_x q/(G-\Gamma)$: {scalar(ds, 'balance_closure'):.2f}; "
+            + rf"with W: {scalar(ds, 'balance_closure_potential'):.2f}"
+            if has_pot
+            else ""
+        ),
         transform=axb.transAxes,
         ha="right",
         va="bottom",
         fontsize=6.8,
     )
-    vals = np.concatenate([net, minus_heat, minus_heat_direct])
+    vals = np.concatenate([net, minus_heat, minus_heat_direct] + ([net_pot] if has_pot else []))
     m = np.nanmax(np.abs(vals))
     if err.get("net") is not None:
         m = max(m, np.nanmax(np.abs(net) + err["net"]))
