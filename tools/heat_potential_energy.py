@@ -15,8 +15,11 @@ q_pot = (tau / 2) Omega_z^2 <z^2 c_x> (equal in a steady state):
 
     G - Gamma - W = d_x q,    G - Gamma = d_x (q + q_pot).
 
-The ``closure`` numbers are d_x q / (right-hand side): 1 means the balance closes. The
-zone sums of the engine do not record z c_z or z^2 c_x yet, hence this separate script.
+The ``closure`` numbers are d_x q / (right-hand side): 1 means the balance closes.
+Caveat: sampling only at interval ends (every 0.05 orbit) aliases the fast vertical
+oscillation at large Omega_z/Omega (its mean W is then not zero); ``ringsim heat`` now
+samples z c_z and z^2 c_x every frame and stores ``balance_closure_potential``, which
+supersedes this check.
 """
 
 from __future__ import annotations
