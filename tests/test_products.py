@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from ringsim import combine
+from ringsim import combine, stability
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
@@ -273,41 +273,35 @@ def _read_csv(path):
     return comments, rows
 
 
+TABLE1_OUTPUTS = {
+    "--out-csv": "table1.csv",
+    "--out-md": "table1.md",
+    "--out-tex": "table1.tex",
+    "--out-comparison-csv": "cmp.csv",
+    "--out-comparison-md": "cmp.md",
+}
+
+
+def run_table1_script(
+    out,
+    steady,
+    *options,
+    omegaz=("3.6", "2.0", "1.0"),
+    tau=("0.25", "1.0"),
+    quality="--not-paper-quality",
+):
+    """Run workflow/scripts/table1.py into ``out``; returns {file name: path}."""
+    f = {name: out / name for name in TABLE1_OUTPUTS.values()}
+    argv = ["--config", "config/ci.yaml", "--label", "synthetic", quality]
+    argv += ["--published", str(PUBLISHED), "--omegaz", *omegaz, "--tau", *tau, *options]
+    for option, name in TABLE1_OUTPUTS.items():
+        argv += [option, str(f[name])]
+    assert load_script("table1").main([*argv, *steady]) == 0
+    return f
+
+
 def test_table1_products(steady_files, tmp_path):
-    table1 = load_script("table1")
-    out = tmp_path / "figures"
-    names = ["table1.csv", "table1.md", "table1.tex", "cmp.csv", "cmp.md"]
-    f = {n: out / n for n in names}
-    rc = table1.main(
-        [
-            "--config",
-            "config/ci.yaml",
-            "--label",
-            "synthetic",
-            "--not-paper-quality",
-            "--published",
-            str(PUBLISHED),
-            "--omegaz",
-            "3.6",
-            "2.0",
-            "1.0",
-            "--tau",
-            "0.25",
-            "1.0",
-            "--out-csv",
-            str(f["table1.csv"]),
-            "--out-md",
-            str(f["table1.md"]),
-            "--out-tex",
-            str(f["table1.tex"]),
-            "--out-comparison-csv",
-            str(f["cmp.csv"]),
-            "--out-comparison-md",
-            str(f["cmp.md"]),
-            *steady_files.values(),
-        ]
-    )
-    assert rc == 0
+    f = run_table1_script(tmp_path / "figures", list(steady_files.values()))
     # provenance in every format
     commit = combine.git_commit()
     for name, mark in (
@@ -491,45 +485,21 @@ def table1_transport_inputs(tmp_path, change=None):
 
 
 def run_table1(tmp_path, files, *extra):
-    table1 = load_script("table1")
-    out = tmp_path / "out"
-    f = {n: out / n for n in ("t.csv", "t.md", "t.tex", "c.csv", "c.md")}
-    rc = table1.main(
-        [
-            "--config",
-            "config/ci.yaml",
-            "--label",
-            "synthetic",
-            "--paper-quality",
-            "--published",
-            str(PUBLISHED),
-            "--omegaz",
-            "3.6",
-            "1.0",
-            "--tau",
-            *map(str, PUB_TAUS),
-            "--bulk",
-            *files["bulk"],
-            "--heat",
-            *files["heat"],
-            "--tderiv",
-            *files["tderiv"],
-            *extra,
-            "--out-csv",
-            str(f["t.csv"]),
-            "--out-md",
-            str(f["t.md"]),
-            "--out-tex",
-            str(f["t.tex"]),
-            "--out-comparison-csv",
-            str(f["c.csv"]),
-            "--out-comparison-md",
-            str(f["c.md"]),
-            *files["steady"],
-        ]
+    """Table I with the transport columns of ``files`` (Omega_z 3.6 and 1.0, published tau);
+    outputs t.csv, t.md, t.tex (the table) and c.csv, c.md (the comparison)."""
+    opts = ["--bulk", *files["bulk"], "--heat", *files["heat"], "--tderiv", *files["tderiv"]]
+    f = run_table1_script(
+        tmp_path / "out",
+        files["steady"],
+        *opts,
+        *extra,
+        omegaz=("3.6", "1.0"),
+        tau=tuple(map(str, PUB_TAUS)),
+        quality="--paper-quality",
     )
-    assert rc == 0
-    return f
+    short = {"table1.csv": "t.csv", "table1.md": "t.md", "table1.tex": "t.tex"}
+    short.update({"cmp.csv": "c.csv", "cmp.md": "c.md"})
+    return {short[k]: v for k, v in f.items()}
 
 
 def test_table1_transport_columns_match_published(tmp_path):
@@ -545,20 +515,8 @@ def test_table1_transport_columns_match_published(tmp_path):
 
     comments, cmp_rows = _read_csv(f["c.csv"])
     quantities = {r["quantity"] for r in cmp_rows}
-    assert quantities == {
-        "wc_over_omega",
-        "T",
-        "p",
-        "pl_over_p",
-        "nu",
-        "zeta",
-        "kappa",
-        "Dp_Dtau",
-        "beta",
-        "Dp_DT",
-        "Dnu_DT",
-        "E_T",
-    }
+    # every coefficient column of the published table (ringsim.stability's layout)
+    assert quantities == set(stability.TABLE_COLUMNS) - {"omegaz_over_omega", "tau"}
     assert len(cmp_rows) == 10 * 12
     for r in cmp_rows:
         assert float(r["deviation"]) == pytest.approx(0.0, abs=1e-9), r

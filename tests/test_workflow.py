@@ -23,6 +23,23 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 SNAKEFILE = REPO / "Snakefile"
 CONFIGS = {name: REPO / "config" / f"{name}.yaml" for name in ("config", "ci")}
+#: figures of the transport and overstability experiments (one rule each)
+NEW_FIGURES = (
+    "fig02c",
+    "fig03",
+    "fig04b",
+    "fig07",
+    "fig08",
+    "fig09",
+    "fig10",
+    "fig13",
+    "fig14",
+    "fig15",
+    "fig16",
+    "fig17",
+    "onset",
+    "betacr",
+)
 PRODUCTS = [
     "figures/table1.csv",
     "figures/table1.md",
@@ -38,26 +55,7 @@ PRODUCTS = [
     "figures/table2.csv",
     "figures/table2.md",
     "figures/table2.tex",
-    *(
-        f"figures/{name}.{ext}"
-        for name in (
-            "fig02c",
-            "fig03",
-            "fig04b",
-            "fig07",
-            "fig08",
-            "fig09",
-            "fig10",
-            "fig13",
-            "fig14",
-            "fig15",
-            "fig16",
-            "fig17",
-            "onset",
-            "betacr",
-        )
-        for ext in ("pdf", "png")
-    ),
+    *(f"figures/{name}.{ext}" for name in NEW_FIGURES for ext in ("pdf", "png")),
     "figures/betacr.csv",
     "figures/betacr.md",
     "figures/betacr.tex",
@@ -148,24 +146,7 @@ def test_dry_run(name, tmp_path):
         (oz, os_cfg["fig04b"]["tau"], os_cfg["fig04b"]["lx"]) for oz in os_cfg["fig04b"]["omegaz"]
     }
     assert counts["overstability_simulate"] == len(runs)
-    for rule in (
-        "table2",
-        "fig02c",
-        "fig03",
-        "fig04b",
-        "onset",
-        "betacr",
-        "coefficients",
-        "fig07",
-        "fig08",
-        "fig09",
-        "fig10",
-        "fig13",
-        "fig14",
-        "fig15",
-        "fig16",
-        "fig17",
-    ):
+    for rule in ("table2", "coefficients", *NEW_FIGURES):
         assert counts[rule] == 1, rule
     assert not (tmp_path / "results").exists()
 

@@ -252,6 +252,8 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
     """
     import xarray as xr
 
+    from ringsim.experiments.common import add_variables
+
     t = ds["t"].values
     after = t > 0
     t, amp, rms = t[after], ds["amp_k"].values[after], ds["rms_vx"].values[after]
@@ -334,8 +336,7 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         ),
         "overlap_count": (float(ds["overlap_count"]), "1", "overlapping pairs found"),
     }
-    for name, (value, units, long_name) in scalars.items():
-        out[name] = ((), value, {"units": units, "long_name": long_name})
+    add_variables(out, scalars)
     for name, (w0, w1) in windows.items():
         out[f"window_{name}"] = (
             ("bound",),

@@ -283,14 +283,20 @@ def log_derivative(
 
 
 # --------------------------------------------------------------------------- plotting
-def draw(ax, x, y, yerr=None, xerr=None, *, log_y=False, log_x=False, **kw) -> np.ndarray:
-    """Error-bar plot of the finite points (positive ones on log axes); returns y shown."""
+def _plottable(x, y, log_x: bool, log_y: bool):
+    """(x, y, mask) with the mask of the finite points (positive ones on log axes)."""
     x, y = np.asarray(x, float), np.asarray(y, float)
     ok = np.isfinite(x) & np.isfinite(y)
     if log_y:
         ok &= y > 0
     if log_x:
         ok &= x > 0
+    return x, y, ok
+
+
+def draw(ax, x, y, yerr=None, xerr=None, *, log_y=False, log_x=False, **kw) -> np.ndarray:
+    """Error-bar plot of the finite points (positive ones on log axes); returns y shown."""
+    x, y, ok = _plottable(x, y, log_x, log_y)
     if not ok.any():
         return np.array([])
 
@@ -310,12 +316,7 @@ def draw(ax, x, y, yerr=None, xerr=None, *, log_y=False, log_x=False, **kw) -> n
 
 def draw_published(ax, x, y, marker: str, *, log_y=False, log_x=False, label=None) -> np.ndarray:
     """Published values: open grey symbols, no line."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    ok = np.isfinite(x) & np.isfinite(y)
-    if log_y:
-        ok &= y > 0
-    if log_x:
-        ok &= x > 0
+    x, y, ok = _plottable(x, y, log_x, log_y)
     if not ok.any():
         return np.array([])
     ax.plot(

@@ -240,6 +240,13 @@ def save(fig, outputs: Sequence[str], prov: Provenance) -> None:
         os.replace(tmp, out)
 
 
+def finish(fig, prov: Provenance, outputs: Sequence[str], rect=(0, 0.05, 1, 1)) -> None:
+    """Lay out the figure inside ``rect`` (room for the footer), stamp provenance, save."""
+    fig.tight_layout(rect=rect)
+    stamp(fig, prov)
+    save(fig, outputs, prov)
+
+
 def log_axis_if_wide(ax, axis: str, values) -> None:
     """Logarithmic axis when the positive values span more than a factor 8.
 

@@ -41,12 +41,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     fmt_grid,
     load_steady,
     omegaz_label,
-    save,
     setup_matplotlib,
-    stamp,
 )
 from _overstability import (  # noqa: E402
     VARIANTS,
@@ -443,9 +442,7 @@ def figure(groups, results, tables_by_oz, prov, outputs):
             color="0.4",
         )
         ax.legend(fontsize=5.5, loc="lower right", ncol=1)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    stamp(fig, prov)
-    save(fig, outputs, prov)
+    finish(fig, prov, outputs, rect=(0, 0.05, 1, 1))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -20,7 +20,7 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, fmt_grid, save, setup_matplotlib, stamp  # noqa: E402
+from _common import Provenance, base_parser, finish, fmt_grid, setup_matplotlib  # noqa: E402
 
 PANELS = [
     ("tau_zone", r"$\tau$"),
@@ -60,9 +60,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{ds.attrs['ly']:g} r: one orbit after {t[last[0]]:.0f} orbits",
         fontsize=8,
     )
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
     print(f"wrote {', '.join(args.out)}")
     return 0
 

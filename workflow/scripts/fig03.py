@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, fmt_grid, save, setup_matplotlib, stamp  # noqa: E402
+from _common import Provenance, base_parser, finish, fmt_grid, setup_matplotlib  # noqa: E402
 from _overstability import clamp_tau, load_analyses, load_table  # noqa: E402
 
 from ringsim import stability  # noqa: E402
@@ -96,9 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     if notes:
         ax.text(0.02, 0.02, "; ".join(notes), transform=ax.transAxes, fontsize=6, color="0.4")
     ax.legend(fontsize=6.5, loc="upper right")
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
     print(f"wrote {', '.join(args.out)}")
     return 0
 

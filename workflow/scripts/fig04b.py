@@ -19,11 +19,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     fmt_grid,
     omegaz_style,
-    save,
     setup_matplotlib,
-    stamp,
 )
 from _overstability import load_analyses, plain_log_ticks  # noqa: E402
 
@@ -60,9 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         fontsize=8,
     )
     ax.legend(fontsize=7)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
     print(f"wrote {', '.join(args.out)}")
     return 0
 

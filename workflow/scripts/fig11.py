@@ -21,14 +21,13 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_label,
     omegaz_style,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 P_LABEL = r"$p/\tau$  $[(r\Omega)^2]$"
@@ -164,9 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         r"Fig. 11: steady state vs optical depth $\tau$ and impact frequency $w_c$", fontsize=9.5
     )
-    fig.tight_layout(rect=(0, 0.055, 1, 0.97))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, 0.97))
     print(f"fig11: {', '.join(args.out)}")
     return 0
 

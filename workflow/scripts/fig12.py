@@ -21,15 +21,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_label,
     omegaz_style,
     ratio_err,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 AXIS_STYLE = {"c1": "-", "c2": "--", "c3": ":"}
@@ -117,9 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     for ax, letter in zip(axes.flat, "abcdef", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     fig.suptitle("Fig. 12: shape and orientation of the velocity dispersion tensor", fontsize=9.5)
-    fig.tight_layout(rect=(0, 0.055, 1, 0.97))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, 0.97))
     print(f"fig12: {', '.join(args.out)}")
     return 0
 

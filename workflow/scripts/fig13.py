@@ -44,13 +44,12 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_label,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 #: colour, marker and symbol of each coefficient
@@ -206,9 +205,7 @@ def main(argv: list[str] | None = None) -> int:
         rf"Fig. 13: transport coefficients vs optical depth, {omegaz_label(oz)}", fontsize=9.5
     )
     fig.text(0.5, 0.915, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
-    fig.tight_layout(rect=(0, 0.06, 1, 0.915))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
     print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")
     return 0
 

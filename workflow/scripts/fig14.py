@@ -45,14 +45,13 @@ from _coefficients import (  # noqa: E402
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_style,
     ratio_err,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 RATIOS = {
@@ -147,9 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     fig.text(0.5, 0.94, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
     top = top_legend(fig, handles, y=0.925, ncol=ncol)
-    fig.tight_layout(rect=(0, 0.055, 1, top))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
     print(f"fig14: zeta {args.zeta_variant}: {', '.join(args.out)}")
     return 0
 

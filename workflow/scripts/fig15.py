@@ -49,13 +49,12 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_style,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 MIN_TAU = 3
@@ -186,9 +185,7 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_title(f"({letter}) {what}", loc="left", fontsize=8.5)
     fig.suptitle(r"Fig. 15: density derivatives of shear viscosity and pressure", fontsize=9.5)
     top = top_legend(fig, oz_handles, y=0.955, ncol=ncol)
-    fig.tight_layout(rect=(0, 0.055, 1, top))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
     print(f"fig15: {', '.join(args.out)}")
     return 0
 

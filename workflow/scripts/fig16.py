@@ -41,13 +41,12 @@ from _coefficients import (  # noqa: E402
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     load_steady,
     log_axis_if_wide,
     omegaz_style,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 QUANTITIES = {
@@ -121,9 +120,7 @@ def main(argv: list[str] | None = None) -> int:
         fontsize=9.5,
     )
     top = top_legend(fig, handles, y=0.955, ncol=ncol)
-    fig.tight_layout(rect=(0, 0.055, 1, top))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
     print(f"fig16: {', '.join(args.out)}")
     return 0
 

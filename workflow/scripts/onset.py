@@ -22,10 +22,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (  # noqa: E402
     Provenance,
     base_parser,
+    finish,
     omegaz_label,
-    save,
     setup_matplotlib,
-    stamp,
 )
 from _overstability import (  # noqa: E402
     by_omegaz,
@@ -95,9 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_ylabel(r"growth rate [$\Omega$]")
         ax.set_title(f"({'abcdefgh'[2 * row + 1]}) growth rates; onset: {b['status']}", fontsize=8)
         ax.legend(fontsize=6)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
     print(f"wrote {', '.join(args.out)}")
     return 0
 

@@ -31,11 +31,16 @@ from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_common_options,
+    add_fit_results,
+    add_variables,
+    fit_summary,
     orbits_to_intervals,
     positive_float,
     raw_dataset,
     run_attributes,
     run_config_from_args,
+    run_diagnostics,
+    runner_options,
 )
 from ringsim.io import read_netcdf
 from ringsim.transport import fit_bulk_viscosity, steady_pressure_relation, zone_profiles
@@ -237,21 +242,16 @@ def run_bulk(
             smoothed[f"{name}_err"],
             {"units": "r^2 Omega", "long_name": f"standard error of {name}_smoothed"},
         )
-    zeta_units = "r^2 Omega"
-    for name, long_name in (
-        ("zeta", "kinematic bulk viscosity"),
-        ("zeta_local", "local kinematic bulk viscosity"),
-        ("zeta_nonlocal", "nonlocal kinematic bulk viscosity"),
-    ):
-        ds[name] = ((), plain[name], {"units": zeta_units, "long_name": long_name})
-        ds[f"{name}_err"] = (
-            (),
-            plain[f"{name}_err"],
-            {
-                "units": zeta_units,
-                "long_name": f"standard error of {name} ({plain['error_method']})",
-            },
-        )
+    units = "r^2 Omega"
+    add_fit_results(
+        ds,
+        plain,
+        {
+            "zeta": (units, "kinematic bulk viscosity"),
+            "zeta_local": (units, "local kinematic bulk viscosity"),
+            "zeta_nonlocal": (units, "nonlocal kinematic bulk viscosity"),
+        },
+    )
     for name in ("offset_local", "offset_nonlocal"):
         ds[name] = (
             (),
@@ -273,8 +273,7 @@ def run_bulk(
         "p_c_local_zone": (pcl(prof["tau"]), "(r Omega)^2", "steady p_local at zone tau"),
         "p_c_nonlocal_zone": (pcnl(prof["tau"]), "(r Omega)^2", "steady p_nonlocal at zone tau"),
     }
-    for name, (values, units, long_name) in zone_vars.items():
-        ds[name] = (("interval", "zone"), values, {"units": units, "long_name": long_name})
+    add_variables(ds, zone_vars, ("interval", "zone"))
     ds["kick_index"] = (
         ("interval",),
         kick_index,
@@ -301,12 +300,9 @@ def run_bulk(
             "(r Omega)^2",
             "mean zone temperature after the relaxation",
         ),
-        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
-        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
-        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+        **run_diagnostics(sim),
     }
-    for name, (value, units, long_name) in scalars.items():
-        ds[name] = ((), value, {"units": units, "long_name": long_name})
+    add_variables(ds, scalars)
     return ds, runner
 
 
@@ -315,7 +311,6 @@ def _main(args: argparse.Namespace) -> int:
     steady = None
     if args.steady:
         steady = steady_relation_from_dataset(args.steady, args.omegaz, args.vc_ratio)
-    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
     ds, runner = run_bulk(
         cfg,
         args.orbits,
@@ -325,15 +320,13 @@ def _main(args: argparse.Namespace) -> int:
         steady=steady,
         aux_spread=args.aux_spread,
         aux_orbits=args.aux_orbits,
-        checkpoint=checkpoint,
-        checkpoint_every=args.checkpoint_every,
-        progress=args.progress,
+        **runner_options(args),
     )
     runner.publish(ds, args.out)
     print(
-        f"[ringsim] wrote {args.out}: zeta = {float(ds['zeta']):.4g} +- "
-        f"{float(ds['zeta_err']):.2g} (local {float(ds['zeta_local']):.4g}, nonlocal "
-        f"{float(ds['zeta_nonlocal']):.4g}), overlaps = {int(ds['overlap_count'])}",
+        f"[ringsim] wrote {args.out}: "
+        f"{fit_summary(ds, ('zeta', 'zeta_local', 'zeta_nonlocal', 'zeta_smoothed'))}, "
+        f"overlaps = {int(ds['overlap_count'])}",
         file=sys.stdout,
     )
     return 0

@@ -240,6 +240,52 @@ class Runner:
         self.finish()
 
 
+def runner_options(args: argparse.Namespace) -> dict:
+    """Checkpoint and progress keywords of the run functions from the common CLI options."""
+    return {
+        "checkpoint": args.checkpoint or f"{args.out}.ckpt.npz",
+        "checkpoint_every": args.checkpoint_every,
+        "progress": args.progress,
+    }
+
+
+def add_variables(ds: xr.Dataset, variables: dict, dims: tuple[str, ...] = ()) -> xr.Dataset:
+    """Add ``{name: (values, units, long_name)}`` to ``ds`` (in place) with dimensions ``dims``."""
+    for name, (values, units, long_name) in variables.items():
+        ds[name] = (dims, values, {"units": units, "long_name": long_name})
+    return ds
+
+
+def add_fit_results(ds: xr.Dataset, fit: dict, names: dict) -> xr.Dataset:
+    """Add fitted scalars ``{name: (units, long_name)}`` from ``fit`` with their ``_err``.
+
+    ``fit`` holds ``name`` and ``name_err`` for each and ``error_method`` (how the errors
+    were estimated, written into the error's long_name).
+    """
+    for name, (units, long_name) in names.items():
+        ds[name] = ((), fit[name], {"units": units, "long_name": long_name})
+        ds[f"{name}_err"] = (
+            (),
+            fit[f"{name}_err"],
+            {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
+        )
+    return ds
+
+
+def run_diagnostics(sim: Simulation) -> dict:
+    """Overlap and wall-time scalars of a finished run, ``{name: (value, units, long_name)}``."""
+    return {
+        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
+        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
+        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+    }
+
+
+def fit_summary(ds: xr.Dataset, names: tuple[str, ...], fmt: str = ".4g") -> str:
+    """``name = value +- error`` for each name, comma separated (for the CLI's last line)."""
+    return ", ".join(f"{n} = {float(ds[n]):{fmt}} +- {float(ds[f'{n}_err']):.2g}" for n in names)
+
+
 def _jsonable(obj):
     import json
 

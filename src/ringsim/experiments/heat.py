@@ -30,10 +30,15 @@ from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_common_options,
+    add_fit_results,
+    add_variables,
+    fit_summary,
     orbits_to_intervals,
     raw_dataset,
     run_attributes,
     run_config_from_args,
+    run_diagnostics,
+    runner_options,
 )
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ
 from ringsim.transport import fit_heat_conductivity, periodic_derivative, time_averaged_profiles
@@ -147,18 +152,19 @@ def run_heat(
     config = {"run": cfg.to_dict(), **settings, "block_orbits": block_orbits}
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw
+    # values from the whole window (ratios of sums), errors from the blocks
     units = "r^2 Omega"
-    for name, long_name in (
-        ("kappa", "kinematic heat conductivity"),
-        ("kappa_local", "local kinematic heat conductivity"),
-        ("kappa_nonlocal", "nonlocal kinematic heat conductivity"),
-    ):
-        ds[name] = ((), whole[name], {"units": units, "long_name": long_name})
-        ds[f"{name}_err"] = (
-            (),
-            fit[f"{name}_err"],
-            {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
-        )
+    names = ("kappa", "kappa_local", "kappa_nonlocal")
+    quoted = {**{n: whole[n] for n in names}, **{f"{n}_err": fit[f"{n}_err"] for n in names}}
+    add_fit_results(
+        ds,
+        {**quoted, "error_method": fit["error_method"]},
+        {
+            "kappa": (units, "kinematic heat conductivity"),
+            "kappa_local": (units, "local kinematic heat conductivity"),
+            "kappa_nonlocal": (units, "nonlocal kinematic heat conductivity"),
+        },
+    )
     window = np.array(sim.loc)[n_relax:].sum(axis=0)
     pot = potential_energy_terms(window, mean["tau"], cfg.box.omegaz, dx)
     net1 = first_harmonic(whole["balance_gain"] - mean["gamma"])
@@ -217,8 +223,7 @@ def run_heat(
             "gain - d_x q - Gamma_sim - W (kinetic-energy balance with the potential exchange)",
         ),
     }
-    for name, (values, u, long_name) in zone_vars.items():
-        ds[name] = (("zone",), values, {"units": u, "long_name": long_name})
+    add_variables(ds, zone_vars, ("zone",))
     ds["T_zone_blocks"] = (
         ("block", "zone"),
         blocks["T"],
@@ -244,12 +249,9 @@ def run_heat(
         "seed": (cfg.seed, "1", "random seed"),
         "orbits": (orbits, "orbit", "orbits averaged"),
         "T_mean": (float(np.mean(mean["T"])), "(r Omega)^2", "mean zone temperature"),
-        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
-        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
-        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+        **run_diagnostics(sim),
     }
-    for name, (value, u, long_name) in scalars.items():
-        ds[name] = ((), value, {"units": u, "long_name": long_name})
+    add_variables(ds, scalars)
     return ds, runner
 
 
@@ -257,21 +259,16 @@ def _main(args: argparse.Namespace) -> int:
     law = "bridges_x" if args.law == "bridges" else args.law
     args.law = law
     cfg = run_config_from_args(args, amplitude=args.amplitude)
-    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
     ds, runner = run_heat(
-        cfg,
-        args.orbits,
-        args.relax,
-        block_orbits=args.block_orbits,
-        checkpoint=checkpoint,
-        checkpoint_every=args.checkpoint_every,
-        progress=args.progress,
+        cfg, args.orbits, args.relax, block_orbits=args.block_orbits, **runner_options(args)
     )
     runner.publish(ds, args.out)
     print(
-        f"[ringsim] wrote {args.out}: kappa = {float(ds['kappa']):.4g} +- "
-        f"{float(ds['kappa_err']):.2g} (local {float(ds['kappa_local']):.4g}, nonlocal "
-        f"{float(ds['kappa_nonlocal']):.4g}), overlaps = {int(ds['overlap_count'])}",
+        f"[ringsim] wrote {args.out}: "
+        f"{fit_summary(ds, ('kappa', 'kappa_local', 'kappa_nonlocal'))}, "
+        f"energy-balance closure {float(ds['balance_closure']):.2f} "
+        f"(with potential energy {float(ds['balance_closure_potential']):.2f}), "
+        f"overlaps = {int(ds['overlap_count'])}",
         file=sys.stdout,
     )
     return 0

@@ -45,6 +45,7 @@ from ringsim.experiments.common import (
     orbits_to_intervals,
     raw_dataset,
     run_attributes,
+    runner_options,
 )
 from ringsim.kernels.sampling import LOC_AREA, LOC_C, LOC_CC, LOC_COUNT, LOC_Z2
 
@@ -362,7 +363,6 @@ def _dataset(
 
 
 def _main(args: argparse.Namespace) -> int:
-    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
     keep = {"auto": None, "yes": True, "no": False}[args.raw]
     ds, runner = run_overstability_full(
         omegaz=args.omegaz,
@@ -381,9 +381,7 @@ def _main(args: argparse.Namespace) -> int:
         epsilon=args.epsilon,
         frames_per_orbit=args.frames_per_orbit,
         keep_raw=keep,
-        checkpoint=checkpoint,
-        checkpoint_every=args.checkpoint_every,
-        progress=args.progress,
+        **runner_options(args),
     )
     runner.publish(ds, args.out)
     after = ds["t"].values > 0

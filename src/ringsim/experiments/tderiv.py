@@ -40,11 +40,16 @@ from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_common_options,
+    add_fit_results,
+    add_variables,
+    fit_summary,
     orbits_to_intervals,
     positive_float,
     raw_dataset,
     run_attributes,
     run_config_from_args,
+    run_diagnostics,
+    runner_options,
 )
 from ringsim.measure import block_quantities
 from ringsim.transport import fit_temperature_derivatives
@@ -228,24 +233,16 @@ def run_tderiv(
             "net cooling Gamma_sim - (9/4) Omega^2 tau nu after the scaling",
         ),
     }
-    for name, (values, units, long_name) in cubes.items():
-        ds[name] = (
-            ("factor", "perturbation", "step"),
-            values,
-            {"units": units, "long_name": long_name},
-        )
-    results = {
-        "Dp_DT": ("1", "d ln p / d ln T"),
-        "Dnu_DT": ("1", "d ln nu / d ln T"),
-        "E_T": ("1", "(2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau"),
-    }
-    for name, (units, long_name) in results.items():
-        ds[name] = ((), fit[name], {"units": units, "long_name": long_name})
-        ds[f"{name}_err"] = (
-            (),
-            fit[f"{name}_err"],
-            {"units": units, "long_name": f"standard error of {name} ({fit['error_method']})"},
-        )
+    add_variables(ds, cubes, ("factor", "perturbation", "step"))
+    add_fit_results(
+        ds,
+        fit,
+        {
+            "Dp_DT": ("1", "d ln p / d ln T"),
+            "Dnu_DT": ("1", "d ln nu / d ln T"),
+            "E_T": ("1", "(2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau"),
+        },
+    )
     scalars = {
         "tau": (tau, "1", "dynamical optical depth"),
         "omegaz": (cfg.box.omegaz, "1", "vertical frequency Omega_z / Omega"),
@@ -263,18 +260,14 @@ def run_tderiv(
         "n_points": (fit["n_points"], "1", "intervals inside the window"),
         "window_lower": (lower, "1", "lower limit of |Delta T / T_st| used"),
         "window_upper": (upper, "1", "upper limit of |Delta T / T_st| used"),
-        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
-        "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
-        "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
+        **run_diagnostics(sim),
     }
-    for name, (value, units, long_name) in scalars.items():
-        ds[name] = ((), value, {"units": units, "long_name": long_name})
+    add_variables(ds, scalars)
     return ds, runner
 
 
 def _main(args: argparse.Namespace) -> int:
     cfg = run_config_from_args(args)
-    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
     ds, runner = run_tderiv(
         cfg,
         args.relax,
@@ -283,16 +276,12 @@ def _main(args: argparse.Namespace) -> int:
         perturbations=args.perturbations,
         cycle_orbits=args.cycle_orbits,
         window=tuple(args.window),
-        checkpoint=checkpoint,
-        checkpoint_every=args.checkpoint_every,
-        progress=args.progress,
+        **runner_options(args),
     )
     runner.publish(ds, args.out)
     print(
-        f"[ringsim] wrote {args.out}: Dp_DT = {float(ds['Dp_DT']):.3f} +- "
-        f"{float(ds['Dp_DT_err']):.3f}, Dnu_DT = {float(ds['Dnu_DT']):.3f} +- "
-        f"{float(ds['Dnu_DT_err']):.3f}, E_T = {float(ds['E_T']):.3f} +- "
-        f"{float(ds['E_T_err']):.3f} ({int(ds['n_points'])} intervals in the window), "
+        f"[ringsim] wrote {args.out}: {fit_summary(ds, ('Dp_DT', 'Dnu_DT', 'E_T'), '.3f')} "
+        f"({int(ds['n_points'])} intervals in the window), "
         f"overlaps = {int(ds['overlap_count'])}",
         file=sys.stdout,
     )
