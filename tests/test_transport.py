@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from ringsim import transport as tr
+from ringsim.kernels.frame import COLL_PNL
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT
 from ringsim.measure import block_quantities, moments
 
@@ -53,16 +54,25 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
         for zone_name, box_name in [
             ("p_nonlocal", "p_nonlocal"),
             ("gamma", "gamma_sim"),
-            ("q_nonlocal", "q_nonlocal"),
             ("impact_rate", "wc_over_omega"),
         ]:
             np.testing.assert_allclose(prof[zone_name].mean(-1), box[box_name], rtol=1e-10)
+        # the nonlocal heat flux is taken in the frame of the zone's (box's) mean flow;
+        # adding the work flux P^nl_xb u_b back gives the booked shear-frame flux, whose
+        # zone mean is the box value
+        norm = sim.tau * sim.cfg.n_zones / (n * np.asarray(dur))
+        pnl = co[..., COLL_PNL : COLL_PNL + 9].reshape(co.shape[:-1] + (3, 3))
+        pnl = pnl * np.reshape(norm, (-1, 1, 1, 1))
+        u_zone = np.stack([prof["du_x"], prof["du_y"], prof["du_z"]], -1)
+        m_box = lo[..., LOC_C : LOC_C + 3].sum(-2) / lo[..., LOC_COUNT].sum(-1)[..., None]
+        booked = prof["q_nonlocal"] + np.einsum("...b,...b->...", pnl[..., 0, :], u_zone)
+        booked_box = box["q_nonlocal"] + np.einsum("kb,kb->k", pnl[..., 0, :].mean(-2), m_box)
+        np.testing.assert_allclose(booked.mean(-1), booked_box, rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(
             (prof["pxy_nonlocal"].mean(-1) / sim.tau) * 2.0 / 3.0, box["nu_nonlocal"], rtol=1e-10
         )
         # local parts: zone moments are about the zone's own mean velocity; adding the
         # between-zone spread of the mean velocities back gives the box value exactly
-        m_box = lo[..., LOC_C : LOC_C + 3].sum(-2) / lo[..., LOC_COUNT].sum(-1)[..., None]
         dm = np.stack([prof["du_x"], prof["du_y"], prof["du_z"]], -1) - m_box[..., None, :]
         corr_t = prof["tau"] * (dm**2).sum(-1) / 3.0
         np.testing.assert_allclose((prof["p_local"] + corr_t).mean(-1), box["p_local"], rtol=1e-10)
@@ -491,3 +501,72 @@ def test_potential_energy_terms_of_the_heat_balance():
     # d_x q_pot of the sine is k times a cosine (centred differences: sin(k dx)/(k dx))
     expected = 0.5 * omegaz**2 * 1.5 * 0.3 * np.sin(k * dx) / dx
     assert abs(abs(first_harmonic(out["dqpot_dx"])) - expected) < 1e-9
+
+
+def test_zone_heat_flux_is_the_flux_in_the_zone_mean_flow_frame():
+    """Adding a velocity U_zone to every particle and impact of a zone (a change of the
+    zone's mean flow) leaves its temperature, stresses and local and nonlocal heat flux
+    unchanged: the impact sums book energy with velocities relative to the Keplerian
+    shear, so the nonlocal flux must be taken relative to the zone's mean flow."""
+    from ringsim.kernels.frame import COLL_QNL, N_COLL
+    from ringsim.kernels.sampling import N_LOC, sample_local
+
+    rng = np.random.default_rng(3)
+    n_part, n_imp, ly = 2000, 4000, 30.0
+    state = np.zeros((n_part, 6))
+    state[:, 0] = rng.uniform(-0.5 * LX, 0.5 * LX, n_part)
+    state[:, 3:] = rng.normal(0.0, 1.5, (n_part, 3))
+    state[:, 4] += -1.5 * state[:, 0]  # Keplerian shear
+    radius = np.ones(n_part)
+    mass = np.ones(n_part)
+    zone_part = ((state[:, 0] + 0.5 * LX) / DX).astype(int)
+    # impacts: contact-midpoint zone, separation R (|R| = 2), kick on partner 2 and the
+    # centre-of-mass velocity relative to the shear
+    zone_imp = rng.integers(0, N_ZONES, n_imp)
+    r_vec = rng.normal(size=(n_imp, 3))
+    r_vec *= 2.0 / np.linalg.norm(r_vec, axis=1)[:, None]
+    kick = rng.normal(size=(n_imp, 3)) + np.array([0.3, 0.5, 0.0])  # a net P_xy
+    c_cm = rng.normal(0.0, 1.5, (n_imp, 3))
+    boost = np.stack([0.2 * np.sin(K * X), 0.8 * np.cos(K * X), 0.1 * np.ones(N_ZONES)], -1)
+
+    def sums(u_zone):
+        st = state.copy()
+        st[:, 3:] += u_zone[zone_part]
+        loc = np.zeros((N_ZONES, N_LOC))
+        sample_local(st, radius, mass, LX, loc)
+        coll = np.zeros((N_ZONES, N_COLL))
+        energy = np.einsum("ib,ib->i", kick, c_cm + u_zone[zone_imp])
+        for a in range(3):
+            np.add.at(coll[:, COLL_QNL + a], zone_imp, r_vec[:, a] * energy)
+            for b in range(3):
+                np.add.at(coll[:, COLL_PNL + 3 * a + b], zone_imp, r_vec[:, a] * kick[:, b])
+        return tr.zone_profiles(loc, coll, 1.0, n_part, LX, ly, 10.0, tau_box=1.0)
+
+    rest, moved = sums(np.zeros((N_ZONES, 3))), sums(boost)
+    np.testing.assert_allclose(moved["du_y"] - rest["du_y"], boost[:, 1], atol=1e-12)
+    for name in ("T", "pxy", "p", "q_local", "q_nonlocal"):
+        np.testing.assert_allclose(moved[name], rest[name], rtol=1e-9, atol=1e-12, err_msg=name)
+    # and the booked (shear-frame) energy flux would have changed by P^nl_xb U_b
+    assert np.max(np.abs(moved["pxy_nonlocal"] * boost[:, 1])) > 0.1 * np.max(
+        np.abs(rest["q_nonlocal"])
+    )
+
+
+@pytest.mark.slow
+def test_heat_balance_closes_in_a_dense_confined_layer():
+    """Omega_z/Omega = 3.6, tau = 2 (filling factor ~0.4; the heat flux is ~97% nonlocal):
+    the k = 1 part of the per-zone energy balance G - Gamma - W = d_x q closes, and kappa
+    is near the published 38.9 r^2 Omega. With the nonlocal flux booked relative to the
+    Keplerian shear instead of the zone's mean flow the closure was ~0.5 here and kappa
+    ~14 (measured with N = 500, 30 orbits, two seeds: closure 0.52, 0.49)."""
+    from ringsim.config import BoxConfig, RunConfig
+    from ringsim.experiments.heat import run_heat
+
+    box = BoxConfig(omegaz=3.6, tau=2.0, n=500, law="bridges_x", amplitude=0.2)
+    cfg = RunConfig(box=box, seed=1, frames_per_orbit=100)
+    ds, _ = run_heat(cfg, orbits=30.0, relax=5.0, block_orbits=5.0)
+    # two seeds gave 1.00 and 0.97 (block errors ~0.05)
+    assert 0.85 < float(ds["balance_closure_potential"]) < 1.15
+    # two seeds gave 37.8 +- 1.6 and 41.6 +- 1.9
+    assert abs(float(ds["kappa"]) / 38.9 - 1.0) < 0.2
+    assert float(ds["kappa_nonlocal"]) > 0.9 * float(ds["kappa"])

@@ -171,7 +171,9 @@ def block_quantities(
         "c3": c3,
         "delta": delta,
         "q_local": 0.5 * tau * mom["q"],
-        "q_nonlocal": coll[:, COLL_QNL] * norm,
+        # in the frame of the box mean flow, like q_local (see transport.zone_profiles)
+        "q_nonlocal": coll[:, COLL_QNL] * norm
+        - np.einsum("kb,kb->k", pnl[:, 0, :], loc[:, LOC_C : LOC_C + 3] / loc[:, LOC_COUNT, None]),
         "H_eff": h_eff,
         "filling_factor": (4.0 / 3.0) * tau / h_eff,
     }

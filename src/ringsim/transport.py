@@ -95,8 +95,8 @@ def zone_profiles(
     - ``du_x``, ``du_y`` mean radial velocity and mean azimuthal velocity relative to
       the Keplerian shear (u_y + 1.5 Omega x) [r Omega]
     - ``du_z`` mean vertical velocity [r Omega]
-    - ``q_local`` = (tau_z / 2) <|c|^2 c_x> (central), ``q_nonlocal``, ``q``
-      radial heat flux [(r Omega)^3]
+    - ``q_local`` = (tau_z / 2) <|c|^2 c_x> (central), ``q_nonlocal`` (also in the frame
+      of the zone's mean flow), ``q`` radial heat flux [(r Omega)^3]
     - ``gamma`` collisional dissipation rate per unit area [r^2 Omega^3]
     - ``impact_rate`` impacts per unit time and per particle of the box average,
       zone-normalised like gamma [Omega]
@@ -124,7 +124,15 @@ def zone_profiles(
     pxy_local = tau_z * cc[..., 0, 1]
     pxy_nonlocal = pnl[..., 0, 1]
     q_local = 0.5 * tau_z * mom["q"]
-    q_nonlocal = coll[..., COLL_QNL] * norm
+    # The impact kernel books the energy an impact hands across R as dp_2 . c_cm with the
+    # centre-of-mass velocity taken relative to the Keplerian shear.  The heat flux is
+    # the energy flux in the frame of the zone's own mean flow, the frame of the central
+    # local flux and of the viscous gain P_xy (3/2 Omega - d_x du_y): the two differ by the
+    # work flux sum_b P^nl_xb du_b of the collisional stress on the mean-flow perturbation.
+    # In a non-uniform layer du_y is geostrophic (2 Omega tau du_y = d_x P_xx), so that
+    # term is proportional to d_x T and left in it would bias kappa low wherever the
+    # nonlocal stress dominates.
+    q_nonlocal = coll[..., COLL_QNL] * norm - np.einsum("...b,...b->...", pnl[..., 0, :], mean_c)
     return {
         "tau": tau_z,
         "T": T,
