@@ -9,7 +9,7 @@
 #   snakemake --cores all --configfile config/laptop.yaml
 # Every key is set here: Snakemake merges a --configfile over config/config.yaml.
 
-run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 60 orbits x 1 seed)"
+run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 1 seed: bulk and heat 200 orbits, tderiv 8 x 3 orbits)"
 paper_quality: true
 
 steady:
@@ -35,8 +35,8 @@ transport:
     - {omegaz: 1.0, tau: [3.0, 4.0, 5.0]}
   n: 1000
   seeds: [1]
-  bulk: {relax: 10, orbits: 60, amplitude: 2.0, kick_every: 5}
-  heat: {relax: 10, orbits: 60, amplitude: 0.2, block_orbits: 5}
+  bulk: {relax: 10, orbits: 200, amplitude: 2.0, kick_every: 5}
+  heat: {relax: 10, orbits: 200, amplitude: 0.2, block_orbits: 5}
   tderiv:
     relax: 10
     steady_orbits: 10
