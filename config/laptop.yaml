@@ -4,7 +4,7 @@
 # two seeds, tau up to 5 for Omega_z/Omega = 1.0, 2.0, 3.6; transport runs with one seed;
 # the large-box onset surveys (100 orbits at Omega_z/Omega = 3.6, 500 at 1.0). This is the
 # configuration whose products are committed under figures/ (see each file's header).
-# About 1.8 CPU-hours (benchmarks/workflow_cost.py).
+# About 2.3 CPU-hours (benchmarks/workflow_cost.py).
 # The full-statistics configuration is config/config.yaml (cluster-sized).
 #   snakemake --cores all --configfile config/laptop.yaml
 # Every key is set here: Snakemake merges a --configfile over config/config.yaml.
@@ -14,7 +14,7 @@ paper_quality: true
 
 steady:
   omegaz: [1.0, 2.0, 3.6]
-  tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0]
+  tau: [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0]  # the full grid
   n: 1000
   orbits: 45
   relax: 15
