@@ -296,6 +296,43 @@ def test_fit_temperature_derivatives():
         tr.fit_temperature_derivatives(T, p, nu, cool, T_st, tau, lower=0.5, upper=0.51)
 
 
+def test_relaxation_samples_stop_at_the_first_passage():
+    T = np.array([[1.5, 1.2, 1.06, 1.03, 1.08, 0.9], [0.7, 0.97, 0.8, 0.9, 1.0, 1.0]])
+    keep = tr.relaxation_samples(T, 1.0, 0.05)
+    np.testing.assert_array_equal(keep, [[1, 1, 1, 0, 0, 0], [1, 0, 0, 0, 0, 0]])
+
+
+def test_steady_noise_after_the_relaxation_biases_the_window_fit():
+    """Fast relaxations (a few intervals, as in dense layers) followed by steady-state
+    noise whose T, p, nu fluctuations are correlated like isochoric ones (dln nu/dln T
+    = +1): fitting every interval in the window pulls Dnu_DT towards +1; stopping each
+    relaxation at its first passage into the steady band recovers the true value."""
+    rng = np.random.default_rng(11)
+    tau, T_st, p_st, nu_st = 1.5, 1.7, 29.0, 6.7
+    truth_p, truth_nu, E_T = 0.15, -0.10, 3.8
+    factors = np.linspace(0.5, 2.0, 11)
+    n_pert, n_step, dt = 8, 60, 2 * math.pi * 0.05
+    t = np.arange(n_step) * dt
+    # relaxation dT(t) = (f^2 - 1) T_st exp(-E_T Omega t) (E_T is the relaxation rate)
+    dT = (factors[:, None, None] ** 2 - 1) * T_st * np.exp(-E_T * t)[None, None, :]
+    dT = np.broadcast_to(dT, (factors.size, n_pert, n_step)).copy()
+    noise = rng.normal(0.0, 0.03 * T_st, dT.shape)  # per-interval T noise
+    T = T_st + dT + noise
+    # deterministic response plus the noise's own (isochoric) correlation
+    p = p_st * (1 + truth_p * dT / T_st + 0.7 * noise / T_st)
+    nu = nu_st * (1 + truth_nu * dT / T_st + 1.0 * noise / T_st)
+    cool = 1.5 * tau * E_T * (dT + noise)
+    groups = np.broadcast_to(np.arange(n_pert)[None, :, None], dT.shape).ravel()
+    args = (T.ravel(), p.ravel(), nu.ravel(), cool.ravel(), T_st, tau, p_st, nu_st)
+    every = tr.fit_temperature_derivatives(*args, groups=groups)
+    keep = tr.relaxation_samples(T, T_st, 0.05).ravel()
+    first = tr.fit_temperature_derivatives(*args, groups=groups, eligible=keep)
+    assert every["Dnu_DT"] - truth_nu > 0.2  # the bias this guards against
+    assert abs(first["Dnu_DT"] - truth_nu) < 0.1
+    assert abs(first["Dp_DT"] - truth_p) < 0.1
+    assert first["n_points"] < every["n_points"]
+
+
 # ---------------------------------------------------------------------------------
 # density derivatives
 # ---------------------------------------------------------------------------------
@@ -474,6 +511,10 @@ def test_tderiv_experiment(tmp_path):
     # Table I (tau = 1, Omega_z = 3.6): Dp_DT = 0.21, E_T = 2.5
     assert 0.05 < float(ds["Dp_DT"]) < 0.6 and 0.5 < float(ds["E_T"]) < 6.0
     assert int(ds["overlap_count"]) == 0
+    # by default each relaxation is fitted only up to its first passage into the band
+    keep = ds["eligible_relax"].values.astype(bool)
+    np.testing.assert_array_equal(keep, tr.relaxation_samples(T, T_st, 0.05))
+    assert keep[:, :, 0].all() and not keep[:, :, -1].any()
     with pytest.raises(ValueError, match="perturbations"):
         cfg_args = _parse(tderiv, [*argv[:-2], "--perturbations", "1", "--out", str(out)])
         tderiv._main(cfg_args)

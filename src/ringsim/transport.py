@@ -44,6 +44,7 @@ __all__ = [
     "fit_heat_conductivity",
     "energy_balance",
     "fit_temperature_derivatives",
+    "relaxation_samples",
     "density_derivatives",
 ]
 
@@ -612,6 +613,7 @@ def fit_temperature_derivatives(
     lower: float = 0.05,
     upper: float = 0.2,
     groups: np.ndarray | None = None,
+    eligible: np.ndarray | None = None,
 ) -> dict[str, float]:
     """Temperature derivatives from relaxation after a velocity scaling (SPEC 5.4).
 
@@ -635,6 +637,9 @@ def fit_temperature_derivatives(
         Window on |Delta T| / T_st.
     groups : ndarray of int, shape (m,), optional
         Label per sample (e.g. run and perturbation) for jackknife errors; default OLS.
+    eligible : ndarray of bool, shape (m,), optional
+        Samples that may enter the fit at all (e.g. :func:`relaxation_samples`); the
+        window is applied on top. Default: every sample.
 
     Returns
     -------
@@ -647,6 +652,8 @@ def fit_temperature_derivatives(
     dT = T - T_st
     rel = np.abs(dT) / T_st
     sel = (rel > lower) & (rel < upper) & np.isfinite(dT)
+    if eligible is not None:
+        sel &= np.asarray(eligible, dtype=bool)
     if np.count_nonzero(sel) < 3:
         raise ValueError(f"only {np.count_nonzero(sel)} samples with {lower} < |dT/T_st| < {upper}")
     g = None if groups is None else np.asarray(groups)[sel]
@@ -671,6 +678,38 @@ def fit_temperature_derivatives(
         "n_points": fp["n"],
         "error_method": fp["error_method"],
     }
+
+
+def relaxation_samples(T: np.ndarray, T_st: float, lower: float) -> np.ndarray:
+    """Intervals of each relaxation before T first comes within ``lower`` of T_st.
+
+    After a velocity scaling T relaxes back to T_st, and from then on the intervals
+    sample the steady state. Its fluctuations are not a response to a temperature
+    change: they are nearly isochoric (the velocities fluctuate, the vertical structure
+    does not), so p and nu fluctuate with T with slopes dln nu/dln T ~ +1 and
+    dln p/dln T ~ 0.5-0.9 (measured in the unperturbed segments of N = 1000 runs). With
+    per-interval noise sigma_T/T ~ 0.02-0.03, 3-14 % of those intervals still pass a
+    lower window limit of 0.05, and in dense layers, where the relaxation itself lasts
+    only a few intervals, they make up about half of the fitted samples and pull
+    Dnu_DT and Dp_DT towards the fluctuation slopes. Keeping each relaxation only up
+    to its first passage into the steady band removes them.
+
+    Parameters
+    ----------
+    T : ndarray, shape (..., n_steps)
+        Temperature in consecutive intervals after each perturbation (last axis: time).
+    T_st : float
+        Steady-state temperature.
+    lower : float
+        Relative half-width of the steady band (the fit window's lower limit).
+
+    Returns
+    -------
+    ndarray of bool, same shape: True up to (not including) the first interval with
+    ``|T / T_st - 1| < lower``.
+    """
+    inside = np.abs(np.asarray(T, dtype=float) / T_st - 1.0) < lower
+    return np.cumsum(inside, axis=-1) == 0
 
 
 # ---------------------------------------------------------------------------------

@@ -18,7 +18,12 @@ Gamma_sim - (9/4) Omega^2 tau nu against Delta T = T - T_st over the intervals w
 fit near the steady state, the lower one drops the noise around it):
 Dp_DT = d ln p / d ln T, Dnu_DT = d ln nu / d ln T and the per-unit-mass net-cooling
 derivative E_T = (2 / (3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau
-(:func:`ringsim.transport.fit_temperature_derivatives`). The errors are jackknife errors
+(:func:`ringsim.transport.fit_temperature_derivatives`). With ``--samples relaxation``
+(the default) each relaxation is used only up to its first interval inside the steady
+band ``|Delta T / T_st| < lower``: the later intervals sample steady-state fluctuations,
+which are nearly isochoric and would bias the slopes in dense layers, where the
+relaxation lasts only a few intervals (:func:`ringsim.transport.relaxation_samples`);
+``--samples all`` uses every interval inside the window. The errors are jackknife errors
 over the perturbation index (each jackknife group holds the j-th perturbation of every
 factor), since successive intervals of one relaxation are correlated.
 
@@ -52,13 +57,14 @@ from ringsim.experiments.common import (
     runner_options,
 )
 from ringsim.measure import block_quantities
-from ringsim.transport import fit_temperature_derivatives
+from ringsim.transport import fit_temperature_derivatives, relaxation_samples
 
 DEFAULT_FACTORS = tuple(float(f) for f in np.round(np.linspace(0.5, 2.0, 11), 6))
 DEFAULT_PERTURBATIONS = 8
 DEFAULT_CYCLE_ORBITS = 2.0
 DEFAULT_STEADY_ORBITS = 10.0
 DEFAULT_WINDOW = (0.05, 0.2)
+SAMPLE_CHOICES = ("relaxation", "all")
 
 
 def velocity_scaling(factor: float, lx: float, n_zones: int):
@@ -100,6 +106,7 @@ def run_tderiv(
     perturbations: int = DEFAULT_PERTURBATIONS,
     cycle_orbits: float = DEFAULT_CYCLE_ORBITS,
     window: tuple[float, float] = DEFAULT_WINDOW,
+    samples: str = "relaxation",
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -121,6 +128,9 @@ def run_tderiv(
         Orbits followed after each perturbation.
     window : (lower, upper)
         Window on |Delta T| / T_st used by the fits.
+    samples : {"relaxation", "all"}
+        Fit only the intervals of each relaxation before its first passage into the
+        steady band (module docstring), or every interval inside the window.
 
     Returns
     -------
@@ -128,6 +138,8 @@ def run_tderiv(
     relaxation data with dimensions (factor, perturbation, step) and the raw sums.
     """
     lower, upper = window
+    if samples not in SAMPLE_CHOICES:
+        raise ValueError(f"samples must be one of {SAMPLE_CHOICES}, got {samples!r}")
     if not 0.0 <= lower < upper:
         raise ValueError(f"--window must satisfy 0 <= lower < upper, got {lower} {upper}")
     if perturbations < 2:
@@ -194,6 +206,10 @@ def run_tderiv(
     gamma = cube(per["gamma_sim"])
     cooling = gamma - 2.25 * tau * nu
     groups = np.broadcast_to(np.arange(perturbations)[None, :, None], shape)
+    if samples == "relaxation":
+        eligible = relaxation_samples(T, T_st, lower)
+    else:
+        eligible = np.ones(shape, dtype=bool)
     fit = fit_temperature_derivatives(
         T.ravel(),
         p.ravel(),
@@ -206,10 +222,11 @@ def run_tderiv(
         lower=lower,
         upper=upper,
         groups=groups.ravel(),
+        eligible=eligible.ravel(),
     )
 
     raw = raw_dataset(sim)
-    config = {"run": cfg.to_dict(), **settings, "window": [lower, upper]}
+    config = {"run": cfg.to_dict(), **settings, "window": [lower, upper], "samples": samples}
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw.assign_coords(
         factor=("factor", np.asarray(factors)),
@@ -231,6 +248,11 @@ def run_tderiv(
             cooling,
             "r^2 Omega^3",
             "net cooling Gamma_sim - (9/4) Omega^2 tau nu after the scaling",
+        ),
+        "eligible_relax": (
+            eligible.astype(np.int8),
+            "1",
+            f"1 where the interval may enter the fit (samples = {samples})",
         ),
     }
     add_variables(ds, cubes, ("factor", "perturbation", "step"))
@@ -276,6 +298,7 @@ def _main(args: argparse.Namespace) -> int:
         perturbations=args.perturbations,
         cycle_orbits=args.cycle_orbits,
         window=tuple(args.window),
+        samples=args.samples,
         **runner_options(args),
     )
     runner.publish(ds, args.out)
@@ -331,5 +354,15 @@ def register(sub) -> None:
         default=list(DEFAULT_WINDOW),
         metavar=("LOWER", "UPPER"),
         help="window on |T - T_st| / T_st used in the fits",
+    )
+    g.add_argument(
+        "--samples",
+        choices=SAMPLE_CHOICES,
+        default="relaxation",
+        help=(
+            "relaxation: fit each relaxation only up to its first interval with "
+            "|T - T_st| / T_st < LOWER (later intervals are steady-state noise); "
+            "all: every interval inside the window"
+        ),
     )
     p.set_defaults(func=_main, relax=10.0)
