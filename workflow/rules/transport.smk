@@ -89,6 +89,7 @@ rule tderiv_simulate:
         perturbations=TRANSPORT["tderiv"]["perturbations"],
         cycle=TRANSPORT["tderiv"]["cycle_orbits"],
         factors=" ".join(str(f) for f in TRANSPORT["tderiv"]["factors"]),
+        samples=TRANSPORT["tderiv"].get("samples", "relaxation"),
     threads: res("transport", "threads")
     resources:
         mem_mb=res("transport", "mem_mb"),
@@ -98,7 +99,8 @@ rule tderiv_simulate:
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --steady-orbits {params.steady} "
         "--perturbations {params.perturbations} --cycle-orbits {params.cycle} "
-        "--factors {params.factors} --progress 60 --out {output.run} > {log} 2>&1"
+        "--samples {params.samples} --factors {params.factors} --progress 60 "
+        "--out {output.run} > {log} 2>&1"
 
 
 rule transport_combine:

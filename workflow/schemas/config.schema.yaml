@@ -260,6 +260,13 @@ properties:
             uniqueItems: true
             items: {type: number, exclusiveMinimum: 0, maximum: 10}
             description: velocity scaling factors f (paper 0.5-2.0, 11 values)
+          samples:
+            type: string
+            enum: [relaxation, all]
+            default: relaxation
+            description: >
+              intervals that may enter the fits: each relaxation up to its first passage
+              into the steady band (relaxation), or every interval in the window (all)
 
   table2:
     type: object
