@@ -8,8 +8,9 @@ to the steady temperature T_st is followed in 0.05-orbit intervals.
     over its perturbations); dashed lines at (1 -+ lower) and (1 -+ upper), the window
     lower < |T - T_st| / T_st < upper used in the fits.
 (b)-(d) pressure p, shear viscosity nu and net cooling Gamma_sim - (9/4) Omega^2 tau nu
-    of every interval against Delta T = T - T_st (grey: outside the window; coloured by
-    f: inside, i.e. used in the fits), with the fitted straight lines. The lines are the
+    of every interval against Delta T = T - T_st (grey: not fitted, i.e. outside the
+    window or, by default, after the relaxation's first passage into the steady band;
+    coloured by f: used in the fits), with the fitted straight lines. The lines are the
     run's least-squares fits: the stored slopes (``dp_dT``, ``dnu_dT``,
     ``dcooling_dT``) through the mean of the window points (which is exactly the fitted
     intercept of an ordinary least-squares line); the steady-segment values p_st, nu_st
@@ -98,6 +99,10 @@ def main(argv: list[str] | None = None) -> int:
     T = np.asarray(ds.T_relax.values, float)  # (factor, perturbation, step)
     dT = T - T_st
     inside = (np.abs(dT) / T_st > lower) & (np.abs(dT) / T_st < upper) & np.isfinite(dT)
+    if "eligible_relax" in ds:
+        # each relaxation up to its first passage into the steady band (ringsim tderiv
+        # --samples relaxation): later intervals are steady-state noise
+        inside &= np.asarray(ds.eligible_relax.values, bool)
     norm = Normalize(factors.min(), factors.max())
     cmap = cm.get_cmap("coolwarm") if hasattr(cm, "get_cmap") else plt.get_cmap("coolwarm")
     fcol = np.broadcast_to(factors[:, None, None], T.shape)
@@ -133,7 +138,13 @@ def main(argv: list[str] | None = None) -> int:
         y = np.asarray(ds[name].values, float)
         out = ~inside & np.isfinite(y) & np.isfinite(dT)
         ax.scatter(
-            dT[out], y[out], s=3, color="0.75", lw=0, rasterized=True, label="outside window"
+            dT[out],
+            y[out],
+            s=3,
+            color="0.75",
+            lw=0,
+            rasterized=True,
+            label="not fitted (outside the window, or after the return to T_st)",
         )
         ax.scatter(
             dT[inside],
