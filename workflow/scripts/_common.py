@@ -78,6 +78,17 @@ def _short(commit: str) -> str:
     return commit[: len(commit) - len(mark)][:12] + mark
 
 
+def simulation_commits(ds) -> list[str]:
+    """Git commit(s) of the simulations behind a dataset: a combined dataset lists them in
+    ``input_git_commits``, an analysis of one run names its run in ``source_git_commit``,
+    and a single run carries its own ``git_commit``."""
+    for key in ("input_git_commits", "source_git_commit", "git_commit"):
+        commits = [c for c in str(ds.attrs.get(key, "")).split(",") if c]
+        if commits:
+            return commits
+    return []
+
+
 class Provenance:
     """Who/what made a product: config, label, quality flag, commits, inputs."""
 
@@ -91,9 +102,7 @@ class Provenance:
         self.inputs = [str(p) for p in args.inputs]
         commits = set()
         for ds in datasets:
-            for c in str(ds.attrs.get("input_git_commits", "")).split(","):
-                if c:
-                    commits.add(c)
+            commits.update(simulation_commits(ds))
         self.data_commits = sorted(commits)
 
     @property

@@ -457,7 +457,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     analyses = load_analyses(args.inputs)
     steady = load_steady(args.steady)
-    prov = Provenance(args, [steady])
+    prov = Provenance(args, [steady, *analyses])
     groups = by_omegaz(analyses)
     critical, survey, results, tables_by_oz = [], [], {}, {}
     for omegaz, runs in groups.items():

@@ -38,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give exactly one ringsim overstability run file")
     with xr.open_dataset(args.inputs[0]) as ds:
         ds = ds.load()
-    prov = Provenance(args, [])
+    prov = Provenance(args, [ds])
     t = ds["t"].values
     t_end = float(t.max())
     last = np.nonzero(t > t_end - 1.0 + 1e-9)[0]

@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give exactly one analysis file")
     d = analyses[0]
     omegaz, tau, lx = float(d["omegaz"]), float(d["tau"]), float(d["lx"])
-    prov = Provenance(args, [])
+    prov = Provenance(args, analyses)
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     lam = d["wavelength"].values

@@ -32,7 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", action="append", required=True, help="figure file(s)")
     args = parser.parse_args(argv)
     runs = sorted(load_analyses(args.inputs), key=lambda d: -float(d["omegaz"]))
-    prov = Provenance(args, [])
+    prov = Provenance(args, runs)
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.2, 4.0))
     for i, d in enumerate(runs):

@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", action="append", required=True, help="figure file(s)")
     args = parser.parse_args(argv)
     analyses = load_analyses(args.inputs)
-    prov = Provenance(args, [])
+    prov = Provenance(args, analyses)
     plt = setup_matplotlib()
     groups = by_omegaz(analyses)
     fig, axes = plt.subplots(len(groups), 2, figsize=(9.0, 3.3 * len(groups) + 0.5), squeeze=False)
