@@ -1,7 +1,7 @@
 # ringsim workflow configuration: "laptop" statistics (a few CPU-hours on 2 cores).
 #
 # The paper at reduced statistics: steady states with N = 1000 particles, 15 + 45 orbits,
-# two seeds, tau up to 5 for Omega_z/Omega = 1.0, 2.0, 3.6; transport runs with one seed;
+# two seeds, tau up to 5 for Omega_z/Omega = 1.0, 2.0, 3.6; transport runs with two seeds;
 # the large-box onset surveys (100 orbits at Omega_z/Omega = 3.6, 500 at 1.0). This is the
 # configuration whose products are committed under figures/ (see each file's header).
 # About 2.3 CPU-hours (benchmarks/workflow_cost.py).
@@ -9,7 +9,7 @@
 #   snakemake --cores all --configfile config/laptop.yaml
 # Every key is set here: Snakemake merges a --configfile over config/config.yaml.
 
-run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 1 seed: bulk and heat 200 orbits, tderiv 8 x 3 orbits)"
+run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 2 seeds: bulk and heat 200 orbits, tderiv 8 x 3 orbits)"
 paper_quality: true
 
 steady:
@@ -27,14 +27,14 @@ table1:
   omegaz: [3.6, 2.0, 1.0]
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
 
-# Transport coefficients (SPEC 5.2-5.4): one seed per point at these statistics.
+# Transport coefficients (SPEC 5.2-5.4): two seeds per point (errors include their scatter).
 transport:
   omegaz: [1.0, 2.0, 3.6]
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
   extra:  # the Omega_z/Omega = 1.0 overstability survey needs the coefficients at tau 3-5
     - {omegaz: 1.0, tau: [3.0, 4.0, 5.0]}
   n: 1000
-  seeds: [1]
+  seeds: [1, 2]
   bulk: {relax: 10, orbits: 200, amplitude: 2.0, kick_every: 5}
   heat: {relax: 10, orbits: 200, amplitude: 0.2, block_orbits: 5}
   tderiv:
