@@ -4,7 +4,7 @@
 # two seeds, tau up to 5 for Omega_z/Omega = 1.0, 2.0, 3.6; transport runs with two seeds;
 # the large-box onset surveys (100 orbits at Omega_z/Omega = 3.6, 500 at 1.0). This is the
 # configuration whose products are committed under figures/ (see each file's header).
-# About 2.3 CPU-hours (benchmarks/workflow_cost.py).
+# About 2.9 CPU-hours (benchmarks/workflow_cost.py).
 # The full-statistics configuration is config/config.yaml (cluster-sized).
 #   snakemake --cores all --configfile config/laptop.yaml
 # Every key is set here: Snakemake merges a --configfile over config/config.yaml.
