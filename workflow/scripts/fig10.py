@@ -144,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
             color="0.75",
             lw=0,
             rasterized=True,
-            label="not fitted (outside the window, or after the return to T_st)",
+            label="not fitted: outside the window\nor after the return to $T_{\\rm st}$",
         )
         ax.scatter(
             dT[inside],
