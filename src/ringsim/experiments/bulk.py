@@ -22,7 +22,6 @@ means dilutes the plain fit (see :func:`ringsim.transport.fit_bulk_viscosity`).
 from __future__ import annotations
 
 import argparse
-import sys
 
 import numpy as np
 import xarray as xr
@@ -30,12 +29,13 @@ import xarray as xr
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
-    add_common_options,
     add_fit_results,
+    add_simulation_parser,
     add_variables,
     fit_summary,
     orbits_to_intervals,
     positive_float,
+    publish_and_report,
     raw_dataset,
     run_attributes,
     run_config_from_args,
@@ -322,18 +322,13 @@ def _main(args: argparse.Namespace) -> int:
         aux_orbits=args.aux_orbits,
         **runner_options(args),
     )
-    runner.publish(ds, args.out)
-    print(
-        f"[ringsim] wrote {args.out}: "
-        f"{fit_summary(ds, ('zeta', 'zeta_local', 'zeta_nonlocal', 'zeta_smoothed'))}, "
-        f"overlaps = {int(ds['overlap_count'])}",
-        file=sys.stdout,
-    )
-    return 0
+    summary = fit_summary(ds, ("zeta", "zeta_local", "zeta_nonlocal", "zeta_smoothed"))
+    return publish_and_report(runner, ds, args.out, summary)
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    p = add_simulation_parser(
+        sub,
         "bulk",
         help="bulk viscosity from kicked standing compression waves (SPEC 5.2)",
         description=(
@@ -341,9 +336,7 @@ def register(sub) -> None:
             "fit p - p_c(tau) = -tau zeta d(du_x)/dx over radial zones and 0.05-orbit "
             "intervals, separately for the local and nonlocal pressure."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    add_common_options(p)
     g = p.add_argument_group("bulk viscosity")
     g.add_argument(
         "--amplitude", type=positive_float, default=DEFAULT_AMPLITUDE, help="A_v [r Omega]"

@@ -281,6 +281,27 @@ def run_diagnostics(sim: Simulation) -> dict:
     }
 
 
+def add_simulation_parser(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand parser for a simulation experiment, with the shared options
+    (:func:`add_common_options`) already added and defaults shown in ``--help``."""
+    p = sub.add_parser(
+        name,
+        help=help,
+        description=description,
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    add_common_options(p)
+    return p
+
+
+def publish_and_report(runner: Runner, ds: xr.Dataset, out: str, summary: str) -> int:
+    """Write the result atomically (then drop the checkpoint) and print the CLI's last line:
+    ``[ringsim] wrote OUT: SUMMARY, overlaps = K``. Returns the exit status 0."""
+    runner.publish(ds, out)
+    print(f"[ringsim] wrote {out}: {summary}, overlaps = {int(ds['overlap_count'])}")
+    return 0
+
+
 def fit_summary(ds: xr.Dataset, names: tuple[str, ...], fmt: str = ".4g") -> str:
     """``name = value +- error`` for each name, comma separated (for the CLI's last line)."""
     return ", ".join(f"{n} = {float(ds[n]):{fmt}} +- {float(ds[f'{n}_err']):.2g}" for n in names)

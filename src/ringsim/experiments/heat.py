@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 
 import numpy as np
 import xarray as xr
@@ -30,11 +29,12 @@ import xarray as xr
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
-    add_common_options,
     add_fit_results,
+    add_simulation_parser,
     add_variables,
     fit_summary,
     orbits_to_intervals,
+    publish_and_report,
     raw_dataset,
     run_attributes,
     run_config_from_args,
@@ -127,26 +127,19 @@ def run_heat(
     mean = time_averaged_profiles(*args, start=n_relax, tau_box=sim.tau)
     blocks = time_averaged_profiles(*args, start=n_relax, block_intervals=n_block, tau_box=sim.tau)
     dx = sim.lx / cfg.n_zones
-    fit = fit_heat_conductivity(
-        blocks["tau"],
-        blocks["T"],
-        blocks["q_local"],
-        blocks["q_nonlocal"],
-        dx,
-        du_y=blocks["du_y"],
-        pxy=blocks["pxy"],
-        gamma=blocks["gamma"],
-    )
     # the quoted values come from the whole window (ratios of sums), errors from blocks
-    whole = fit_heat_conductivity(
-        mean["tau"],
-        mean["T"],
-        mean["q_local"],
-        mean["q_nonlocal"],
-        dx,
-        du_y=mean["du_y"],
-        pxy=mean["pxy"],
-        gamma=mean["gamma"],
+    fit, whole = (
+        fit_heat_conductivity(
+            prof["tau"],
+            prof["T"],
+            prof["q_local"],
+            prof["q_nonlocal"],
+            dx,
+            du_y=prof["du_y"],
+            pxy=prof["pxy"],
+            gamma=prof["gamma"],
+        )
+        for prof in (blocks, mean)
     )
 
     raw = raw_dataset(sim)
@@ -263,16 +256,12 @@ def _main(args: argparse.Namespace) -> int:
     ds, runner = run_heat(
         cfg, args.orbits, args.relax, block_orbits=args.block_orbits, **runner_options(args)
     )
-    runner.publish(ds, args.out)
-    print(
-        f"[ringsim] wrote {args.out}: "
+    summary = (
         f"{fit_summary(ds, ('kappa', 'kappa_local', 'kappa_nonlocal'))}, "
         f"energy-balance closure {float(ds['balance_closure']):.2f} "
-        f"(with potential energy {float(ds['balance_closure_potential']):.2f}), "
-        f"overlaps = {int(ds['overlap_count'])}",
-        file=sys.stdout,
+        f"(with potential energy {float(ds['balance_closure_potential']):.2f})"
     )
-    return 0
+    return publish_and_report(runner, ds, args.out, summary)
 
 
 def _amplitude(text: str) -> float:
@@ -283,7 +272,8 @@ def _amplitude(text: str) -> float:
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    p = add_simulation_parser(
+        sub,
         "heat",
         help="heat conductivity from a steady non-uniform temperature profile (SPEC 5.3)",
         description=(
@@ -292,9 +282,7 @@ def register(sub) -> None:
             "time-average the zone T and heat fluxes and fit q = -kappa tau dT/dx, "
             "separately for the local and nonlocal flux; also the per-zone energy balance."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    add_common_options(p)
     g = p.add_argument_group("heat conductivity")
     g.add_argument("--amplitude", type=_amplitude, default=DEFAULT_AMPLITUDE, help="A_eps")
     g.add_argument(

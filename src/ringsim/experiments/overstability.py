@@ -41,8 +41,9 @@ import xarray as xr
 from ringsim.config import BoxConfig, RunConfig
 from ringsim.experiments.common import (
     Runner,
-    add_common_options,
+    add_simulation_parser,
     orbits_to_intervals,
+    publish_and_report,
     raw_dataset,
     run_attributes,
     runner_options,
@@ -383,20 +384,20 @@ def _main(args: argparse.Namespace) -> int:
         keep_raw=keep,
         **runner_options(args),
     )
-    runner.publish(ds, args.out)
     after = ds["t"].values > 0
     rms = ds["rms_vx"].values[after]
     amp = ds["amp_k"].values[after]
-    print(
-        f"[ringsim] wrote {args.out}: N = {int(ds['n'])}, tau = {float(ds['tau']):.4g}, "
+    summary = (
+        f"N = {int(ds['n'])}, tau = {float(ds['tau']):.4g}, "
         f"rms v_x {rms[0]:.3g} -> {rms[-1]:.3g} r Omega, dominant k at the end = "
-        f"{int(np.argmax(amp[-1])) + 1}, overlaps = {int(ds['overlap_count'])}"
+        f"{int(np.argmax(amp[-1])) + 1}"
     )
-    return 0
+    return publish_and_report(runner, ds, args.out, summary)
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    p = add_simulation_parser(
+        sub,
         "overstability",
         help="large-box seeded run: radial profiles and A_k(t) for overstability (SPEC 6.1)",
         description=(
@@ -406,9 +407,7 @@ def register(sub) -> None:
             "the Fourier amplitudes A_k of the v_x profile. N follows from --tau, --lx and "
             "--ly (N = round(tau Lx Ly / pi)); an explicit --n must give --tau within 1 percent."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    add_common_options(p)
     p.set_defaults(n=None, relax=5.0, orbits=20.0, func=_main)
     g = p.add_argument_group("overstability")
     g.add_argument("--lx", type=float, default=DEFAULT_LX, help="radial box size [r]")

@@ -17,8 +17,9 @@ import xarray as xr
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
-    add_common_options,
+    add_simulation_parser,
     orbits_to_intervals,
+    publish_and_report,
     raw_dataset,
     run_attributes,
     run_config_from_args,
@@ -166,14 +167,12 @@ def _steady_main(args: argparse.Namespace) -> int:
         args.checkpoint_every,
         args.progress,
     )
-    runner.publish(ds, args.out)
-    print(
-        f"[ringsim] wrote {args.out}: T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
+    summary = (
+        f"T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
         f"w_c = {float(ds['wc_over_omega']):.4g}, nu = {float(ds['nu']):.4g}, "
-        f"Gamma/(9/4 tau nu) = {float(ds['energy_balance']):.4f}, "
-        f"overlaps = {int(ds['overlap_count'])}"
+        f"Gamma/(9/4 tau nu) = {float(ds['energy_balance']):.4f}"
     )
-    return 0
+    return publish_and_report(runner, ds, args.out, summary)
 
 
 def _measure_main(args: argparse.Namespace) -> int:
@@ -202,7 +201,8 @@ def _measure_main(args: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    p = add_simulation_parser(
+        sub,
         "steady",
         help="steady-state run: relax, then average T, p, nu, w_c, Gamma (SPEC 5.1)",
         description=(
@@ -211,9 +211,7 @@ def register(sub) -> None:
             "viscosity, impact frequency, dissipation and the velocity dispersion tensor "
             "(with block-average standard errors). Total simulated time = relax + orbits."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    add_common_options(p)
     p.add_argument(
         "--block-orbits",
         type=float,

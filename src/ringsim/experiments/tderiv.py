@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 
 import numpy as np
 import xarray as xr
@@ -44,12 +43,13 @@ import xarray as xr
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
-    add_common_options,
     add_fit_results,
+    add_simulation_parser,
     add_variables,
     fit_summary,
     orbits_to_intervals,
     positive_float,
+    publish_and_report,
     raw_dataset,
     run_attributes,
     run_config_from_args,
@@ -301,18 +301,16 @@ def _main(args: argparse.Namespace) -> int:
         samples=args.samples,
         **runner_options(args),
     )
-    runner.publish(ds, args.out)
-    print(
-        f"[ringsim] wrote {args.out}: {fit_summary(ds, ('Dp_DT', 'Dnu_DT', 'E_T'), '.3f')} "
-        f"({int(ds['n_points'])} intervals in the window), "
-        f"overlaps = {int(ds['overlap_count'])}",
-        file=sys.stdout,
+    summary = (
+        f"{fit_summary(ds, ('Dp_DT', 'Dnu_DT', 'E_T'), '.3f')} "
+        f"({int(ds['n_points'])} intervals in the window)"
     )
-    return 0
+    return publish_and_report(runner, ds, args.out, summary)
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
+    p = add_simulation_parser(
+        sub,
         "tderiv",
         help="temperature derivatives Dp_DT, Dnu_DT, E_T from scaled velocities (SPEC 5.4)",
         description=(
@@ -321,9 +319,7 @@ def register(sub) -> None:
             "Gamma_sim - (9/4) tau nu against T - T_st during the relaxation back, using "
             "only lower < |T - T_st| / T_st < upper."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    add_common_options(p)
     g = p.add_argument_group("temperature derivatives")
     g.add_argument(
         "--factors",
