@@ -37,6 +37,30 @@ COMPONENT_STYLE = {
 }
 
 
+def component_handles(components: Sequence[str], suffix: str = "", markers: bool = False) -> list:
+    """Legend handles for the total/local/nonlocal line styles (grey, optionally with the
+    open/filled circle markers of the coefficient figures; label + ``suffix``)."""
+    from matplotlib.lines import Line2D
+
+    extra = {}
+    handles = []
+    for c in components:
+        if markers:
+            extra = {"marker": "o", "ms": 4, "mfc": "white" if c == "local" else "0.2"}
+        style = COMPONENT_STYLE[c]
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="0.2",
+                linestyle=style["linestyle"],
+                label=style["label"] + suffix,
+                **extra,
+            )
+        )
+    return handles
+
+
 def omegaz_style(omegaz: float, index: int = 0) -> dict:
     for key, style in OMEGAZ_STYLE.items():
         if abs(float(omegaz) - key) < 1e-6:

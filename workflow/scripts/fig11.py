@@ -21,6 +21,7 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    component_handles,
     finish,
     load_steady,
     log_axis_if_wide,
@@ -146,16 +147,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         for j, oz in enumerate(omegaz)
     ]
-    comp_handles = [
-        Line2D(
-            [],
-            [],
-            color="0.2",
-            linestyle=COMPONENT_STYLE[c]["linestyle"],
-            label=COMPONENT_STYLE[c]["label"],
-        )
-        for c in ("total", "local", "nonlocal")
-    ]
+    comp_handles = component_handles(("total", "local", "nonlocal"))
     axes[0, 0].legend(handles=oz_handles, frameon=False, loc="best")
     axes[0, 2].legend(handles=comp_handles, frameon=False, loc="best")
     for ax, letter in zip(axes.flat, "abcdef", strict=True):

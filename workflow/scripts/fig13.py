@@ -44,6 +44,7 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    component_handles,
     finish,
     load_steady,
     log_axis_if_wide,
@@ -179,19 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         for q, st in QUANTITY_STYLE.items()
     ]
-    comp_handles = [
-        Line2D(
-            [],
-            [],
-            color="0.2",
-            marker="o",
-            ms=4,
-            mfc="white" if c == "local" else "0.2",
-            linestyle=COMPONENT_STYLE[c]["linestyle"],
-            label=COMPONENT_STYLE[c]["label"],
-        )
-        for c in ("local", "nonlocal")
-    ]
+    comp_handles = component_handles(("local", "nonlocal"), markers=True)
     leg = ax_parts.legend(handles=q_handles, frameon=False, loc="upper left")
     ax_parts.add_artist(leg)
     ax_parts.legend(handles=comp_handles, frameon=False, loc="center left", handlelength=3.2)

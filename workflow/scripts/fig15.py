@@ -49,6 +49,7 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
+    component_handles,
     finish,
     load_steady,
     log_axis_if_wide,
@@ -91,7 +92,6 @@ def main(argv: list[str] | None = None) -> int:
     add_inputs_to_provenance(prov, args.published)
     published = read_published(args.published)
     plt = setup_matplotlib()
-    from matplotlib.lines import Line2D
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
@@ -162,19 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_ylabel(f"{LOWER[base][0]} (local), {LOWER[base][1]} (nonlocal)", fontsize=8)
 
     oz_handles, ncol = omegaz_legend_handles(omegaz, pubs)
-    comp_handles = [
-        Line2D(
-            [],
-            [],
-            color="0.2",
-            marker="o",
-            ms=4,
-            mfc="white" if c == "local" else "0.2",
-            linestyle=COMPONENT_STYLE[c]["linestyle"],
-            label=f"{COMPONENT_STYLE[c]['label']} part",
-        )
-        for c in ("local", "nonlocal")
-    ]
+    comp_handles = component_handles(("local", "nonlocal"), suffix=" part", markers=True)
     axes[1, 0].legend(handles=comp_handles, frameon=False, loc="best", handlelength=3.2)
     for ax, letter, what in zip(
         axes.flat,
