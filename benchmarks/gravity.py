@@ -1,0 +1,140 @@
+"""Cost of one self-gravity kick and force error of the solver settings.
+
+Kick cost: the rho = 225 kg m^-3 Fig. 1 configuration of Salo et al. (2001) (r = 2 m,
+L = 583 m x 233 m, tau = 1.4, N = 15,133 particles, sigma = 840 kg m^-2): particles
+uniform in the plane, z ~ N(0, --thickness), one call of the mesh part and one of
+the pair part of ``SelfGravity`` timed separately (best of --repeat after a warm-up;
+the engine's frame restart after a kick is *not* included).  Force error: the
+200-particle contract layer (:mod:`ringsim.gravity.checks`) against the slab-Ewald
+reference at the shear offsets --offsets (fractions of L_y).
+
+Settings measured: the production defaults (``resolve_settings`` with nothing given)
+and the paper's setting (256 x 64 x 8, r_cut = lambda_cr / 5, r_s = r_cut / 5.5), plus
+any ``--extra GRID:RCUT`` pairs.  Single-threaded (NUMBA_NUM_THREADS = 1, one FFTW
+thread).
+
+    python benchmarks/gravity.py [--repeat 5] [--extra 256x128x8:15] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from ringsim.gravity.checks import (  # noqa: E402
+    CONTRACT_LX,
+    CONTRACT_LY,
+    CONTRACT_SIGMA,
+    contract_layer,
+    force_errors,
+)
+from ringsim.gravity.params import G_SI, lambda_cr, particle_parameters  # noqa: E402
+from ringsim.gravity.solver import (  # noqa: E402
+    SelfGravity,
+    exact_accelerations,
+    parse_grid,
+    resolve_settings,
+)
+
+
+def fig1_layer(thickness: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """N = 15,133 equal particles (r = 2 m, rho = 225) in 583 m x 233 m."""
+    par = particle_parameters(225.0, 1.4, 450.0, CONTRACT_LX, CONTRACT_LY)
+    rng = np.random.default_rng(seed)
+    n = par["n"]
+    pos = np.column_stack(
+        [
+            rng.uniform(-0.5 * CONTRACT_LX, 0.5 * CONTRACT_LX, n),
+            rng.uniform(-0.5 * CONTRACT_LY, 0.5 * CONTRACT_LY, n),
+            rng.normal(0.0, thickness, n),
+        ]
+    )
+    # in memory the engine keeps particles sorted by 4 m cells (Simulation._sort_spatially)
+    cell = 4.0
+    ix = ((pos[:, 0] / CONTRACT_LX + 0.5) * int(CONTRACT_LX / cell)).astype(np.int64)
+    iy = ((pos[:, 1] / CONTRACT_LY + 0.5) * int(CONTRACT_LY / cell)).astype(np.int64)
+    pos = pos[np.argsort(ix * int(CONTRACT_LY / cell) + iy, kind="stable")]
+    return np.ascontiguousarray(pos), np.full(n, par["mass"])
+
+
+def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dict:
+    pos = solver.in_box(pos, offset)
+    solver.accelerations(pos, mass, offset)  # compile and warm up
+    tm, tp = [], []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        solver.mesh_accelerations(pos, mass, offset)
+        t1 = time.perf_counter()
+        solver.pair_accelerations(pos, mass, offset)
+        t2 = time.perf_counter()
+        tm.append(t1 - t0)
+        tp.append(t2 - t1)
+    return {
+        "mesh_ms": 1e3 * min(tm),
+        "pairs_ms": 1e3 * min(tp),
+        "total_ms": 1e3 * (min(tm) + min(tp)),
+        "pairs_per_particle": 2.0 * solver.last_pairs / pos.shape[0],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--thickness", type=float, default=2.5, help="rms z of the layer [m]")
+    ap.add_argument("--offsets", default="0.3,0.4999", help="shear offsets / L_y")
+    ap.add_argument("--extra", default="", help="comma list GRID:RCUT, e.g. 256x128x8:15")
+    ap.add_argument("--json", default=None, help="write the results here")
+    args = ap.parse_args(argv)
+
+    lx, ly = CONTRACT_LX, CONTRACT_LY
+    lam = lambda_cr(CONTRACT_SIGMA)
+    cases = {
+        "default": resolve_settings(lx, ly, CONTRACT_SIGMA),
+        "paper": resolve_settings(lx, ly, CONTRACT_SIGMA, grid=(256, 64, 8), rcut=lam / 5.0),
+    }
+    for item in filter(None, args.extra.split(",")):
+        grid, rcut = item.split(":")
+        cases[item] = resolve_settings(
+            lx, ly, CONTRACT_SIGMA, grid=parse_grid(grid), rcut=float(rcut)
+        )
+    offsets = [float(f) for f in args.offsets.split(",")]
+    pos200, m200 = contract_layer(1)
+    exact = {f: exact_accelerations(pos200, m200, lx, ly, f * ly, G_SI) for f in offsets}
+    big_pos, big_mass = fig1_layer(args.thickness)
+    results = {}
+    print(f"lambda_cr = {lam:.2f} m; kick at N = {big_pos.shape[0]}, one core")
+    for name, st in cases.items():
+        solver = SelfGravity.from_settings(lx, ly, st)
+        row = {"settings": st.describe()}
+        for f in offsets:
+            e = force_errors(solver.accelerations(pos200, m200, f * ly), exact[f], m200)
+            row[f"offset_{f}"] = e
+        row.update(time_kick(solver, big_pos, big_mass, 0.3 * ly, args.repeat))
+        results[name] = row
+        errs = "  ".join(
+            f"D={f}Ly: rms {row[f'offset_{f}']['rms']:.2%} worst {row[f'offset_{f}']['worst']:.2%}"
+            f" |sum ma|/sum m|a| {row[f'offset_{f}']['momentum']:.1e}"
+            for f in offsets
+        )
+        print(f"{name:>8}: {st.describe()}")
+        print(f"          {errs}")
+        print(
+            f"          kick: mesh {row['mesh_ms']:.1f} ms + pairs {row['pairs_ms']:.1f} ms"
+            f" = {row['total_ms']:.1f} ms ({row['pairs_per_particle']:.0f} partners/particle)"
+        )
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(results, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,284 @@
+"""The self-gravity solver: mesh + pairs (Gaussian split), variants and defaults.
+
+``SelfGravity(lx, ly, ...)`` returns accelerations in SI units (m, kg, s).  Variants:
+
+- ``"full"``: mesh (long range) + pairs within r_cut (short range): Newtonian gravity
+  of the sheared-periodic, vertically isolated layer.
+- ``"vertical"``: the same field with the planar components dropped (only F_z acts).
+- ``"cut"``: plain Newton from the pairs closer than r_cut only, no mesh (the paper's
+  "gravity limited to one lambda_cr"; r_cut defaults to lambda_cr there).
+
+The engine works in units of the particle radius and 1/Omega:
+:func:`engine_acceleration` wraps a solver into the engine's ``acceleration(t,
+state)`` callback.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsim.gravity.ewald import ewald_accelerations, reduce_offset
+from ringsim.gravity.mesh import MeshGravity
+from ringsim.gravity.pairs import N_TABLE, kernel_table, pair_accelerations
+from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr
+from ringsim.kernels.boundary import wrap_state
+
+VARIANTS = ("full", "vertical", "cut")
+METHODS = ("mesh", "ewald")
+
+#: production defaults (benchmarks/README.md, "Self-gravity solver"): r_cut in lambda_cr,
+#: r_s = r_cut / RCUT_OVER_RS, in-plane cells <= r_s / RS_OVER_CELL, n_z planes
+DEFAULT_RCUT_OVER_LAMBDA = 1.0 / 3.0
+RCUT_OVER_RS = 5.5
+RS_OVER_CELL = 1.5
+DEFAULT_NZ = 8
+DEFAULT_ORDER = 3
+DEFAULT_ZORDER = 4
+
+
+def fft_size(n: float) -> int:
+    """Smallest even integer >= n whose prime factors are 2, 3 and 5 (FFT friendly)."""
+    m = max(4, int(math.ceil(n)))
+    while True:
+        if m % 2 == 0:
+            k = m
+            for p in (2, 3, 5):
+                while k % p == 0:
+                    k //= p
+            if k == 1:
+                return m
+        m += 1
+
+
+def parse_grid(text: str) -> tuple[int, int, int]:
+    """'256x64x8' -> (256, 64, 8); raises ValueError naming the bad string."""
+    parts = text.lower().split("x")
+    try:
+        vals = tuple(int(p) for p in parts)
+    except ValueError:
+        vals = ()
+    if len(vals) != 3 or min(vals) <= 0:
+        raise ValueError(f"--grid must look like NXxNYxNZ with positive integers, got {text!r}")
+    return vals  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Resolved solver settings (lengths in m)."""
+
+    grid: tuple[int, int, int]
+    rs: float
+    rcut: float
+    order: int
+    zorder: int
+
+    def describe(self) -> str:
+        nx, ny, nz = self.grid
+        return (
+            f"grid {nx}x{ny}x{nz}, r_s = {self.rs:.4g} m, r_cut = {self.rcut:.4g} m, "
+            f"{'TSC' if self.order == 3 else 'CIC'} in-plane, "
+            f"{'cubic' if self.zorder == 4 else 'linear'} in z"
+        )
+
+
+def resolve_settings(
+    lx: float,
+    ly: float,
+    sigma: float,
+    omega: float = OMEGA_SATURN,
+    g: float = G_SI,
+    grid: tuple[int, int, int] | None = None,
+    rcut: float | None = None,
+    rs: float | None = None,
+    order: int = DEFAULT_ORDER,
+    zorder: int = DEFAULT_ZORDER,
+    variant: str = "full",
+) -> Settings:
+    """Fill in the defaults that were not given.
+
+    - Nothing given: r_cut = lambda_cr / 3 (lambda_cr from ``sigma``, ``omega``),
+      r_s = r_cut / 5.5, and the smallest FFT-friendly grid with cells <= r_s / 1.5,
+      n_z = 8.
+    - ``grid`` only: r_s = 1.5 max(dx, dy), r_cut = 5.5 r_s.
+    - ``rcut`` given: r_s = r_cut / 5.5 (unless ``rs`` is given) and, without a grid,
+      cells <= r_s / 1.5.
+    - variant "cut": r_cut defaults to lambda_cr and no mesh is used.
+    """
+    lam = lambda_cr(sigma, omega, g) if sigma > 0 else float("nan")
+    if variant == "cut":
+        if rcut is None:
+            rcut = lam
+        return Settings(grid or (0, 0, 0), float(rs or rcut), float(rcut), order, zorder)
+    if grid is not None and rcut is None and rs is None:
+        rs = RS_OVER_CELL * max(lx / grid[0], ly / grid[1])
+    if rcut is None:
+        rcut = RCUT_OVER_RS * rs if rs is not None else DEFAULT_RCUT_OVER_LAMBDA * lam
+    if rs is None:
+        rs = rcut / RCUT_OVER_RS
+    if grid is None:
+        cell = rs / RS_OVER_CELL
+        grid = (fft_size(lx / cell), fft_size(ly / cell), DEFAULT_NZ)
+    if not (math.isfinite(rcut) and rcut > 0 and rs > 0):
+        raise ValueError(f"rcut and rs must be positive, got rcut={rcut}, rs={rs}")
+    return Settings(tuple(int(v) for v in grid), float(rs), float(rcut), order, zorder)
+
+
+class SelfGravity:
+    """Self-gravity of the sheared-periodic ring patch (accelerations in SI units).
+
+    Parameters
+    ----------
+    lx, ly : float
+        Box sides [m] (box centred on the origin).
+    grid : (n_x, n_y, n_z)
+        Mesh size (ignored by the "cut" variant).
+    rs : float
+        Split scale [m].
+    rcut : float
+        Pair cutoff [m], < min(L_x, L_y) / 2.
+    g : float
+        Gravitational constant [m^3 kg^-1 s^-2].
+    variant : {"full", "vertical", "cut"}
+    order, zorder : int
+        Mesh assignment orders (:class:`ringsim.gravity.mesh.MeshGravity`).
+    deconvolve : bool
+        In-plane window deconvolution.
+    threads : int
+        FFTW threads.
+    planner : str
+        FFTW planner effort.
+    """
+
+    def __init__(
+        self,
+        lx: float,
+        ly: float,
+        grid: tuple[int, int, int],
+        rs: float,
+        rcut: float,
+        g: float = G_SI,
+        variant: str = "full",
+        order: int = DEFAULT_ORDER,
+        zorder: int = DEFAULT_ZORDER,
+        deconvolve: bool = True,
+        threads: int = 1,
+        planner: str = "FFTW_ESTIMATE",
+    ) -> None:
+        if variant not in VARIANTS:
+            raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
+        if not (lx > 0 and ly > 0):
+            raise ValueError(f"box sides must be positive, got lx={lx}, ly={ly}")
+        if not (0 < rcut < 0.5 * min(lx, ly)):
+            half = 0.5 * min(lx, ly)
+            raise ValueError(f"rcut must be in (0, min(lx, ly)/2 = {half:g}), got {rcut:g}")
+        self.lx, self.ly = float(lx), float(ly)
+        self.rs = float(rs)
+        self.rcut = float(rcut)
+        self.g = float(g)
+        self.variant = variant
+        self.mesh = (
+            None
+            if variant == "cut"
+            else MeshGravity(lx, ly, grid, rs, g, order, zorder, deconvolve, threads, planner)
+        )
+        self._table = kernel_table(self.rcut, self.rs, variant == "cut", N_TABLE)
+        self.last_pairs = 0
+
+    @classmethod
+    def from_settings(cls, lx: float, ly: float, settings: Settings, **kw) -> SelfGravity:
+        return cls(
+            lx,
+            ly,
+            settings.grid,
+            settings.rs,
+            settings.rcut,
+            order=settings.order,
+            zorder=settings.zorder,
+            **kw,
+        )
+
+    def in_box(self, pos: np.ndarray, offset: float) -> np.ndarray:
+        """Copy of ``pos`` (N, 3) wrapped into the box with the boundary module's images."""
+        state = np.zeros((pos.shape[0], 6))
+        state[:, :3] = pos
+        wrap_state(state, self.lx, self.ly, reduce_offset(offset, self.ly) % self.ly)
+        return np.ascontiguousarray(state[:, :3])
+
+    def mesh_accelerations(self, pos: np.ndarray, mass: np.ndarray, offset: float) -> np.ndarray:
+        """Long-range part (N, 3) [m s^-2]; ``pos`` inside the box."""
+        if self.mesh is None:
+            return np.zeros((pos.shape[0], 3))
+        return self.mesh.accelerations(pos, mass, offset)
+
+    def pair_accelerations(self, pos: np.ndarray, mass: np.ndarray, offset: float) -> np.ndarray:
+        """Short-range part (N, 3) [m s^-2]; ``pos`` inside the box."""
+        out = np.zeros((pos.shape[0], 3))
+        off = reduce_offset(offset, self.ly) % self.ly
+        self.last_pairs = pair_accelerations(
+            pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._table, out
+        )
+        return out
+
+    def accelerations(self, pos: np.ndarray, mass: np.ndarray, offset: float) -> np.ndarray:
+        """Accelerations (N, 3) [m s^-2] of particles at ``pos`` (N, 3) [m], masses [kg].
+
+        ``offset`` is the shear offset D [m] (images at (x + n L_x, y - n D + m L_y, z)).
+        Positions outside the box are first mapped to their image inside it.
+        """
+        pos = self.in_box(np.asarray(pos, dtype=np.float64), offset)
+        mass = np.ascontiguousarray(mass, dtype=np.float64)
+        acc = self.pair_accelerations(pos, mass, offset)
+        if self.mesh is not None:
+            acc += self.mesh.accelerations(pos, mass, offset)
+        if self.variant == "vertical":
+            acc[:, :2] = 0.0
+        return acc
+
+
+def exact_accelerations(
+    pos: np.ndarray,
+    mass: np.ndarray,
+    lx: float,
+    ly: float,
+    offset: float,
+    g: float = G_SI,
+    variant: str = "full",
+) -> np.ndarray:
+    """Slab-Ewald reference for the "full" and "vertical" variants (N, 3) [m s^-2]."""
+    if variant == "cut":
+        raise ValueError("the ewald method has no 'cut' variant (use --method mesh)")
+    acc = ewald_accelerations(pos, mass, lx, ly, offset, g)
+    if variant == "vertical":
+        acc[:, :2] = 0.0
+    return acc
+
+
+def engine_acceleration(
+    solver: SelfGravity, sim, length_m: float, density: float, omega: float = OMEGA_SATURN
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The engine's ``acceleration(t, state)`` callback for a :class:`SelfGravity`.
+
+    The engine measures lengths in the particle radius unit (``length_m`` metres),
+    time in 1/Omega, and masses in units of an r = 1 sphere (its ``mass`` array,
+    read from ``sim`` at every call because the engine reorders particles).  The
+    solver must have been built for the box in metres, L * length_m.
+
+    Returns
+    -------
+    callable
+        ``acc(t, state) -> (N, 3)`` in units of r Omega^2.
+    """
+    unit_mass = 4.0 / 3.0 * math.pi * density * length_m**3
+    lx, ly = solver.lx / length_m, solver.ly / length_m
+    acc_unit = length_m * omega * omega
+
+    def acceleration(t: float, state: np.ndarray) -> np.ndarray:
+        offset = (1.5 * lx * t) % ly
+        acc = solver.accelerations(state[:, :3] * length_m, sim.mass * unit_mass, offset * length_m)
+        return acc / acc_unit
+
+    return acceleration
