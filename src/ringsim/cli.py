@@ -20,6 +20,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.overstability_analysis",
     "ringsim.combine",
     "ringsim.stability",
+    "ringsim.gravity.cli",
 )
 
 

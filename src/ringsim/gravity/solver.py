@@ -32,12 +32,14 @@ METHODS = ("mesh", "ewald")
 
 #: production defaults (benchmarks/README.md, "Self-gravity solver"): r_cut in lambda_cr,
 #: r_s = r_cut / RCUT_OVER_RS, in-plane cells <= r_s / RS_OVER_CELL, n_z planes
-DEFAULT_RCUT_OVER_LAMBDA = 1.0 / 3.0
-RCUT_OVER_RS = 5.5
-RS_OVER_CELL = 1.5
-DEFAULT_NZ = 8
+DEFAULT_RCUT_OVER_LAMBDA = 0.25
+RCUT_OVER_RS = 4.5
+RS_OVER_CELL = 1.25
+DEFAULT_NZ = 10
 DEFAULT_ORDER = 3
 DEFAULT_ZORDER = 4
+#: refuse default grids larger than this (a tiny lambda_cr from tiny masses)
+MAX_DEFAULT_CELLS = 1 << 23
 
 
 def fft_size(n: float) -> int:
@@ -124,6 +126,11 @@ def resolve_settings(
         grid = (fft_size(lx / cell), fft_size(ly / cell), DEFAULT_NZ)
     if not (math.isfinite(rcut) and rcut > 0 and rs > 0):
         raise ValueError(f"rcut and rs must be positive, got rcut={rcut}, rs={rs}")
+    if grid[0] * grid[1] * grid[2] > MAX_DEFAULT_CELLS:
+        raise ValueError(
+            f"grid: the default grid {grid[0]}x{grid[1]}x{grid[2]} for r_s = {rs:.3g} m "
+            f"(lambda_cr = {lam:.3g} m) is too large; give the grid or rcut explicitly"
+        )
     return Settings(tuple(int(v) for v in grid), float(rs), float(rcut), order, zorder)
 
 
