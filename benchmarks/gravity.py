@@ -4,14 +4,16 @@ Kick cost: the rho = 225 kg m^-3 Fig. 1 configuration of Salo et al. (2001) (r =
 L = 583 m x 233 m, tau = 1.4, N = 15,133 particles, sigma = 840 kg m^-2): particles
 uniform in the plane, z ~ N(0, --thickness), one call of the mesh part and one of
 the pair part of ``SelfGravity`` timed separately (best of --repeat after a warm-up;
-the engine's frame restart after a kick is *not* included).  Force error: the
+the engine's frame restart after a kick is *not* included).  On a shared machine
+only the best-of-N times mean anything.  Force error: the
 200-particle contract layer (:mod:`ringsim.gravity.checks`) against the slab-Ewald
 reference at the shear offsets --offsets (fractions of L_y).
 
-Settings measured: the production defaults (``resolve_settings`` with nothing given)
-and the paper's setting (256 x 64 x 8, r_cut = lambda_cr / 5, r_s = r_cut / 5.5), plus
-any ``--extra GRID:RCUT`` pairs.  Single-threaded (NUMBA_NUM_THREADS = 1, one FFTW
-thread).
+Settings measured: the production defaults (``resolve_settings`` with nothing given);
+the paper's setting (256 x 64 x 8, r_cut = lambda_cr / 5) with r_s = r_cut / 5.5 and
+TSC / cubic-z weights ("paper"), with CIC / linear-z weights ("paper-cic"), and with
+r_s = r_cut / 4.5 ("paper-4.5"); plus any ``--extra GRID:RCUT`` pairs.
+Single-threaded (NUMBA_NUM_THREADS = 1, one FFTW thread).
 
     python benchmarks/gravity.py [--repeat 5] [--extra 256x128x8:15] [--json out.json]
 """
@@ -29,6 +31,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from ringsim.gravity.assign import deposit, interpolate  # noqa: E402
 from ringsim.gravity.checks import (  # noqa: E402
     CONTRACT_LX,
     CONTRACT_LY,
@@ -36,6 +39,8 @@ from ringsim.gravity.checks import (  # noqa: E402
     contract_layer,
     force_errors,
 )
+from ringsim.gravity.ewald import reduce_offset  # noqa: E402
+from ringsim.gravity.green import apply_green  # noqa: E402
 from ringsim.gravity.params import G_SI, lambda_cr, particle_parameters  # noqa: E402
 from ringsim.gravity.solver import (  # noqa: E402
     SelfGravity,
@@ -65,29 +70,67 @@ def fig1_layer(thickness: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]
     return np.ascontiguousarray(pos), np.full(n, par["mass"])
 
 
-def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dict:
-    pos = solver.in_box(pos, offset)
-    solver.accelerations(pos, mass, offset)  # compile and warm up
-    tm, tp = [], []
+def _best(func, repeat: int) -> float:
+    best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
-        solver.mesh_accelerations(pos, mass, offset)
-        t1 = time.perf_counter()
-        solver.pair_accelerations(pos, mass, offset)
-        t2 = time.perf_counter()
-        tm.append(t1 - t0)
-        tp.append(t2 - t1)
-    return {
-        "mesh_ms": 1e3 * min(tm),
-        "pairs_ms": 1e3 * min(tp),
-        "total_ms": 1e3 * (min(tm) + min(tp)),
-        "pairs_per_particle": 2.0 * solver.last_pairs / pos.shape[0],
+        func()
+        best = min(best, time.perf_counter() - t0)
+    return 1e3 * best
+
+
+def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dict:
+    """Best-of-``repeat`` wall times [ms] of the kick's parts (after a warm-up call)."""
+    pos = solver.in_box(pos, offset)
+    solver.accelerations(pos, mass, offset)  # compile and warm up
+    out = {
+        "mesh_ms": _best(lambda: solver.mesh_accelerations(pos, mass, offset), repeat),
+        "pairs_ms": _best(lambda: solver.pair_accelerations(pos, mass, offset), repeat),
+        "wrap_ms": _best(lambda: solver.in_box(pos, offset), repeat),
     }
+    out["total_ms"] = out["mesh_ms"] + out["pairs_ms"] + out["wrap_ms"]
+    out["pairs_per_particle"] = 2.0 * solver.last_pairs / pos.shape[0]
+    mesh = solver.mesh
+    if mesh is not None:
+        # the mesh's stages, timed separately (their sum is a lower bound of mesh_ms)
+        s = reduce_offset(offset, solver.ly) / solver.lx
+        z0, dz, k = mesh.planes(pos[:, 2])
+        ptab, dtab, h = mesh._table(k, dz)
+        acc = np.empty((pos.shape[0], 3))
+        args = (solver.lx, solver.ly, s)
+        out["stages_ms"] = {
+            "deposit": _best(
+                lambda: deposit(pos, mass, *args, z0, dz, mesh.order, mesh.zorder, mesh._rho),
+                repeat,
+            ),
+            "fft_forward": _best(mesh._forward, repeat),
+            "green": _best(
+                lambda: apply_green(
+                    mesh._rhohat,
+                    *args,
+                    mesh.rs,
+                    mesh.g,
+                    ptab,
+                    dtab,
+                    h,
+                    mesh.order,
+                    mesh.deconvolve,
+                    mesh._fhat,
+                ),
+                repeat,
+            ),
+            "fft_inverse": _best(mesh._backward, repeat),
+            "interpolate": _best(
+                lambda: interpolate(pos, *args, z0, dz, mesh.order, mesh.zorder, mesh._field, acc),
+                repeat,
+            ),
+        }
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=30, help="best of this many calls")
     ap.add_argument("--thickness", type=float, default=2.5, help="rms z of the layer [m]")
     ap.add_argument("--offsets", default="0.3,0.4999", help="shear offsets / L_y")
     ap.add_argument("--extra", default="", help="comma list GRID:RCUT, e.g. 256x128x8:15")
@@ -96,9 +139,16 @@ def main(argv: list[str] | None = None) -> int:
 
     lx, ly = CONTRACT_LX, CONTRACT_LY
     lam = lambda_cr(CONTRACT_SIGMA)
+    paper = {"grid": (256, 64, 8), "rcut": lam / 5.0}
     cases = {
         "default": resolve_settings(lx, ly, CONTRACT_SIGMA),
-        "paper": resolve_settings(lx, ly, CONTRACT_SIGMA, grid=(256, 64, 8), rcut=lam / 5.0),
+        # the paper's grid and cutoff; r_s = r_cut / 5.5 as in notes/selfgravity.md 10
+        "paper": resolve_settings(lx, ly, CONTRACT_SIGMA, rs=paper["rcut"] / 5.5, **paper),
+        "paper-cic": resolve_settings(
+            lx, ly, CONTRACT_SIGMA, rs=paper["rcut"] / 5.5, order=2, zorder=2, **paper
+        ),
+        # the paper's grid and cutoff with this solver's split ratio r_s = r_cut / 4.5
+        "paper-4.5": resolve_settings(lx, ly, CONTRACT_SIGMA, **paper),
     }
     for item in filter(None, args.extra.split(",")):
         grid, rcut = item.split(":")
@@ -124,12 +174,19 @@ def main(argv: list[str] | None = None) -> int:
             f" |sum ma|/sum m|a| {row[f'offset_{f}']['momentum']:.1e}"
             for f in offsets
         )
-        print(f"{name:>8}: {st.describe()}")
+        print(f"{name:>9}: {st.describe()}")
         print(f"          {errs}")
         print(
             f"          kick: mesh {row['mesh_ms']:.1f} ms + pairs {row['pairs_ms']:.1f} ms"
-            f" = {row['total_ms']:.1f} ms ({row['pairs_per_particle']:.0f} partners/particle)"
+            f" + wrap {row['wrap_ms']:.1f} ms = {row['total_ms']:.1f} ms"
+            f" ({row['pairs_per_particle']:.0f} partners/particle)"
         )
+        if "stages_ms" in row:
+            print(
+                "          mesh stages: "
+                + ", ".join(f"{k} {v:.2f}" for k, v in row["stages_ms"].items())
+                + " ms"
+            )
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=1)

@@ -87,6 +87,8 @@ def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out)
     pj = np.empty(nz)
     dj = np.empty(nz)
     phi = np.empty(nz, dtype=np.complex128)
+    rre = np.empty(nz)
+    rim = np.empty(nz)
     for p in range(nx):
         pp = p if p < nx // 2 else p - nx
         kapx = 2.0 * math.pi * pp / lx
@@ -131,19 +133,31 @@ def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out)
                     + c2 * dtab[j, t0 + 1]
                     + c3 * dtab[j, t0 + 2]
                 )
+            for b in range(nz):
+                r = rhohat[b, p, q]
+                rre[b] = r.real
+                rim[b] = r.imag
             for a in range(nz):
-                sp = 0.0j
-                sd = 0.0j
-                for b in range(nz):
-                    r = rhohat[b, p, q]
-                    if a >= b:
-                        sp += pj[a - b] * r
-                        sd += dj[a - b] * r
-                    else:
-                        sp += pj[b - a] * r
-                        sd -= dj[b - a] * r
-                phi[a] = sp
-                out[2, a, p, q] = fac * sd
+                spr = 0.0
+                spi = 0.0
+                sdr = 0.0
+                sdi = 0.0
+                for b in range(a + 1):
+                    pv = pj[a - b]
+                    dv = dj[a - b]
+                    spr += pv * rre[b]
+                    spi += pv * rim[b]
+                    sdr += dv * rre[b]
+                    sdi += dv * rim[b]
+                for b in range(a + 1, nz):
+                    pv = pj[b - a]
+                    dv = dj[b - a]
+                    spr += pv * rre[b]
+                    spi += pv * rim[b]
+                    sdr -= dv * rre[b]
+                    sdi -= dv * rim[b]
+                phi[a] = complex(spr, spi)
+                out[2, a, p, q] = complex(fac * sdr, fac * sdi)
             if p == 0 and q == 0:
                 for a in range(nz):
                     out[0, a, p, q] = 0.0

@@ -39,7 +39,7 @@ def kernel_table(rcut, rs, newton, nt):
     return tab
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, tab, out):
     """Add the pair accelerations of all pairs within ``rcut`` to ``out``.
 
