@@ -1,7 +1,7 @@
 # ringsim workflow configuration: the paper at full statistics (cluster-sized).
 #
 # Reproduces the steady-state experiment of Salo, Schmidt & Spahn (2001), Icarus 153, 295
-# (SPEC section 5.1): Table I's steady-state columns and Figs. 6, 11, 12.
+# (docs §5.1): Table I's steady-state columns and Figs. 6, 11, 12.
 # 3 Omega_z/Omega x 15 tau x 6 seeds = 270 runs of N = 1000 particles for 30 + 300 orbits.
 # The box must stay narrower than the overstable wavelengths: at Omega_z/Omega = 3.6 and
 # tau = 1-1.5 a square N = 4000 box (92-112 r) is linearly overstable (growth ~0.005 Omega,
@@ -29,7 +29,7 @@ table1:
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
 
 # Per-rule resources (threads, mem_mb, runtime in minutes), used by the SLURM profile.
-# Transport coefficients (SPEC 5.2-5.4); each value must also be in the steady grid.
+# Transport coefficients (docs §5.2-5.4); each value must also be in the steady grid.
 transport:
   omegaz: [1.0, 2.0, 3.6]
   tau: [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0]
@@ -44,7 +44,7 @@ transport:
     cycle_orbits: 5
     factors: [0.5, 0.65, 0.8, 0.95, 1.1, 1.25, 1.4, 1.55, 1.7, 1.85, 2.0]
 
-# Table II (SPEC 5.5): tau = 1, v_c/v_B = 1 and 5.
+# Table II (docs §5.5): tau = 1, v_c/v_B = 1 and 5.
 table2:
   tau: 1.0
   omegaz: [1.0, 3.6]
@@ -57,7 +57,7 @@ examples:
   heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
-# Large-box overstability runs (SPEC 6.1) and the beta_cr comparison (SPEC 7).
+# Large-box overstability runs (docs §6.1) and the beta_cr comparison (docs §7).
 overstability:
   ly: 20
   relax: 5

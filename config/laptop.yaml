@@ -27,7 +27,7 @@ table1:
   omegaz: [3.6, 2.0, 1.0]
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
 
-# Transport coefficients (SPEC 5.2-5.4): two seeds per point (errors include their scatter).
+# Transport coefficients (docs §5.2-5.4): two seeds per point (errors include their scatter).
 transport:
   omegaz: [1.0, 2.0, 3.6]
   tau: [0.25, 0.5, 1.0, 1.5, 2.0]
@@ -55,7 +55,7 @@ examples:
   heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
-# Large boxes (SPEC 6.1), L_y = 20 r (the paper's self-gravity boxes are wider).
+# Large boxes (docs §6.1), L_y = 20 r (the paper's self-gravity boxes are wider).
 overstability:
   ly: 20
   relax: 5

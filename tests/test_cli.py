@@ -105,7 +105,7 @@ def test_run_steady_api_matches_seed_determinism():
         (["--tau", "-1"], "tau must be > 0, got -1.0"),
         (["--tau", "0"], "tau must be > 0, got 0.0"),
         (["--omegaz", "0.5"], "must be >= 1, got 0.5"),
-        (["--n", "10", "--tau", "5"], "n = 10 is too small for tau = 5.0"),
+        (["--n", "60", "--tau", "5"], "n = 60 is too small for tau = 5.0"),
         (["--relax", "0.033"], "--relax = 0.033 orbits is not a whole number"),
     ],
 )

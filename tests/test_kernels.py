@@ -127,7 +127,7 @@ def test_restitution_laws():
 
 
 def _first_contact_bruteforce(rel, sigma, s_max, omegaz, steps=200000):
-    # dense sampling of the closed-form separation (SPEC 1), vectorised
+    # dense sampling of the closed-form separation (docs §1), vectorised
     t = np.linspace(0.0, s_max, steps)
     x0, y0, z0, u0, v0, w0 = rel
     x = 4 * x0 + 2 * v0 + u0 * np.sin(t) - (3 * x0 + 2 * v0) * np.cos(t)

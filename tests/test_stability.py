@@ -1,4 +1,4 @@
-"""Tests of the hydrodynamic linear-stability module (SPEC §7)."""
+"""Tests of the hydrodynamic linear-stability module (docs §7)."""
 
 from __future__ import annotations
 
@@ -205,7 +205,7 @@ def test_growth_rate_scalar_and_vector() -> None:
 
 
 # --------------------------------------------------------------------------------------
-# published Table I expectations (SPEC §7)
+# published Table I expectations (docs §7)
 # --------------------------------------------------------------------------------------
 
 

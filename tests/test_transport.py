@@ -396,7 +396,7 @@ def test_bulk_experiment(tmp_path):
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
         + ["--aux-orbits", "4", "--out", str(out)],
     )
-    assert args.amplitude == 2.0
+    assert args.velocity_amplitude == 2.0
     assert args.func(args) == 0
     assert not (tmp_path / "bulk.nc.ckpt.npz").exists()
     ds = xr.open_dataset(out)
@@ -443,7 +443,7 @@ def test_heat_experiment(tmp_path):
 
     out = tmp_path / "heat.nc"
     args = _parse(heat, ["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
-    assert args.amplitude == 0.2
+    assert args.vc_amplitude == 0.2
     assert args.func(args) == 0
     ds = xr.open_dataset(out)
     for name in ("kappa", "kappa_local", "kappa_nonlocal"):

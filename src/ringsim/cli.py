@@ -7,6 +7,7 @@ Each experiment module exposes ``register(subparsers)`` which adds its subcomman
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import sys
 
@@ -37,14 +38,24 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"ringsim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in SUBCOMMAND_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:  # a subcommand still under construction
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+        # a subcommand module that fails to import is a broken installation: let it raise
+        importlib.import_module(name).register(sub)
     return parser
+
+
+def _preflight(args: argparse.Namespace) -> contextlib.AbstractContextManager:
+    """Checks of the output before any work, and the lock held while it is written.
+
+    Every command with ``--out`` gets its file checked for writability (existing
+    directory, not a directory itself) and locked against a second run writing it.
+    """
+    out = getattr(args, "out", None)
+    if not out:
+        return contextlib.nullcontext()
+    from ringsim.io import OutputLock, check_writable
+
+    check_writable(out)
+    return OutputLock(out)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,12 +64,23 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from ringsim.interrupts import RunInterrupted, Stopped, stop_on_signals
+
     try:
-        return int(args.func(args) or 0)
+        with stop_on_signals(), _preflight(args):
+            return int(args.func(args) or 0)
     except (ValueError, FileNotFoundError) as exc:
         # validation errors: a clear message naming the bad value, no traceback
         print(f"ringsim {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except RunInterrupted as exc:
+        print(f"ringsim {args.command}: {exc}", file=sys.stderr)
+        return exc.exit_status
+    except Stopped as exc:
+        # outside a run loop (set-up, analysis or writing): files are written atomically,
+        # so nothing half-written is left behind
+        print(f"ringsim {args.command}: {exc}; no result was written", file=sys.stderr)
+        return exc.exit_status
 
 
 if __name__ == "__main__":

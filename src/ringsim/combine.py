@@ -20,7 +20,7 @@ standard errors ``e_i``)::
 
 The mean is unweighted and the error is the larger of the two estimates because the
 per-run block errors underestimate slow seed-to-seed variations (the vertical layering
-makes T differ by a few per cent between seeds at the same tau, SPEC section 2), while for
+makes T differ by a few per cent between seeds at the same tau, docs §2), while for
 two or three seeds the scatter alone is a poor estimate of a small error. With a single
 seed ``X_err = e_1``.
 
@@ -143,8 +143,9 @@ def _key(value: float) -> float:
 
 
 def _load(path) -> xr.Dataset:
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+    from ringsim.io import read_netcdf
+
+    return read_netcdf(path)
 
 
 def _raw_dataset(
@@ -339,7 +340,7 @@ def combine_runs(
 
 
 def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
-    """Add Dp_Dtau = dln p/dln tau, beta = dln nu/dln tau and dln Gamma/dln tau (SPEC 5.1).
+    """Add Dp_Dtau = dln p/dln tau, beta = dln nu/dln tau and dln Gamma/dln tau (docs §5.1).
 
     Computed per Omega_z along the tau grid of the seed-combined steady states (local
     quadratic in log-log through each point and its neighbours, errors propagated) when

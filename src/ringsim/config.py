@@ -65,9 +65,10 @@ class BoxConfig:
             f"omegaz (Omega_z/Omega) must be >= 1, got {self.omegaz}",
         )
         _require(
-            isinstance(self.tau, (int, float)) and self.tau > 0 and math.isfinite(self.tau),
+            isinstance(self.tau, (int, float)) and not math.isnan(self.tau) and self.tau > 0,
             f"tau must be > 0, got {self.tau}",
         )
+        _require(math.isfinite(self.tau), f"tau must be a finite number, got {self.tau}")
         _require(
             isinstance(self.n, int) and self.n >= 2, f"n must be an integer >= 2, got {self.n}"
         )

@@ -1,4 +1,4 @@
-"""Reductions of the zone/interval sums into the quantities of SPEC section 3.
+"""Reductions of the zone/interval sums into the quantities of docs §3.
 
 Inputs are the raw sums a run records per collection interval and radial zone:
 ``loc[interval, zone, LOC_*]`` (frame-end samples of particle quantities) and

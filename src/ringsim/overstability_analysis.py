@@ -1,4 +1,4 @@
-"""Analysis of large-box overstability runs (SPEC 6.1; files of ``ringsim overstability``).
+"""Analysis of large-box overstability runs (docs §6.1; files of ``ringsim overstability``).
 
 Time is in orbits throughout (t = 2 pi / Omega per orbit); growth rates are returned
 in units of Omega (s = d ln|A| / dt with t in 1/Omega) and as e-folding times in orbits;
@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from ringsim.experiments.common import HelpFormatter
 
 TWO_PI = 2.0 * math.pi
 
@@ -353,7 +355,6 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
 
 
 def register(sub) -> None:
-    import argparse
 
     p = sub.add_parser(
         "onset",
@@ -366,7 +367,7 @@ def register(sub) -> None:
             "and the onset decision (rms v_x growing by more than 3 standard errors over the "
             "second half)."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("run", help="ringsim overstability output (netCDF)")
     p.add_argument("--out", required=True, help="analysis netCDF (written atomically)")

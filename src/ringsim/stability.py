@@ -1,9 +1,9 @@
-"""Hydrodynamic linear stability of the uniform ring ground state (SPEC §7).
+"""Hydrodynamic linear stability of the uniform ring ground state (docs §7).
 
 Axisymmetric perturbations ``∝ exp(i k x + ω t)`` of the uniform, linearly sheared ground
 state, written in "simulation quantities" (surface density replaced by the optical depth
 τ). With ``a = δτ/τ₀``, ``u = δu_x``, ``v = δu_y`` and ``θ = δT/T₀`` the linearised
-continuity, momentum and energy equations read (SPEC §7)::
+continuity, momentum and energy equations read (docs §7)::
 
     ω a = −ik u
     ω u = 2Ω v − ik (p₀/τ₀)(Dp_Dτ a + Dp_DT θ) − (4ν₀/3 + ζ₀) k² u
@@ -13,7 +13,7 @@ continuity, momentum and energy equations read (SPEC §7)::
 The energy equation is ``(3/2) τ (∂_t + u·∇) T = −P:∇u − ∇·q − Γ_sim``; with
 ``∂ln Γ_sim/∂ln τ = β + 1`` the density terms of viscous heating and collisional cooling
 cancel, and ``E_T = (2/(3Ω)) ∂_T(Γ_sim − (9/4)Ω²τν)/τ`` is the net-cooling derivative per
-unit mass (SPEC §5.4). The growth rate of a wavenumber is the largest real part of the
+unit mass (docs §5.4). The growth rate of a wavenumber is the largest real part of the
 eigenvalues of the 4×4 matrix; dropping the θ equation (θ ≡ 0) gives the isothermal
 3×3 system of Schmit & Tscharnuter (1995), whose long-wave limit is
 ``Re ω = (ν₀ k²/2)(3β + 2/3 − ζ₀/ν₀)``, i.e. ``β_cr,iso = ζ/(3ν) − 2/9`` (= 1/9 for ζ = ν).
@@ -106,7 +106,7 @@ class Coefficients:
         ∂ln ν/∂ln T (dimensionless).
     E_T : float
         Net-cooling derivative per unit mass,
-        (2/(3Ω)) ∂_T(Γ_sim − (9/4)Ω²τν)/τ (dimensionless; SPEC §5.4).
+        (2/(3Ω)) ∂_T(Γ_sim − (9/4)Ω²τν)/τ (dimensionless; docs §5.4).
     """
 
     tau: float
@@ -441,9 +441,9 @@ def long_wave_growth(
 ) -> Any:
     """Long-wave (k → 0) growth rate of the epicyclic mode, to order k², in Ω.
 
-    Isothermal (SPEC §7): ``Re ω = (ν₀k²/2)(3β + 2/3 − ζ₀/ν₀)``. Non-isothermal, second
+    Isothermal (docs §7): ``Re ω = (ν₀k²/2)(3β + 2/3 − ζ₀/ν₀)``. Non-isothermal, second
     order perturbation theory of the 4×4 system about ω₀ = iΩ (derived for this module,
-    not given in SPEC or the paper; Ω = 1, P = p₀/τ₀)::
+    not given in the docs or the paper; Ω = 1, P = p₀/τ₀)::
 
         Re ω = (ν₀k²/2)(3β + 2/3 − ζ₀/ν₀)
                − k² [E_T (3ν₀² Dnu_DT + (2/3) P² Dp_DT) + ν₀ P (Dp_DT − 2 Dnu_DT)]
@@ -602,7 +602,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         help="hydrodynamic linear stability (overstability) from transport coefficients",
         description=(
             "Linear stability of the uniform ring ground state against axisymmetric "
-            "perturbations exp(ikx + wt) (SPEC section 7), using transport coefficients "
+            "perturbations exp(ikx + wt) (docs §7), using transport coefficients "
             "from a Table-I-style CSV interpolated linearly in tau. Prints the maximum "
             "growth rate (units Omega; > 0 means overstable), the most unstable wavelength "
             "(units r, particle radius) and the oscillation frequency (units Omega). With "
@@ -624,10 +624,11 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument(
         "--omegaz",
         type=float,
-        required=True,
+        default=3.6,
         metavar="RATIO",
         help="vertical frequency ratio Omega_z/Omega selecting the rows of the table "
-        "(matched to the omegaz_over_omega column within 1e-3)",
+        "(matched to the omegaz_over_omega column within 1e-3; default: 3.6, as in the "
+        "simulation commands)",
     )
     mode = parser.add_mutually_exclusive_group(required=True)
     mode.add_argument(
@@ -660,14 +661,14 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         type=float,
         default=LAMBDA_MIN_DEFAULT,
         metavar="R",
-        help=f"shortest scanned wavelength in r (default {LAMBDA_MIN_DEFAULT:g})",
+        help="shortest scanned wavelength in r (default: %(default)g)",
     )
     parser.add_argument(
         "--lambda-max",
         type=float,
         default=LAMBDA_MAX_DEFAULT,
         metavar="R",
-        help=f"longest scanned wavelength in r (default {LAMBDA_MAX_DEFAULT:g})",
+        help="longest scanned wavelength in r (default: %(default)g)",
     )
     parser.add_argument(
         "--json",

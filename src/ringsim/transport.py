@@ -1,4 +1,4 @@
-"""Zone-resolved profiles and transport-coefficient fits (SPEC 5.1-5.4).
+"""Zone-resolved profiles and transport-coefficient fits (docs §5.1-5.4).
 
 Pure numpy functions; units are r (particle radius) and Omega = 1 throughout, and
 "simulation quantities" are used (sigma replaced by tau), so pressures and heat fluxes
@@ -13,7 +13,7 @@ Zone normalisation
 ------------------
 The box of area ``lx * ly`` is cut into ``n_zones`` radial zones of equal area
 ``A_z = lx * ly / n_zones``.  The box nonlocal pressure is
-``P_nl = (tau / (N dt)) sum_impacts R_a dv_b`` (SPEC 3).  The same flux density
+``P_nl = (tau / (N dt)) sum_impacts R_a dv_b`` (docs §3).  The same flux density
 restricted to a zone is the zone's impact sum divided by the zone area instead of the
 box area, i.e. ``P_nl,zone = (tau * n_zones / (N dt)) sum_zone R_a dv_b``, so that the
 *mean over zones* reproduces the box value exactly (and likewise for Gamma_sim and
@@ -336,7 +336,7 @@ def linear_fit(
 
 
 # ---------------------------------------------------------------------------------
-# bulk viscosity (SPEC 5.2)
+# bulk viscosity (docs §5.2)
 # ---------------------------------------------------------------------------------
 def _quadratic_interpolator(xg: np.ndarray, yg: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     """Piecewise quadratic (Lagrange through the three nearest grid points)."""
@@ -415,7 +415,7 @@ def fit_bulk_viscosity(
     groups: np.ndarray | None = None,
     smooth_modes: int | None = None,
 ) -> dict[str, float | np.ndarray]:
-    """Kinematic bulk viscosity from p - p_c(tau) = -tau zeta Delta (SPEC 5.2).
+    """Kinematic bulk viscosity from p - p_c(tau) = -tau zeta Delta (docs §5.2).
 
     Parameters
     ----------
@@ -436,7 +436,7 @@ def fit_bulk_viscosity(
         correlations between neighbouring zones and intervals (too small).
     smooth_modes : int, optional
         Low-pass du_x to the harmonics |m| <= smooth_modes before differencing
-        (:func:`lowpass_profile`).  Default None: plain centred differences (SPEC 5.2).
+        (:func:`lowpass_profile`).  Default None: plain centred differences (docs §5.2).
         Noise in the zone means of du_x enters the regressor, and a least-squares
         slope is then biased low by var(signal) / (var(signal) + var(noise))
         ("regression dilution"): with ~15 particles per zone (N = 300) zeta came out
@@ -479,7 +479,7 @@ def fit_bulk_viscosity(
 
 
 # ---------------------------------------------------------------------------------
-# heat conductivity (SPEC 5.3)
+# heat conductivity (docs §5.3)
 # ---------------------------------------------------------------------------------
 def energy_balance(
     tau: np.ndarray,
@@ -495,7 +495,7 @@ def energy_balance(
 
     The viscous gain is evaluated as the work of the measured shear stress on the
     actual shear, ``G = P_xy (3/2 - d_x du_y)``, which equals
-    ``tau nu [-(3/2) + d_x du_y]^2`` for ``nu = P_xy / (tau (3/2 - d_x du_y))`` (SPEC 5.3,
+    ``tau nu [-(3/2) + d_x du_y]^2`` for ``nu = P_xy / (tau (3/2 - d_x du_y))`` (docs §5.3,
     paper Eq. 27).
 
     Parameters
@@ -538,7 +538,7 @@ def fit_heat_conductivity(
     pxy: np.ndarray | None = None,
     gamma: np.ndarray | None = None,
 ) -> dict[str, float | np.ndarray]:
-    """Kinematic heat conductivity from q = -kappa tau d_x T (SPEC 5.3).
+    """Kinematic heat conductivity from q = -kappa tau d_x T (docs §5.3).
 
     Parameters
     ----------
@@ -599,7 +599,7 @@ def fit_heat_conductivity(
 
 
 # ---------------------------------------------------------------------------------
-# temperature derivatives (SPEC 5.4)
+# temperature derivatives (docs §5.4)
 # ---------------------------------------------------------------------------------
 def fit_temperature_derivatives(
     T: np.ndarray,
@@ -615,7 +615,7 @@ def fit_temperature_derivatives(
     groups: np.ndarray | None = None,
     eligible: np.ndarray | None = None,
 ) -> dict[str, float]:
-    """Temperature derivatives from relaxation after a velocity scaling (SPEC 5.4).
+    """Temperature derivatives from relaxation after a velocity scaling (docs §5.4).
 
     Linear fits of p, nu and the net cooling ``Gamma_sim - (9/4) Omega^2 tau nu`` against
     ``Delta T = T - T_st``, using only samples with ``lower < |Delta T / T_st| < upper``.
@@ -645,7 +645,7 @@ def fit_temperature_derivatives(
     -------
     dict with ``Dp_DT`` = d ln p / d ln T, ``Dnu_DT`` = d ln nu / d ln T,
     ``E_T`` = (2 / (3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau (per unit mass,
-    see SPEC 5.4) [1], their ``_err`` (from the slope errors only), ``p_st``, ``nu_st``,
+    see docs §5.4) [1], their ``_err`` (from the slope errors only), ``p_st``, ``nu_st``,
     the raw slopes ``dp_dT``, ``dnu_dT``, ``dcooling_dT`` and ``n_points``.
     """
     T = np.asarray(T, dtype=float)
@@ -713,7 +713,7 @@ def relaxation_samples(T: np.ndarray, T_st: float, lower: float) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------------
-# density derivatives (SPEC 5.1)
+# density derivatives (docs §5.1)
 # ---------------------------------------------------------------------------------
 def _log_derivative_weights(lx: np.ndarray, method: str) -> np.ndarray:
     """Weights W (m, m) with d ln y / d ln x at grid point k = sum_j W[k, j] ln y_j."""
@@ -752,7 +752,7 @@ def density_derivatives(
     gamma_err: np.ndarray | None = None,
     method: str = "quadratic",
 ) -> dict[str, np.ndarray]:
-    """Logarithmic density derivatives on a tau grid with propagated errors (SPEC 5.1).
+    """Logarithmic density derivatives on a tau grid with propagated errors (docs §5.1).
 
     At each grid point the derivative is that of the quadratic in (ln tau, ln y) through
     the point and its two neighbours (the three end points at the ends;

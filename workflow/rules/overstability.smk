@@ -1,4 +1,4 @@
-# Large-box overstability runs (SPEC 6.1): simulate -> analyse.
+# Large-box overstability runs (docs §6.1): simulate -> analyse.
 #
 #   results/overstability/runs/omegaz{oz}_tau{tau}_lx{lx}.nc      ringsim overstability
 #       (L_x = lx, L_y = overstability.ly, N = round(tau L_x L_y / pi); the orbits come

@@ -1,4 +1,4 @@
-# Products of the overstability experiment (SPEC 6.1) and the beta_cr comparison (SPEC 7):
+# Products of the overstability experiment (docs §6.1) and the beta_cr comparison (docs §7):
 # Figs. 2c, 3, 4b, the onset-survey figure, the project's own coefficient table (input of
 # the linear stability analysis) and the beta_cr table and figure (the last rule).
 

@@ -1,4 +1,4 @@
-# Steady-state experiment (SPEC section 5.1): simulate -> measure -> combine.
+# Steady-state experiment (docs §5.1): simulate -> measure -> combine.
 #
 #   results/steady/runs/omegaz{oz}_tau{tau}_seed{seed}.nc      raw run (ringsim steady;
 #                                                              simulated relax + orbits;

@@ -1,4 +1,4 @@
-# Transport-coefficient experiments (SPEC 5.2-5.4) and Table II's extra steady runs.
+# Transport-coefficient experiments (docs §5.2-5.4) and Table II's extra steady runs.
 #
 #   results/transport/vc{vc}/{experiment}/omegaz{oz}_tau{tau}_seed{seed}.nc
 #       one run of ringsim bulk | heat | tderiv: the simulation, its zone/interval data
@@ -42,7 +42,7 @@ rule bulk_simulate:
         "NUMBA_NUM_THREADS={threads} python -m ringsim bulk --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --orbits {params.orbits} "
-        "--amplitude {params.amplitude} --kick-every {params.kick_every} "
+        "--velocity-amplitude {params.amplitude} --kick-every {params.kick_every} "
         "--steady {input.steady} --progress 60 --out {output.run} > {log} 2>&1"
 
 
@@ -69,7 +69,7 @@ rule heat_simulate:
         "NUMBA_NUM_THREADS={threads} python -m ringsim heat --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --orbits {params.orbits} "
-        "--amplitude {params.amplitude} --block-orbits {params.block} "
+        "--vc-amplitude {params.amplitude} --block-orbits {params.block} "
         "--progress 60 --out {output.run} > {log} 2>&1"
 
 

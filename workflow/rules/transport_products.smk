@@ -1,4 +1,4 @@
-# Paper products of the transport-coefficient experiments (SPEC 5): Table II and
+# Paper products of the transport-coefficient experiments (docs §5): Table II and
 # Figs. 7-10 (examples of each measurement, from single runs) and 13-17 (coefficients
 # and derivatives vs tau and w_c, the Enskog comparison). Table I is in paper.smk.
 

@@ -97,7 +97,7 @@ properties:
 
   steady:
     type: object
-    description: steady-state runs (SPEC section 5.1)
+    description: steady-state runs (docs §5.1)
     additionalProperties: false
     required: [omegaz, tau, n, orbits, relax, seeds, law, vc_ratio]
     properties:
@@ -156,7 +156,7 @@ properties:
       law:
         type: string
         enum: [bridges, constant, bridges_x]
-        description: coefficient-of-restitution law (SPEC section 2)
+        description: coefficient-of-restitution law (docs §2)
       vc_ratio:
         type: number
         exclusiveMinimum: 0
@@ -190,7 +190,7 @@ properties:
   transport:
     type: object
     description: >
-      transport-coefficient runs (SPEC 5.2-5.4) with the Bridges law at steady.vc_ratio;
+      transport-coefficient runs (docs §5.2-5.4) with the Bridges law at steady.vc_ratio;
       every omegaz and tau must also be in the steady grid (its p(tau) relation gives p_c)
     additionalProperties: false
     required: [omegaz, tau, n, seeds, bulk, heat, tderiv]
@@ -218,7 +218,7 @@ properties:
       seeds: {$ref: "#/$defs/seed_list"}
       bulk:
         type: object
-        description: bulk viscosity, ringsim bulk (SPEC 5.2)
+        description: bulk viscosity, ringsim bulk (docs §5.2)
         additionalProperties: false
         required: [relax, orbits, amplitude, kick_every]
         properties:
@@ -228,7 +228,7 @@ properties:
           kick_every: {$ref: "#/$defs/positive_number", description: orbits between kicks}
       heat:
         type: object
-        description: heat conductivity, ringsim heat (SPEC 5.3)
+        description: heat conductivity, ringsim heat (docs §5.3)
         additionalProperties: false
         required: [relax, orbits, amplitude, block_orbits]
         properties:
@@ -242,7 +242,7 @@ properties:
           block_orbits: {$ref: "#/$defs/positive_number", description: error block length}
       tderiv:
         type: object
-        description: temperature derivatives, ringsim tderiv (SPEC 5.4)
+        description: temperature derivatives, ringsim tderiv (docs §5.4)
         additionalProperties: false
         required: [relax, steady_orbits, perturbations, cycle_orbits, factors]
         properties:
@@ -271,7 +271,7 @@ properties:
   table2:
     type: object
     description: >
-      Table II (SPEC 5.5) at one tau: each vc_ratio other than steady.vc_ratio gets its own
+      Table II (docs §5.5) at one tau: each vc_ratio other than steady.vc_ratio gets its own
       steady runs at steady_tau (for beta; must include tau) and bulk/heat runs at tau
     additionalProperties: false
     required: [tau, omegaz, vc_ratio, steady_tau]
@@ -299,7 +299,7 @@ properties:
 
   overstability:
     type: object
-    description: large-box overstability runs (SPEC 6.1) and the beta_cr comparison (SPEC 7)
+    description: large-box overstability runs (docs §6.1) and the beta_cr comparison (docs §7)
     additionalProperties: false
     required: [ly, relax, seed, kmax, surveys, fig02c, fig03, fig04b]
     properties:

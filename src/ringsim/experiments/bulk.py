@@ -1,4 +1,4 @@
-"""Bulk-viscosity experiment (SPEC 5.2): kick a standing compression wave, fit zeta.
+"""Bulk-viscosity experiment (docs §5.2): kick a standing compression wave, fit zeta.
 
 ``ringsim bulk`` relaxes the system, then adds ``dv_x = A_v cos(2 pi x / L_x)`` to every
 particle (its particle mean removed, so that no undamped centre-of-mass epicycle is
@@ -183,7 +183,7 @@ def run_bulk(
         "amplitude": amplitude,
         "kick_every": kick_every,
     }
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg)
     sim = runner.sim
     runner.run_to(n_relax)
     kick = compression_kick(amplitude, sim.lx)
@@ -315,7 +315,7 @@ def _main(args: argparse.Namespace) -> int:
         cfg,
         args.orbits,
         args.relax,
-        amplitude=args.amplitude,
+        amplitude=args.velocity_amplitude,
         kick_every=args.kick_every,
         steady=steady,
         aux_spread=args.aux_spread,
@@ -330,7 +330,7 @@ def register(sub) -> None:
     p = add_simulation_parser(
         sub,
         "bulk",
-        help="bulk viscosity from kicked standing compression waves (SPEC 5.2)",
+        help="bulk viscosity from kicked standing compression waves (docs §5.2)",
         description=(
             "Relax, then repeatedly add dv_x = A_v cos(2 pi x / L_x) to every particle and "
             "fit p - p_c(tau) = -tau zeta d(du_x)/dx over radial zones and 0.05-orbit "
@@ -339,7 +339,10 @@ def register(sub) -> None:
     )
     g = p.add_argument_group("bulk viscosity")
     g.add_argument(
-        "--amplitude", type=positive_float, default=DEFAULT_AMPLITUDE, help="A_v [r Omega]"
+        "--velocity-amplitude",
+        type=positive_float,
+        default=DEFAULT_AMPLITUDE,
+        help="A_v of the kicks dv_x = A_v cos(2 pi x / L_x) [r Omega]",
     )
     g.add_argument(
         "--kick-every", type=positive_float, default=DEFAULT_KICK_EVERY, help="orbits between kicks"

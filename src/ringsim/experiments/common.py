@@ -11,8 +11,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ringsim import interrupts
 from ringsim.config import TWO_PI, BoxConfig, RunConfig
-from ringsim.engine import Simulation, print_progress_every
+from ringsim.engine import Simulation
 from ringsim.io import load_checkpoint, provenance, save_checkpoint, write_netcdf
 from ringsim.kernels.frame import N_COLL
 from ringsim.kernels.sampling import N_LOC
@@ -60,39 +61,82 @@ assert len(LOC_COLUMNS) == N_LOC and len(COLL_COLUMNS) == N_COLL
 
 def positive_float(text: str) -> float:
     """argparse type: a finite number > 0."""
-    value = float(text)
-    if not value > 0 or not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
     return value
 
 
-def _nonneg_float(text: str) -> float:
-    value = float(text)
-    if not value >= 0 or not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text}")
+def nonneg_float(text: str) -> float:
+    """argparse type: a finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value) or not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
     return value
 
 
-def add_common_options(p: argparse.ArgumentParser) -> None:
-    """The options every simulation subcommand shares (names are a contract)."""
+_nonneg_float = nonneg_float
+
+#: the smallest particle number a run accepts (the workflow schema's minimum too)
+MIN_PARTICLES = 50
+
+
+def particle_number(text: str) -> int:
+    """argparse type: an integer >= :data:`MIN_PARTICLES`."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if value < MIN_PARTICLES:
+        raise argparse.ArgumentTypeError(f"must be >= {MIN_PARTICLES}, got {value}")
+    return value
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows each option's default once, from the parser: ``(default: X)``.
+
+    Options whose help already says what the default means (``default: ...`` written
+    by hand for a computed default) and required or valueless options get none.
+    """
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if (
+            "default" in text
+            or action.required
+            or action.default in (None, argparse.SUPPRESS)
+            or action.nargs == 0
+        ):
+            return text
+        return text + " (default: %(default)s)"
+
+
+def add_common_options(p: argparse.ArgumentParser, orbits: bool = True) -> None:
+    """The options every simulation subcommand shares (names are a contract).
+
+    ``orbits=False`` leaves out ``--orbits`` for experiments whose length is set by
+    their own options.
+    """
     g = p.add_argument_group("system")
     g.add_argument(
-        "--omegaz",
-        type=float,
-        default=3.6,
-        help="vertical frequency Omega_z/Omega, >= 1 (default 3.6)",
+        "--omegaz", type=float, default=3.6, help="vertical frequency Omega_z/Omega, >= 1"
     )
     g.add_argument(
-        "--tau",
-        type=float,
-        default=1.0,
-        help="dynamical optical depth N pi r^2/(Lx Ly), > 0 (default 1.0)",
+        "--tau", type=float, default=1.0, help="dynamical optical depth N pi r^2/(Lx Ly), > 0"
     )
     g.add_argument(
         "--n",
-        type=int,
+        type=particle_number,
         default=1000,
-        help="number of identical particles of radius r = 1 (default 1000); "
+        help=f"number of identical particles of radius r = 1, >= {MIN_PARTICLES}; "
         "the square box side sqrt(N pi / tau) must be >= 12 r",
     )
     g.add_argument(
@@ -100,17 +144,15 @@ def add_common_options(p: argparse.ArgumentParser) -> None:
         default="bridges",
         choices=["bridges", "constant", "bridges_x"],
         help="normal restitution law: Bridges et al. (1984), constant eps_n, or "
-        "Bridges with a radially varying v_c(x) (default bridges)",
+        "Bridges with a radially varying v_c(x)",
     )
     g.add_argument(
         "--vc-ratio",
         type=positive_float,
         default=1.0,
-        help="v_c/v_B of the Bridges law, v_B = 0.077 mm/s (default 1)",
+        help="v_c/v_B of the Bridges law, v_B = 0.077 mm/s",
     )
-    g.add_argument(
-        "--epsilon", type=float, default=0.5, help="eps_n of the constant law (default 0.5)"
-    )
+    g.add_argument("--epsilon", type=float, default=0.5, help="eps_n of the constant law")
     g = p.add_argument_group("integration")
     g.add_argument("--seed", type=int, default=1, help="random seed of the initial state")
     g.add_argument(
@@ -118,40 +160,63 @@ def add_common_options(p: argparse.ArgumentParser) -> None:
         type=int,
         default=100,
         help="event-loop frames per orbit (neighbour lists are rebuilt each frame; "
-        "a multiple of 20; default 100). Results do not depend on it.",
+        "a multiple of 20). Results do not depend on it",
     )
     g.add_argument(
         "--relax",
-        type=_nonneg_float,
+        type=nonneg_float,
         default=20.0,
-        help="orbits of relaxation before averaging starts (default 20)",
+        help="orbits of relaxation before averaging starts",
     )
-    g.add_argument(
-        "--orbits",
-        type=positive_float,
-        default=60.0,
-        help="orbits averaged after the relaxation (default 60)",
-    )
+    if orbits:
+        g.add_argument(
+            "--orbits",
+            type=positive_float,
+            default=60.0,
+            help="orbits averaged after the relaxation",
+        )
     g = p.add_argument_group("output")
-    g.add_argument("--out", required=True, help="output netCDF file (written atomically)")
+    g.add_argument(
+        "--out",
+        required=True,
+        help="output netCDF file (written atomically; its directory must exist)",
+    )
     g.add_argument(
         "--checkpoint",
         default=None,
-        help="checkpoint file (default OUT.ckpt.npz); a run finding a checkpoint "
+        help="checkpoint file (default: OUT.ckpt.npz); a run finding a checkpoint "
         "of the same configuration resumes from it exactly",
     )
     g.add_argument(
         "--checkpoint-every",
         type=positive_float,
         default=120.0,
-        help="wall seconds between checkpoints (default 120)",
+        help="wall seconds between checkpoints (one is also written on Ctrl-C or SIGTERM)",
     )
     g.add_argument(
         "--progress",
-        type=_nonneg_float,
+        type=nonneg_float,
         default=30.0,
-        help="wall seconds between progress lines on stderr, 0 = quiet (default 30)",
+        help="wall seconds between progress lines on stderr, 0 = quiet",
     )
+
+
+def check_blocks(orbits: float, block_orbits: float, intervals_per_orbit: int) -> None:
+    """Check an error-block length against the averaged orbits, before the run.
+
+    A block holds at least one collection interval and the window at least two
+    blocks (a standard error needs two).
+    """
+    if not (math.isfinite(block_orbits) and block_orbits * intervals_per_orbit >= 1 - 1e-9):
+        raise ValueError(
+            f"--block-orbits = {block_orbits} must be at least one collection interval "
+            f"({1.0 / intervals_per_orbit:g} orbit)"
+        )
+    if orbits < 2 * block_orbits - 1e-9:
+        raise ValueError(
+            f"--orbits = {orbits} must hold at least two error blocks: "
+            f"2 x --block-orbits = {2 * block_orbits:g}"
+        )
 
 
 def run_config_from_args(args: argparse.Namespace, **box_extra) -> RunConfig:
@@ -182,6 +247,10 @@ class Runner:
 
     The checkpoint is keyed by the run configuration (and any experiment settings in
     ``meta``); a mismatching checkpoint is an error rather than silently reused.
+    ``total_intervals`` (the whole run) gives the progress lines their percentage and
+    time remaining and the memory estimate its length. After every interval the runner
+    looks for a stop request (:mod:`ringsim.interrupts`): it then writes the checkpoint
+    and raises :class:`~ringsim.interrupts.RunInterrupted`.
     """
 
     def __init__(
@@ -191,14 +260,17 @@ class Runner:
         meta: dict,
         checkpoint_every: float = 120.0,
         progress: float = 30.0,
+        total_intervals: int | None = None,
     ) -> None:
         self.cfg = cfg
         self.meta = {"run_config": cfg.to_dict(), **meta}
         self.path = Path(checkpoint) if checkpoint else None
         self.every = checkpoint_every
-        self.progress = print_progress_every(progress) if progress > 0 else None
+        self.total = total_intervals
+        self.progress = progress_reporter(progress, total_intervals) if progress > 0 else None
         self._last = 0.0
         self.resumed = False
+        check_memory(cfg, total_intervals or 0)
         if self.path is not None and self.path.exists():
             arrays, saved_meta = load_checkpoint(self.path)
             if saved_meta != _jsonable(self.meta):
@@ -220,14 +292,23 @@ class Runner:
             save_checkpoint(self.path, self.sim.snapshot(), self.meta)
             self._last = self.sim.wall_time
 
-    def _maybe_save(self, sim: Simulation) -> None:
+    def _after_interval(self, sim: Simulation) -> None:
+        signum = interrupts.stop_requested()
+        if signum is not None:
+            self.save()
+            raise interrupts.RunInterrupted(
+                signum, sim.orbits, None if self.path is None else str(self.path)
+            )
         if self.path is not None and sim.wall_time - self._last >= self.every:
             self.save()
 
     def run_to(self, n_intervals: int) -> None:
         todo = n_intervals - self.sim.n_intervals
         if todo > 0:
-            self.sim.run_intervals(todo, progress=self.progress, checkpoint=self._maybe_save)
+            with interrupts.run_loop():
+                self.sim.run_intervals(
+                    todo, progress=self.progress, checkpoint=self._after_interval
+                )
 
     def finish(self) -> None:
         """Remove the checkpoint once the result file is safely written."""
@@ -238,6 +319,97 @@ class Runner:
         """Write the result atomically, and only then remove the checkpoint."""
         write_netcdf(ds, out)
         self.finish()
+
+
+def _duration(seconds: float) -> str:
+    seconds = int(round(max(seconds, 0.0)))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
+
+
+def progress_reporter(seconds: float, total_intervals: int | None, stream=None):
+    """A progress callback printing at most every ``seconds`` wall seconds.
+
+    Each line gives the simulated time, the share of the run done and the time
+    remaining (from this process's own speed, so a resumed run estimates correctly),
+    the impact count and rate and the overlap count.
+    """
+    import time
+
+    start = {"wall": time.perf_counter(), "intervals": None}
+    last = [start["wall"]]
+
+    def report(sim: Simulation) -> None:
+        now = time.perf_counter()
+        if start["intervals"] is None:  # first interval of this process
+            start["intervals"] = sim.n_intervals - 1
+            start["wall"] = now - sim.interval_wall[-1]
+        if now - last[0] < seconds:
+            return
+        last[0] = now
+        rate = sim.n_impacts / max(sim.wall_time, 1e-9)
+        done = sim.n_intervals
+        line = f"[ringsim] t = {sim.orbits:.2f}"
+        if total_intervals:
+            per_orbit = sim.cfg.intervals_per_orbit
+            ran = done - start["intervals"]
+            left = (now - start["wall"]) / max(ran, 1) * max(total_intervals - done, 0)
+            share = 100.0 * done / total_intervals
+            line += (
+                f" / {total_intervals / per_orbit:.2f} orbits ({share:.1f} %)"
+                f", elapsed {_duration(now - start['wall'])}, remaining ~{_duration(left)}"
+            )
+        else:
+            line += " orbits"
+        line += f", impacts = {sim.n_impacts:,} ({rate:,.0f}/s), overlaps = {int(sim.diag[0])}"
+        print(line, file=stream or sys.stderr, flush=True)
+
+    return report
+
+
+#: bytes of engine memory per particle (state, neighbour lists, cells, heap): the peak
+#: RSS grows by 0.52 kB per particle between N = 1e4 (169 MiB) and 1e5 (215 MiB); twice
+#: that leaves room for neighbour lists that double in a dense or hot layer
+BYTES_PER_PARTICLE = 1024
+#: bytes of interpreter, Numba and libraries before the first particle
+BYTES_BASE = 200 * 2**20
+
+
+def estimated_memory(cfg: RunConfig, total_intervals: int = 0) -> int:
+    """Bytes a run needs: the particles plus the raw sums kept per interval."""
+    from ringsim.kernels.frame import N_COLL
+    from ringsim.kernels.sampling import N_LOC
+
+    per_interval = cfg.n_zones * (N_LOC + N_COLL) * 8 * 2  # lists, then the dataset copy
+    return BYTES_BASE + cfg.box.n * BYTES_PER_PARTICLE + total_intervals * per_interval
+
+
+def available_memory() -> int | None:
+    """Memory available to a new allocation (``MemAvailable``), in bytes, if known."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_memory(cfg: RunConfig, total_intervals: int = 0) -> None:
+    """Refuse a run whose estimated memory exceeds what the machine has available."""
+    need = estimated_memory(cfg, total_intervals)
+    have = available_memory()
+    if have is not None and need > have:
+        raise ValueError(
+            f"n = {cfg.box.n} needs about {need / 2**30:.1f} GiB of memory, but only "
+            f"{have / 2**30:.1f} GiB is available on this machine; use a smaller --n "
+            "or a larger machine"
+        )
 
 
 def runner_options(args: argparse.Namespace) -> dict:
@@ -281,16 +453,13 @@ def run_diagnostics(sim: Simulation) -> dict:
     }
 
 
-def add_simulation_parser(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+def add_simulation_parser(
+    sub, name: str, help: str, description: str, orbits: bool = True
+) -> argparse.ArgumentParser:
     """A subcommand parser for a simulation experiment, with the shared options
     (:func:`add_common_options`) already added and defaults shown in ``--help``."""
-    p = sub.add_parser(
-        name,
-        help=help,
-        description=description,
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
-    )
-    add_common_options(p)
+    p = sub.add_parser(name, help=help, description=description, formatter_class=HelpFormatter)
+    add_common_options(p, orbits=orbits)
     return p
 
 

@@ -1,4 +1,4 @@
-"""Heat-conductivity experiment (SPEC 5.3): steady non-uniform T from a varying v_c(x).
+"""Heat-conductivity experiment (docs §5.3): steady non-uniform T from a varying v_c(x).
 
 ``ringsim heat`` runs the Bridges law with a radially varying velocity scale
 ``v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)]`` (law ``bridges_x``, ``--amplitude`` A_eps,
@@ -11,7 +11,7 @@ standard errors of the same fits made on consecutive blocks of ``--block-orbits`
 The per-zone energy balance tau nu [-(3/2) Omega + d_x du_y]^2 + d_x(tau kappa d_x T)
 - Gamma_sim is stored with its terms, and also with the exchange W with vertical
 potential energy (:func:`potential_energy_terms`), which the kinetic-only balance of
-SPEC 5.3 leaves out; ``balance_closure`` and ``balance_closure_potential`` give the
+docs §5.3 leaves out; ``balance_closure`` and ``balance_closure_potential`` give the
 fraction of the k = 1 net gain that the measured heat flux removes without and with W.
 
 The paper's variant for a constant eps_n (a small sinusoidal variation of eps_n) is not
@@ -117,7 +117,7 @@ def run_heat(
     if n_block < 1 or n_block > n_avg:
         raise ValueError(f"--block-orbits = {block_orbits} must be within (0, --orbits]")
     settings = {"experiment": "heat", "orbits": orbits, "relax": relax}
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg)
     sim = runner.sim
     runner.run_to(n_relax + n_avg)
 
@@ -194,7 +194,7 @@ def run_heat(
         "balance_residual": (
             whole["balance_residual"],
             "r^2 Omega^3",
-            "gain + d_x(tau kappa d_x T) - Gamma_sim (SPEC 5.3; should vanish)",
+            "gain + d_x(tau kappa d_x T) - Gamma_sim (docs §5.3; should vanish)",
         ),
         "balance_residual_direct": (
             whole["balance_residual_direct"],
@@ -252,7 +252,7 @@ def run_heat(
 def _main(args: argparse.Namespace) -> int:
     law = "bridges_x" if args.law == "bridges" else args.law
     args.law = law
-    cfg = run_config_from_args(args, amplitude=args.amplitude)
+    cfg = run_config_from_args(args, amplitude=args.vc_amplitude)
     ds, runner = run_heat(
         cfg, args.orbits, args.relax, block_orbits=args.block_orbits, **runner_options(args)
     )
@@ -275,7 +275,7 @@ def register(sub) -> None:
     p = add_simulation_parser(
         sub,
         "heat",
-        help="heat conductivity from a steady non-uniform temperature profile (SPEC 5.3)",
+        help="heat conductivity from a steady non-uniform temperature profile (docs §5.3)",
         description=(
             "Run with a radially varying Bridges velocity scale v_c(x) = v_c [1 + A_eps "
             "cos(2 pi x / L_x)] (law bridges_x; --law bridges is taken as bridges_x), "
@@ -284,7 +284,13 @@ def register(sub) -> None:
         ),
     )
     g = p.add_argument_group("heat conductivity")
-    g.add_argument("--amplitude", type=_amplitude, default=DEFAULT_AMPLITUDE, help="A_eps")
+    g.add_argument(
+        "--vc-amplitude",
+        type=_amplitude,
+        default=DEFAULT_AMPLITUDE,
+        help="A_eps, the relative amplitude of v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] "
+        "(dimensionless, in (0, 1))",
+    )
     g.add_argument(
         "--block-orbits",
         type=float,

@@ -1,4 +1,4 @@
-"""Large-box overstability runs (SPEC 6.1): seed, then follow the radial profiles.
+"""Large-box overstability runs (docs §6.1): seed, then follow the radial profiles.
 
 ``ringsim overstability`` relaxes a long radial box (default L_x x L_y = 310 r x 20 r,
 no self-gravity, vertical frequency Omega_z) for ``--relax`` orbits, adds the seed
@@ -42,6 +42,7 @@ from ringsim.config import BoxConfig, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_simulation_parser,
+    nonneg_float,
     orbits_to_intervals,
     publish_and_report,
     raw_dataset,
@@ -208,7 +209,7 @@ def run_overstability_full(
         "seed_amplitude": seed_amplitude,
         "kmax": kmax,
     }
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run)
     sim = runner.sim
     phases = seed_phases(seed, kmax)
     runner.run_to(n_relax)
@@ -373,7 +374,7 @@ def _main(args: argparse.Namespace) -> int:
         orbits=args.orbits,
         relax=args.relax,
         seed=args.seed,
-        seed_amplitude=args.seed_amplitude / R_OMEGA_M_PER_S,
+        seed_amplitude=args.seed_amplitude,
         kmax=args.kmax,
         zones=args.zones,
         n=args.n,
@@ -399,7 +400,7 @@ def register(sub) -> None:
     p = add_simulation_parser(
         sub,
         "overstability",
-        help="large-box seeded run: radial profiles and A_k(t) for overstability (SPEC 6.1)",
+        help="large-box seeded run: radial profiles and A_k(t) for overstability (docs §6.1)",
         description=(
             "Relax a long radial box for --relax orbits, add the seed dv_x = sum_k A "
             "cos(2 pi k x/Lx - theta_k) (k = 1..kmax, random theta_k), then record per "
@@ -414,9 +415,10 @@ def register(sub) -> None:
     g.add_argument("--ly", type=float, default=DEFAULT_LY, help="azimuthal box size [r]")
     g.add_argument(
         "--seed-amplitude",
-        type=float,
-        default=DEFAULT_SEED_AMPLITUDE_M_S,
-        help="amplitude A_k of every seed mode [m/s] (r = 1 m, r Omega = 1.945e-4 m/s)",
+        type=nonneg_float,
+        default=DEFAULT_SEED_AMPLITUDE_M_S / R_OMEGA_M_PER_S,
+        help="amplitude A_k of every seed mode [r Omega] (default: the paper's 2e-4 m/s, "
+        "i.e. 1.0283 r Omega for r = 1 m and Omega = 1.945e-4 /s)",
     )
     g.add_argument("--kmax", type=int, default=DEFAULT_KMAX, help="highest seeded/recorded k")
     g.add_argument(

@@ -1,4 +1,4 @@
-"""Steady-state experiment (SPEC 5.1): relax, average, measure T, p, nu, w_c, Gamma.
+"""Steady-state experiment (docs §5.1): relax, average, measure T, p, nu, w_c, Gamma.
 
 ``ringsim steady`` writes one netCDF file holding the measured scalars (each with a
 ``_err`` block-average standard error), the temperature per orbit, the overlap and
@@ -16,9 +16,12 @@ import xarray as xr
 
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
+    HelpFormatter,
     Runner,
     add_simulation_parser,
+    check_blocks,
     orbits_to_intervals,
+    positive_float,
     publish_and_report,
     raw_dataset,
     run_attributes,
@@ -114,8 +117,9 @@ def _run(
 ) -> tuple[xr.Dataset, Runner]:
     n_relax = orbits_to_intervals(cfg, relax, "--relax")
     n_avg = orbits_to_intervals(cfg, orbits, "--orbits")
+    check_blocks(orbits, block_orbits, cfg.intervals_per_orbit)
     settings = {"experiment": "steady", "orbits": orbits, "relax": relax}
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg)
     sim = runner.sim
     runner.run_to(n_relax)
     runner.run_to(n_relax + n_avg)
@@ -177,9 +181,16 @@ def _steady_main(args: argparse.Namespace) -> int:
 
 def _measure_main(args: argparse.Namespace) -> int:
     raw = read_netcdf(args.run)
+    if "loc_sums" not in raw or "config" not in raw.attrs:
+        raise ValueError(f"{args.run} is not a `ringsim steady` run file (no raw sums)")
     config = json.loads(raw.attrs["config"])
     relax = config["relax"] if args.relax is None else args.relax
     block = args.block_orbits
+    per_orbit = int(round(1.0 / float(raw.attrs["interval_length_orbits"])))
+    run_orbits = raw.sizes["interval"] / per_orbit
+    if relax >= run_orbits:
+        raise ValueError(f"--relax = {relax} orbits leaves nothing of the {run_orbits:g}-orbit run")
+    check_blocks(run_orbits - relax, block, per_orbit)
     ds = measured_variables(raw, int(raw["n"]), float(raw["tau"]), relax, block)
     keep = [v for v in raw.data_vars if raw[v].ndim == 0 and v not in ds]
     ds = xr.merge([ds, raw[keep]])
@@ -197,6 +208,11 @@ def _measure_main(args: argparse.Namespace) -> int:
     )
     ds.attrs["law"] = raw.attrs.get("law", "")
     write_netcdf(ds, args.out)
+    print(
+        f"[ringsim] wrote {args.out}: T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
+        f"nu = {float(ds['nu']):.4g} +- {float(ds['nu_err']):.2g}, "
+        f"w_c = {float(ds['wc_over_omega']):.4g} (relax {relax:g}, blocks {block:g} orbits)"
+    )
     return 0
 
 
@@ -204,7 +220,7 @@ def register(sub) -> None:
     p = add_simulation_parser(
         sub,
         "steady",
-        help="steady-state run: relax, then average T, p, nu, w_c, Gamma (SPEC 5.1)",
+        help="steady-state run: relax, then average T, p, nu, w_c, Gamma (docs §5.1)",
         description=(
             "Run a shearing-box simulation of identical particles to a steady state and "
             "measure the kinetic temperature, local and nonlocal pressure and shear "
@@ -214,9 +230,9 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--block-orbits",
-        type=float,
+        type=positive_float,
         default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]",
+        help="block length for the standard errors [orbits]; --orbits must hold two",
     )
     p.set_defaults(func=_steady_main)
 
@@ -225,7 +241,7 @@ def register(sub) -> None:
         help="recompute the steady-state scalars from a run file's raw zone sums",
         description="Recompute T, p, nu, w_c, Gamma, ... (with errors) from the raw "
         "interval/zone sums stored in a `ringsim steady` output file.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     m.add_argument("run", help="netCDF file written by `ringsim steady`")
     m.add_argument("--out", required=True, help="output netCDF file (scalars only)")
@@ -234,7 +250,7 @@ def register(sub) -> None:
     )
     m.add_argument(
         "--block-orbits",
-        type=float,
+        type=positive_float,
         default=DEFAULT_BLOCK_ORBITS,
         help="block length for the standard errors [orbits]",
     )

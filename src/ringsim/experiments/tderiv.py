@@ -1,4 +1,4 @@
-"""Temperature derivatives (SPEC 5.4): relaxation after a uniform velocity scaling.
+"""Temperature derivatives (docs §5.4): relaxation after a uniform velocity scaling.
 
 ``ringsim tderiv`` relaxes the system for ``--relax`` orbits, averages an unperturbed
 steady segment of ``--steady-orbits`` (giving T_st, p_st, nu_st), and then, for each
@@ -160,7 +160,8 @@ def run_tderiv(
         "perturbations": perturbations,
         "cycle_orbits": cycle_orbits,
     }
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress)
+    total = n_relax + n_steady + len(factors) * perturbations * n_cycle
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, total)
     sim = runner.sim
     start = n_relax + n_steady
     runner.run_to(start)
@@ -312,13 +313,15 @@ def register(sub) -> None:
     p = add_simulation_parser(
         sub,
         "tderiv",
-        help="temperature derivatives Dp_DT, Dnu_DT, E_T from scaled velocities (SPEC 5.4)",
+        help="temperature derivatives Dp_DT, Dnu_DT, E_T from scaled velocities (docs §5.4)",
         description=(
             "Relax, average a steady segment, then repeatedly multiply the shear-corrected "
             "velocities by f (each factor --perturbations times) and fit p, nu and "
             "Gamma_sim - (9/4) tau nu against T - T_st during the relaxation back, using "
-            "only lower < |T - T_st| / T_st < upper."
+            "only lower < |T - T_st| / T_st < upper. The run lasts --relax + "
+            "--steady-orbits + (number of factors) x --perturbations x --cycle-orbits orbits."
         ),
+        orbits=False,
     )
     g = p.add_argument_group("temperature derivatives")
     g.add_argument(
@@ -329,7 +332,10 @@ def register(sub) -> None:
         help="velocity scaling factors f",
     )
     g.add_argument(
-        "--perturbations", type=int, default=DEFAULT_PERTURBATIONS, help="perturbations per f"
+        "--perturbations",
+        type=int,
+        default=DEFAULT_PERTURBATIONS,
+        help="perturbations per f, >= 2 (jackknife groups)",
     )
     g.add_argument(
         "--cycle-orbits",
