@@ -116,7 +116,8 @@ def test_non_netcdf_input_names_the_file(tmp_path, capsys):
 
 def test_measure_reports_what_it_wrote(tmp_path, capsys):
     run = tmp_path / "run.nc"
-    assert cli.main(["steady", *TINY, "--orbits", "2", "--block-orbits", "0.5", "--out", str(run)]) == 0
+    argv = ["steady", *TINY, "--orbits", "2", "--block-orbits", "0.5", "--out", str(run)]
+    assert cli.main(argv) == 0
     capsys.readouterr()
     m = tmp_path / "m.nc"
     assert cli.main(["measure", str(run), "--out", str(m), "--block-orbits", "0.5"]) == 0

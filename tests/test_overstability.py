@@ -175,7 +175,8 @@ def _parser():
 def test_cli_defaults():
     args = _parser().parse_args(["overstability", "--out", "x.nc"])
     assert args.lx == 310 and args.ly == 20 and args.kmax == 30 and args.n is None
-    assert args.seed_amplitude == pytest.approx(2e-4 / 1.945e-4) and args.zones is None and args.func is ov._main
+    assert args.seed_amplitude == pytest.approx(2e-4 / 1.945e-4)  # r Omega, as everywhere
+    assert args.zones is None and args.func is ov._main
 
 
 def test_cli_main_writes_file(tmp_path, capsys):
