@@ -5,9 +5,8 @@
 #   snakemake figures/fig11.pdf                         # one product (and what it needs)
 #
 # The config is validated against workflow/schemas/config.schema.yaml before any job.
-
-
-configfile: "config/config.yaml"
+# Without --configfile the workflow runs config/config.yaml; with one it runs that file
+# alone (nothing is filled in from config/config.yaml: see workflow/rules/common.smk).
 
 
 include: "workflow/rules/common.smk"

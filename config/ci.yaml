@@ -1,14 +1,15 @@
 # ringsim workflow configuration: REDUCED CI CONFIGURATION -- NOT PAPER QUALITY.
 #
-# Runs every rule of the steady-state experiment (simulate -> measure -> combine ->
-# Table I, Figs. 6, 11, 12) in about a minute on 2 cores, with N = 300 particles,
-# 4 + 12 orbits per run and two tau values for Omega_z/Omega = 1.0 and 3.6. Its numbers are
-# NOT paper quality: the products say so (provenance comment / figure footer).
+# Runs every rule of the workflow (steady states, transport coefficients, Table II, the
+# large-box overstability runs, every table and figure and the beta_cr comparison) in a
+# few minutes on 2 cores, with N = 300 particles, 4 + 12 orbits per steady run and three
+# tau values for Omega_z/Omega = 1.0 and 3.6. Its numbers are NOT paper quality: the
+# products say so (provenance comment / figure footer) and go to results/figures/, never
+# to the committed figures/.
 #   snakemake --cores 2 --configfile config/ci.yaml
-# Every key is set here: Snakemake merges a --configfile over config/config.yaml, so a
-# key left out would silently take its full-statistics value.
+# Every key the schema requires is set here: nothing is filled in from config/config.yaml.
 
-run_label: "ci-reduced (N=300, 12 orbits, 2 tau) -- NOT paper quality"
+run_label: "ci-reduced (N=300, 12 orbits, 3 tau) -- NOT paper quality"
 paper_quality: false
 
 steady:

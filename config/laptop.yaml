@@ -7,7 +7,7 @@
 # About 2.9 CPU-hours (benchmarks/workflow_cost.py).
 # The full-statistics configuration is config/config.yaml (cluster-sized).
 #   snakemake --cores all --configfile config/laptop.yaml
-# Every key is set here: Snakemake merges a --configfile over config/config.yaml.
+# Every key the schema requires is set here: nothing is filled in from config/config.yaml.
 
 run_label: "laptop (N=1000; steady 45 orbits x 2 seeds; transport 2 seeds: bulk and heat 200 orbits, tderiv 8 x 3 orbits)"
 paper_quality: true

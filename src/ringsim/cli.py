@@ -21,6 +21,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.overstability_analysis",
     "ringsim.combine",
     "ringsim.stability",
+    "ringsim.workflow_config",
 )
 
 

@@ -2,6 +2,8 @@
 # constraints, target lists and helper functions. No rules are defined in this file.
 
 import json
+import shlex
+import sys
 from pathlib import Path
 
 import yaml
@@ -18,85 +20,16 @@ PUBLISHED_TABLE2 = str(REPO / "src" / "ringsim" / "data" / "table2_published.csv
 
 
 # --------------------------------------------------------------------------- validation
-def _dotted(path):
-    out = ""
-    for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
-def _resolve(sub):
-    """Follow a local ``#/$defs/...`` reference of the config schema."""
-    ref = sub.get("$ref", "") if isinstance(sub, dict) else ""
-    if ref.startswith("#/$defs/"):
-        return {**CONFIG_SCHEMA["$defs"][ref[len("#/$defs/") :]], **{
-            k: v for k, v in sub.items() if k != "$ref"
-        }}
-    return sub
-
-
-def _allowed(sub):
-    """Human-readable description of what a schema node allows."""
-    sub = _resolve(sub)
-    parts = []
-    if "enum" in sub:
-        choices = ", ".join(map(str, sub["enum"]))
-        parts.append(f"one of {choices}")
-    if "type" in sub:
-        types = sub["type"] if isinstance(sub["type"], list) else [sub["type"]]
-        parts.append(f"type {' or '.join(types)}")
-    for key, sym in (
-        ("minimum", ">="),
-        ("exclusiveMinimum", ">"),
-        ("maximum", "<="),
-        ("exclusiveMaximum", "<"),
-    ):
-        if key in sub:
-            parts.append(f"{sym} {sub[key]}")
-    if "minItems" in sub:
-        parts.append(f"at least {sub['minItems']} item(s)")
-    if sub.get("uniqueItems"):
-        parts.append("no repeated values")
-    if "items" in sub and isinstance(sub["items"], dict):
-        inner = _allowed(sub["items"])
-        if inner:
-            parts.append(f"items: {inner}")
-    if "description" in sub:
-        parts.append(f"({sub['description'].strip()})")
-    return ", ".join(parts)
+try:
+    from ringsim.workflow_config import schema_errors
+except ImportError:  # snakemake from outside the project's environment (e.g. --use-conda)
+    sys.path.insert(0, str(REPO / "src"))
+    from ringsim.workflow_config import schema_errors
 
 
 def _config_error_lines(cfg):
     """One line per schema violation, each naming the offending config key."""
-    import jsonschema
-
-    validator = jsonschema.Draft202012Validator(CONFIG_SCHEMA)
-    lines = []
-    errors = sorted(validator.iter_errors(cfg), key=lambda e: [str(p) for p in e.absolute_path])
-    for err in errors:
-        key = _dotted(err.absolute_path)
-        if err.validator == "additionalProperties" and isinstance(err.instance, dict):
-            known = sorted(err.schema.get("properties", {}))
-            for extra in sorted(set(err.instance) - set(known)):
-                name = f"{key}.{extra}" if key else str(extra)
-                lines.append(
-                    f"config key '{name}' is not allowed (unknown key; allowed keys"
-                    f"{f' under {key!r}' if key else ''}: {', '.join(known)})"
-                )
-        elif err.validator == "required" and isinstance(err.instance, dict):
-            for missing in err.validator_value:
-                if missing not in err.instance:
-                    name = f"{key}.{missing}" if key else str(missing)
-                    sub = _resolve(err.schema.get("properties", {}).get(missing, {}))
-                    lines.append(
-                        f"config key '{name}' is missing (required; allowed: "
-                        f"{_allowed(sub) or 'see the schema'})"
-                    )
-        else:
-            lines.append(
-                f"config key '{key}': {err.message}; allowed: {_allowed(err.schema) or '?'}"
-            )
-    return lines
+    return schema_errors(cfg, CONFIG_SCHEMA)
 
 
 def _config_files():
@@ -122,6 +55,20 @@ _NL = "\n  "  # separator of the error lines
 with open(SCHEMA_FILE) as _fh:
     CONFIG_SCHEMA = yaml.safe_load(_fh)
 
+#: the configuration run without --configfile
+DEFAULT_CONFIG = REPO / "config" / "config.yaml"
+if not workflow.overwrite_configfiles:
+    # No `configfile:` directive: Snakemake would merge a --configfile over it and fill
+    # every key the user left out from the full-statistics file (quality label included).
+    # Here a --configfile is the whole configuration; a missing key is an error (or takes
+    # its schema default), and only a bare `snakemake` reads config/config.yaml.
+    with open(DEFAULT_CONFIG) as _fh:
+        _base = yaml.safe_load(_fh)
+    _base.update(config)  # --config KEY=VALUE still overrides
+    config.clear()
+    config.update(_base)
+    workflow.configfiles.append(str(DEFAULT_CONFIG))
+
 try:
     validate(config, "../schemas/config.schema.yaml")
 except Exception as _exc:  # WorkflowError or jsonschema.ValidationError
@@ -130,6 +77,30 @@ except Exception as _exc:  # WorkflowError or jsonschema.ValidationError
         f"invalid configuration ({', '.join(_config_files())}; schema "
         f"workflow/schemas/config.schema.yaml):\n  {_NL.join(_lines)}"
     ) from None
+
+
+# --------------------------------------------------------------------------- interpreter
+def _python():
+    """The interpreter the rules run ``-m ringsim`` and the scripts with.
+
+    The one running this workflow (a venv's snakemake brings its venv, whatever is on
+    PATH), except under ``--use-conda``, where each job's environment provides python.
+    """
+    try:
+        from snakemake.settings.types import DeploymentMethod
+
+        if DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method:
+            return "python"
+    except (ImportError, AttributeError):
+        pass
+    return shlex.quote(sys.executable)
+
+
+PYTHON = _python()
+
+#: where the tables and figures go: figures/ (committed) only for a paper-quality
+#: configuration, so a reduced run never overwrites the committed products
+PRODUCTS = "figures" if config["paper_quality"] else "results/figures"
 
 
 def _close(a, b):
@@ -318,31 +289,31 @@ OS_SURVEYS = [
 
 PAPER_PRODUCTS = {
     "table1": [
-        "figures/table1.csv",
-        "figures/table1.md",
-        "figures/table1.tex",
-        "figures/table1_comparison.csv",
-        "figures/table1_comparison.md",
+        f"{PRODUCTS}/table1.csv",
+        f"{PRODUCTS}/table1.md",
+        f"{PRODUCTS}/table1.tex",
+        f"{PRODUCTS}/table1_comparison.csv",
+        f"{PRODUCTS}/table1_comparison.md",
     ],
-    "fig06": ["figures/fig06.pdf", "figures/fig06.png"],
-    "fig11": ["figures/fig11.pdf", "figures/fig11.png"],
-    "fig12": ["figures/fig12.pdf", "figures/fig12.png"],
-    "table2": ["figures/table2.csv", "figures/table2.md", "figures/table2.tex"],
+    "fig06": [f"{PRODUCTS}/fig06.pdf", f"{PRODUCTS}/fig06.png"],
+    "fig11": [f"{PRODUCTS}/fig11.pdf", f"{PRODUCTS}/fig11.png"],
+    "fig12": [f"{PRODUCTS}/fig12.pdf", f"{PRODUCTS}/fig12.png"],
+    "table2": [f"{PRODUCTS}/table2.csv", f"{PRODUCTS}/table2.md", f"{PRODUCTS}/table2.tex"],
     **{
-        name: [f"figures/{name}.pdf", f"figures/{name}.png"]
+        name: [f"{PRODUCTS}/{name}.pdf", f"{PRODUCTS}/{name}.png"]
         for name in ("fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16")
     },
-    "fig17": ["figures/fig17.pdf", "figures/fig17.png"],
-    "fig02c": ["figures/fig02c.pdf", "figures/fig02c.png"],
-    "fig03": ["figures/fig03.pdf", "figures/fig03.png"],
-    "fig04b": ["figures/fig04b.pdf", "figures/fig04b.png"],
-    "onset": ["figures/onset.pdf", "figures/onset.png"],
+    "fig17": [f"{PRODUCTS}/fig17.pdf", f"{PRODUCTS}/fig17.png"],
+    "fig02c": [f"{PRODUCTS}/fig02c.pdf", f"{PRODUCTS}/fig02c.png"],
+    "fig03": [f"{PRODUCTS}/fig03.pdf", f"{PRODUCTS}/fig03.png"],
+    "fig04b": [f"{PRODUCTS}/fig04b.pdf", f"{PRODUCTS}/fig04b.png"],
+    "onset": [f"{PRODUCTS}/onset.pdf", f"{PRODUCTS}/onset.png"],
     "betacr": [
-        "figures/betacr.csv",
-        "figures/betacr.md",
-        "figures/betacr.tex",
-        "figures/betacr.pdf",
-        "figures/betacr.png",
+        f"{PRODUCTS}/betacr.csv",
+        f"{PRODUCTS}/betacr.md",
+        f"{PRODUCTS}/betacr.tex",
+        f"{PRODUCTS}/betacr.pdf",
+        f"{PRODUCTS}/betacr.png",
     ],
 }
 

@@ -36,7 +36,7 @@ rule coefficients:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --zeta-variant {params.zeta} --out {output.csv} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} > {log} 2>&1"
 
@@ -48,8 +48,8 @@ rule fig02c:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig02c.pdf",
-        png="figures/fig02c.png",
+        pdf=f"{PRODUCTS}/fig02c.pdf",
+        png=f"{PRODUCTS}/fig02c.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -63,7 +63,7 @@ rule fig02c:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -76,8 +76,8 @@ rule fig03:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig03.pdf",
-        png="figures/fig03.png",
+        pdf=f"{PRODUCTS}/fig03.pdf",
+        png=f"{PRODUCTS}/fig03.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -91,7 +91,7 @@ rule fig03:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --coefficients {input.coefficients} --published {input.published} "
         "--out {output.pdf} --out {output.png} {input.analysis} > {log} 2>&1"
 
@@ -103,8 +103,8 @@ rule fig04b:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig04b.pdf",
-        png="figures/fig04b.png",
+        pdf=f"{PRODUCTS}/fig04b.pdf",
+        png=f"{PRODUCTS}/fig04b.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -118,7 +118,7 @@ rule fig04b:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
 
 
@@ -129,8 +129,8 @@ rule onset:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/onset.pdf",
-        png="figures/onset.png",
+        pdf=f"{PRODUCTS}/onset.pdf",
+        png=f"{PRODUCTS}/onset.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -144,7 +144,7 @@ rule onset:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
 
 
@@ -158,11 +158,11 @@ rule betacr:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        csv="figures/betacr.csv",
-        md="figures/betacr.md",
-        tex="figures/betacr.tex",
-        pdf="figures/betacr.pdf",
-        png="figures/betacr.png",
+        csv=f"{PRODUCTS}/betacr.csv",
+        md=f"{PRODUCTS}/betacr.md",
+        tex=f"{PRODUCTS}/betacr.tex",
+        pdf=f"{PRODUCTS}/betacr.pdf",
+        png=f"{PRODUCTS}/betacr.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -176,7 +176,7 @@ rule betacr:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --coefficients {input.coefficients} --published {input.published} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out {output.pdf} --out {output.png} {input.analyses} --steady {input.steady} "

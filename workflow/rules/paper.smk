@@ -20,11 +20,11 @@ rule table1:
         script=script("table1.py"),
         helpers=script("_common.py"),
     output:
-        csv="figures/table1.csv",
-        md="figures/table1.md",
-        tex="figures/table1.tex",
-        cmp_csv="figures/table1_comparison.csv",
-        cmp_md="figures/table1_comparison.md",
+        csv=f"{PRODUCTS}/table1.csv",
+        md=f"{PRODUCTS}/table1.md",
+        tex=f"{PRODUCTS}/table1.tex",
+        cmp_csv=f"{PRODUCTS}/table1_comparison.csv",
+        cmp_md=f"{PRODUCTS}/table1_comparison.md",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -40,7 +40,7 @@ rule table1:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} "
         "--omegaz {params.omegaz} --tau {params.tau} "
         "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} "
@@ -55,8 +55,8 @@ rule fig06:
         script=script("fig06.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig06.pdf",
-        png="figures/fig06.png",
+        pdf=f"{PRODUCTS}/fig06.pdf",
+        png=f"{PRODUCTS}/fig06.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -70,7 +70,7 @@ rule fig06:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
 
 
@@ -80,8 +80,8 @@ rule fig11:
         script=script("fig11.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig11.pdf",
-        png="figures/fig11.png",
+        pdf=f"{PRODUCTS}/fig11.pdf",
+        png=f"{PRODUCTS}/fig11.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -95,7 +95,7 @@ rule fig11:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
 
 
@@ -105,8 +105,8 @@ rule fig12:
         script=script("fig12.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig12.pdf",
-        png="figures/fig12.png",
+        pdf=f"{PRODUCTS}/fig12.pdf",
+        png=f"{PRODUCTS}/fig12.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -120,5 +120,5 @@ rule fig12:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"

@@ -23,8 +23,8 @@ rule fig07:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig07.pdf',
-        png='figures/fig07.png',
+        pdf=f'{PRODUCTS}/fig07.pdf',
+        png=f'{PRODUCTS}/fig07.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -38,7 +38,7 @@ rule fig07:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -49,8 +49,8 @@ rule fig08:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig08.pdf',
-        png='figures/fig08.png',
+        pdf=f'{PRODUCTS}/fig08.pdf',
+        png=f'{PRODUCTS}/fig08.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -64,7 +64,7 @@ rule fig08:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -75,8 +75,8 @@ rule fig09:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig09.pdf',
-        png='figures/fig09.png',
+        pdf=f'{PRODUCTS}/fig09.pdf',
+        png=f'{PRODUCTS}/fig09.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -90,7 +90,7 @@ rule fig09:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -101,8 +101,8 @@ rule fig10:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig10.pdf',
-        png='figures/fig10.png',
+        pdf=f'{PRODUCTS}/fig10.pdf',
+        png=f'{PRODUCTS}/fig10.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -116,7 +116,7 @@ rule fig10:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -128,8 +128,8 @@ rule fig13:
         script=script("fig13.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig13.pdf',
-        png='figures/fig13.png',
+        pdf=f'{PRODUCTS}/fig13.pdf',
+        png=f'{PRODUCTS}/fig13.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -143,7 +143,7 @@ rule fig13:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -156,8 +156,8 @@ rule fig14:
         script=script("fig14.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig14.pdf',
-        png='figures/fig14.png',
+        pdf=f'{PRODUCTS}/fig14.pdf',
+        png=f'{PRODUCTS}/fig14.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -171,7 +171,7 @@ rule fig14:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -183,8 +183,8 @@ rule fig15:
         script=script("fig15.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig15.pdf',
-        png='figures/fig15.png',
+        pdf=f'{PRODUCTS}/fig15.pdf',
+        png=f'{PRODUCTS}/fig15.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -198,7 +198,7 @@ rule fig15:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} "
         "--published {input.published} {input.steady} > {log} 2>&1"
 
@@ -211,8 +211,8 @@ rule fig16:
         script=script("fig16.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig16.pdf',
-        png='figures/fig16.png',
+        pdf=f'{PRODUCTS}/fig16.pdf',
+        png=f'{PRODUCTS}/fig16.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -226,7 +226,7 @@ rule fig16:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--published {input.published} --tderiv {input.tderiv} > {log} 2>&1"
 
@@ -239,8 +239,8 @@ rule fig17:
         script=script("fig17.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig17.pdf',
-        png='figures/fig17.png',
+        pdf=f'{PRODUCTS}/fig17.pdf',
+        png=f'{PRODUCTS}/fig17.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -254,7 +254,7 @@ rule fig17:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -267,9 +267,9 @@ rule table2:
         helpers=script("_common.py"),
         table1_script=script("table1.py"),
     output:
-        csv='figures/table2.csv',
-        md='figures/table2.md',
-        tex='figures/table2.tex',
+        csv=f'{PRODUCTS}/table2.csv',
+        md=f'{PRODUCTS}/table2.md',
+        tex=f'{PRODUCTS}/table2.tex',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -284,7 +284,7 @@ rule table2:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} --tau {params.tau} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} {input.data} "
         "> {log} 2>&1"
