@@ -7,7 +7,6 @@ repository's Snakefile, so nothing is written into the repository.
 from __future__ import annotations
 
 import csv
-import importlib.util
 import io
 import os
 import re
@@ -40,26 +39,29 @@ NEW_FIGURES = (
     "onset",
     "betacr",
 )
+#: tables and figures of a full workflow run, relative to its products directory
 PRODUCTS = [
-    "figures/table1.csv",
-    "figures/table1.md",
-    "figures/table1.tex",
-    "figures/table1_comparison.csv",
-    "figures/table1_comparison.md",
-    "figures/fig06.pdf",
-    "figures/fig06.png",
-    "figures/fig11.pdf",
-    "figures/fig11.png",
-    "figures/fig12.pdf",
-    "figures/fig12.png",
-    "figures/table2.csv",
-    "figures/table2.md",
-    "figures/table2.tex",
-    *(f"figures/{name}.{ext}" for name in NEW_FIGURES for ext in ("pdf", "png")),
-    "figures/betacr.csv",
-    "figures/betacr.md",
-    "figures/betacr.tex",
+    "table1.csv",
+    "table1.md",
+    "table1.tex",
+    "table1_comparison.csv",
+    "table1_comparison.md",
+    "fig06.pdf",
+    "fig06.png",
+    "fig11.pdf",
+    "fig11.png",
+    "fig12.pdf",
+    "fig12.png",
+    "table2.csv",
+    "table2.md",
+    "table2.tex",
+    *(f"{name}.{ext}" for name in NEW_FIGURES for ext in ("pdf", "png")),
+    "betacr.csv",
+    "betacr.md",
+    "betacr.tex",
 ]
+#: where a reduced (not paper-quality) configuration puts them: never the committed figures/
+REDUCED_PRODUCTS = "results/figures"
 #: the only lint we accept: no conda env / container per rule (the project is pip-installed)
 ALLOWED_LINTS = {"Specify a conda environment or container for each rule."}
 
@@ -169,7 +171,13 @@ def test_full_config_is_the_paper_grid():
 
 def test_single_product_target(tmp_path):
     res = snakemake(
-        tmp_path, "-n", "--cores", "1", "figures/fig11.pdf", "--configfile", str(CONFIGS["ci"])
+        tmp_path,
+        "-n",
+        "--cores",
+        "1",
+        f"{REDUCED_PRODUCTS}/fig11.pdf",
+        "--configfile",
+        str(CONFIGS["ci"]),
     )
     out = res.stdout + res.stderr
     assert res.returncode == 0, out
@@ -238,6 +246,8 @@ def _set(path: str, value):
         (_set("typo_key", 1), "typo_key"),
         (_set("table1.tau", [0.25, 2.0]), "table1.tau[1]"),
         (lambda cfg: cfg["steady"].pop("n"), "steady.n"),
+        (lambda cfg: cfg.pop("run_label"), "run_label"),
+        (lambda cfg: cfg.pop("paper_quality"), "paper_quality"),
         (_set("steady.n", "many"), "steady.n"),
     ],
     ids=[
@@ -250,6 +260,8 @@ def _set(path: str, value):
         "top-key",
         "table1",
         "missing",
+        "no-label",
+        "no-quality",
         "type",
     ],
 )
@@ -268,6 +280,61 @@ def test_bad_config_fails_before_any_job(mutate, expected, tmp_path):
     assert not (work / "results").exists() and not (work / "logs").exists()
 
 
+def test_reduced_products_never_go_to_the_committed_figures(tmp_path):
+    res = snakemake(tmp_path, "-n", "-p", "--configfile", str(CONFIGS["ci"]))
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out
+    assert f"{REDUCED_PRODUCTS}/table1.csv" in out
+    assert not re.search(r"(?<![\w/])figures/", out.replace(f"{REDUCED_PRODUCTS}/", "")), out
+    # a paper-quality config writes figures/ (what is committed)
+    res = snakemake(tmp_path, "-n", "-p", "--configfile", str(REPO / "config" / "laptop.yaml"))
+    assert " figures/table1.csv" in res.stdout + res.stderr
+
+
+def test_rules_call_the_workflow_interpreter(tmp_path):
+    """With a PATH whose `python` cannot import ringsim, the rules still run ringsim."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "python").write_text("#!/bin/sh\necho 'No module named ringsim' >&2\nexit 1\n")
+    (fake / "python").chmod(0o755)
+    work = tmp_path / "work"
+    work.mkdir()
+    env = dict(os.environ, PATH=f"{fake}:/usr/bin:/bin", NUMBA_NUM_THREADS="1")
+    cmd = [*_snakemake_cmd(), "--snakefile", str(SNAKEFILE), "--directory", str(work)]
+    # a real job: one steady run of the CI grid, through the fake-python PATH
+    target = "results/steady/runs/omegaz3.6_tau0.5_seed1.nc"
+    res = subprocess.run(
+        [*cmd, target, "--cores", "1", "--configfile", str(CONFIGS["ci"])],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert (work / target).is_file()
+
+
+def test_check_config_reports_file_and_line(tmp_path, capsys):
+    from ringsim import cli
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text('run_label: "x"\nsteady: [1, 2\n  n: :\n')
+    assert cli.main(["check-config", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}, line 3, column" in err and "YAML syntax error" in err
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("")
+    assert cli.main(["check-config", str(empty)]) == 2
+    assert f"{empty} is empty" in capsys.readouterr().err
+    missing = bad_config(tmp_path, lambda cfg: cfg["steady"].pop("n"))
+    assert cli.main(["check-config", str(missing)]) == 2
+    assert "config key 'steady.n' is missing" in capsys.readouterr().err
+    assert cli.main(["check-config", str(CONFIGS["ci"])]) == 0
+    # the main command checks the config before Snakemake reads it
+    run_sh = (REPO / "scripts" / "run.sh").read_text()
+    assert run_sh.index("check-config") < run_sh.index("snakemake --cores")
+
+
 def test_validation_error_names_the_allowed_range(tmp_path):
     cfg = bad_config(tmp_path, _set("steady.tau", [0.0]))
     res = snakemake(tmp_path, "-n", "--configfile", str(cfg), timeout=120)
@@ -277,37 +344,31 @@ def test_validation_error_names_the_allowed_range(tmp_path):
 
 
 # --------------------------------------------------------------------------- end to end
-def _simulator_available() -> bool:
-    try:
-        return importlib.util.find_spec("ringsim.experiments.steady") is not None
-    except ModuleNotFoundError:
-        return False
+def readme_main_command() -> str:
+    """The README's main command: the first line of its "two commands" block."""
+    text = (REPO / "README.md").read_text()
+    block = text.split("## The two commands", 1)[1].split("```sh", 1)[1].split("```", 1)[0]
+    first = block.strip().splitlines()[0]
+    return first.split("#", 1)[0].strip()
 
 
-@pytest.mark.skipif(not _simulator_available(), reason="ringsim steady/measure not available")
-def test_ci_workflow_end_to_end(tmp_path):
-    start = time.monotonic()
-    res = snakemake(tmp_path, "--cores", "2", "--configfile", str(CONFIGS["ci"]), timeout=1500)
-    elapsed = time.monotonic() - start
-    out = res.stdout + res.stderr
-    assert res.returncode == 0, out[-5000:]
-    print(f"CI workflow: {elapsed:.0f} s")
-
+def check_ci_products(work: Path) -> None:
+    """What a run of config/ci.yaml in ``work`` must have produced."""
     for product in PRODUCTS:
-        path = tmp_path / product
+        path = work / REDUCED_PRODUCTS / product
         assert path.is_file() and path.stat().st_size > 0, product
     cfg = load_config("ci")
     for oz in cfg["steady"]["omegaz"]:
-        with xr.open_dataset(tmp_path / f"results/steady/steady_omegaz{grid(oz)}.nc") as ds:
+        with xr.open_dataset(work / f"results/steady/steady_omegaz{grid(oz)}.nc") as ds:
             assert ds["T"].dims == ("omegaz", "tau")
             assert ds.sizes["tau"] == len(cfg["steady"]["tau"])
             assert int(ds["n_seeds"].min()) == len(cfg["steady"]["seeds"])
             assert float(ds["overlap_count"].max()) == 0
             assert "NOT paper quality" in ds.attrs["label"]
     for log in ("logs/paper/table1.log", "logs/paper/fig11.log", "logs/steady/combine"):
-        assert (tmp_path / log).exists(), log
+        assert (work / log).exists(), log
 
-    lines = (tmp_path / "figures/table1_comparison.csv").read_text().splitlines()
+    lines = (work / REDUCED_PRODUCTS / "table1_comparison.csv").read_text().splitlines()
     head = [ln for ln in lines if ln.startswith("#")]
     assert any("config/ci.yaml" in ln and "NOT paper quality" in ln for ln in head)
     rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
@@ -323,28 +384,55 @@ def test_ci_workflow_end_to_end(tmp_path):
     assert abs(float(w["deviation_percent"])) < 10
 
     # the beta_cr comparison: theory rows for (i)-(iii) and the runs' row (iv)
-    lines = (tmp_path / "figures/betacr.csv").read_text().splitlines()
+    lines = (work / REDUCED_PRODUCTS / "betacr.csv").read_text().splitlines()
     rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
     methods = {r["method"] for r in rows if r["table"] == "critical"}
     assert {"i", "ii", "iii", "iv"} <= methods, methods
     survey = [r for r in rows if r["table"] == "survey"]
     assert len(survey) == sum(len(s["tau"]) for s in cfg["overstability"]["surveys"])
-    coeffs = (tmp_path / "results/stability/coefficients.csv").read_text()
+    coeffs = (work / "results/stability/coefficients.csv").read_text()
     assert "zeta" in coeffs and "NOT paper quality" in coeffs
     for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
-        assert (tmp_path / log).is_dir(), log
+        assert (work / log).is_dir(), log
+
+
+#: the PATH of a new user's shell: the system's, without this test run's venv
+SYSTEM_PATH = "/usr/local/bin:/usr/bin:/bin"
+
+
+def test_readme_main_command_in_a_fresh_clone(tmp_path):
+    """The README's main command, verbatim, in a fresh clone, as a new user runs it.
+
+    The clone (of the committed HEAD) has no venv, no Numba cache and no results; the
+    command runs with the system's PATH and no variables of this test run, so the rules
+    must find ringsim through the interpreter of the workflow, not through PATH. It
+    must end with the reduced products in results/figures/ and the clone unmodified.
+    """
+    command = readme_main_command()
+    assert command == "bash scripts/run.sh", command
+    clone = tmp_path / "ringsim"
+    subprocess.run(["git", "clone", "--quiet", str(REPO), str(clone)], check=True)
+    env = {"HOME": os.environ.get("HOME", str(tmp_path)), "PATH": SYSTEM_PATH, "LANG": "C.UTF-8"}
+    start = time.monotonic()
+    res = subprocess.run(
+        ["bash", "-c", command], cwd=clone, env=env, capture_output=True, text=True, timeout=2700
+    )
+    print(f"README main command in a fresh clone: {time.monotonic() - start:.0f} s")
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-5000:]
+    check_ci_products(clone)
+    status = subprocess.run(
+        ["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True, check=True
+    )
+    assert status.stdout == "", status.stdout
 
     # up to date now; forcing one figure re-runs just that rule
-    res = snakemake(tmp_path, "-n", "figures/fig11.pdf", "--configfile", str(CONFIGS["ci"]))
+    snake = [str(clone / ".venv" / "bin" / "snakemake"), "--configfile", "config/ci.yaml", "-n"]
+    target = f"{REDUCED_PRODUCTS}/fig11.pdf"
+    res = subprocess.run([*snake, target], cwd=clone, env=env, capture_output=True, text=True)
     assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
-    res = snakemake(
-        tmp_path,
-        "-n",
-        "figures/fig11.pdf",
-        "--forcerun",
-        "fig11",
-        "--configfile",
-        str(CONFIGS["ci"]),
+    res = subprocess.run(
+        [*snake, target, "--forcerun", "fig11"], cwd=clone, env=env, capture_output=True, text=True
     )
     counts = job_counts(res.stdout + res.stderr)
     assert counts == {"fig11": 1, "total": 1}, res.stdout + res.stderr

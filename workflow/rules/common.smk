@@ -80,23 +80,23 @@ except Exception as _exc:  # WorkflowError or jsonschema.ValidationError
 
 
 # --------------------------------------------------------------------------- interpreter
-def _python():
-    """The interpreter the rules run ``-m ringsim`` and the scripts with.
-
-    The one running this workflow (a venv's snakemake brings its venv, whatever is on
-    PATH), except under ``--use-conda``, where each job's environment provides python.
-    """
+def _conda():
     try:
         from snakemake.settings.types import DeploymentMethod
 
-        if DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method:
-            return "python"
+        return DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method
     except (ImportError, AttributeError):
-        pass
-    return shlex.quote(sys.executable)
+        return False
 
 
-PYTHON = _python()
+#: the interpreter running this workflow (a venv's snakemake brings its venv)
+PYTHON = sys.executable
+if not _conda():
+    # `python` in every rule is the interpreter running the workflow, not whatever python
+    # comes first on PATH (a new user's shell has no venv on it); under --use-conda each
+    # job's environment provides python instead
+    # (braces doubled twice: once for the f-string, once for Snakemake's formatting)
+    shell.prefix(f'set -euo pipefail; python() {{{{ {shlex.quote(PYTHON)} "$@"; }}}}; ')
 
 #: where the tables and figures go: figures/ (committed) only for a paper-quality
 #: configuration, so a reduced run never overwrites the committed products

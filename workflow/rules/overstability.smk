@@ -28,7 +28,7 @@ rule overstability_simulate:
         mem_mb=res("overstability", "mem_mb"),
         runtime=runtime("overstability"),
     shell:
-        "NUMBA_NUM_THREADS={threads} {PYTHON} -m ringsim overstability --omegaz {wildcards.oz} "
+        "NUMBA_NUM_THREADS={threads} python -m ringsim overstability --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --lx {wildcards.lx} --ly {params.ly} --relax {params.relax} "
         "--orbits {params.orbits} --seed {params.seed} --kmax {params.kmax} --raw no "
         "--progress 120 "
@@ -49,4 +49,4 @@ rule overstability_analyse:
         mem_mb=res("measure", "mem_mb"),
         runtime=runtime("measure"),
     shell:
-        "{PYTHON} -m ringsim onset {input.run} --out {output.analysis} > {log} 2>&1"
+        "python -m ringsim onset {input.run} --out {output.analysis} > {log} 2>&1"

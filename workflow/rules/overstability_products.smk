@@ -36,7 +36,7 @@ rule coefficients:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --zeta-variant {params.zeta} --out {output.csv} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} > {log} 2>&1"
 
@@ -63,7 +63,7 @@ rule fig02c:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -91,7 +91,7 @@ rule fig03:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --coefficients {input.coefficients} --published {input.published} "
         "--out {output.pdf} --out {output.png} {input.analysis} > {log} 2>&1"
 
@@ -118,7 +118,7 @@ rule fig04b:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
 
 
@@ -144,7 +144,7 @@ rule onset:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
 
 
@@ -176,7 +176,7 @@ rule betacr:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --coefficients {input.coefficients} --published {input.published} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out {output.pdf} --out {output.png} {input.analyses} --steady {input.steady} "

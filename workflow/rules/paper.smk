@@ -40,7 +40,7 @@ rule table1:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} "
         "--omegaz {params.omegaz} --tau {params.tau} "
         "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} "
@@ -70,7 +70,7 @@ rule fig06:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
 
 
@@ -95,7 +95,7 @@ rule fig11:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
 
 
@@ -120,5 +120,5 @@ rule fig12:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"

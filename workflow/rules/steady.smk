@@ -34,7 +34,7 @@ rule steady_simulate:
         runtime=runtime("simulate"),
     shell:
         "NUMBA_NUM_THREADS={threads} OMP_NUM_THREADS={threads} "
-        "{PYTHON} -m ringsim steady --omegaz {wildcards.oz} --tau {wildcards.tau} "
+        "python -m ringsim steady --omegaz {wildcards.oz} --tau {wildcards.tau} "
         "--n {params.n} --orbits {params.orbits} --relax {params.relax} "
         "--seed {wildcards.seed} --law {params.law} --vc-ratio {params.vc_ratio} "
         "{params.extra} --progress 60 --out {output.run} > {log} 2>&1"
@@ -57,7 +57,7 @@ rule steady_measure:
         mem_mb=res("measure", "mem_mb"),
         runtime=runtime("measure"),
     shell:
-        "{PYTHON} -m ringsim measure {input.run} --out {output.measured} "
+        "python -m ringsim measure {input.run} --out {output.measured} "
         "--relax {params.relax} {params.block} > {log} 2>&1"
 
 
@@ -78,5 +78,5 @@ rule steady_combine:
         mem_mb=res("combine", "mem_mb"),
         runtime=runtime("combine"),
     shell:
-        "{PYTHON} -m ringsim combine --out {output.combined} --raw-out {output.raw} "
+        "python -m ringsim combine --out {output.combined} --raw-out {output.raw} "
         "--label {params.label:q} {input.measured} > {log} 2>&1"

@@ -39,7 +39,7 @@ rule bulk_simulate:
         mem_mb=res("transport", "mem_mb"),
         runtime=runtime("transport"),
     shell:
-        "NUMBA_NUM_THREADS={threads} {PYTHON} -m ringsim bulk --omegaz {wildcards.oz} "
+        "NUMBA_NUM_THREADS={threads} python -m ringsim bulk --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --orbits {params.orbits} "
         "--velocity-amplitude {params.amplitude} --kick-every {params.kick_every} "
@@ -66,7 +66,7 @@ rule heat_simulate:
         mem_mb=res("transport", "mem_mb"),
         runtime=runtime("transport"),
     shell:
-        "NUMBA_NUM_THREADS={threads} {PYTHON} -m ringsim heat --omegaz {wildcards.oz} "
+        "NUMBA_NUM_THREADS={threads} python -m ringsim heat --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --orbits {params.orbits} "
         "--vc-amplitude {params.amplitude} --block-orbits {params.block} "
@@ -95,7 +95,7 @@ rule tderiv_simulate:
         mem_mb=res("transport", "mem_mb"),
         runtime=runtime("transport"),
     shell:
-        "NUMBA_NUM_THREADS={threads} {PYTHON} -m ringsim tderiv --omegaz {wildcards.oz} "
+        "NUMBA_NUM_THREADS={threads} python -m ringsim tderiv --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
         "--seed {wildcards.seed} --relax {params.relax} --steady-orbits {params.steady} "
         "--perturbations {params.perturbations} --cycle-orbits {params.cycle} "
@@ -119,7 +119,7 @@ rule transport_combine:
         mem_mb=res("combine", "mem_mb"),
         runtime=runtime("combine"),
     shell:
-        "{PYTHON} -m ringsim combine --scalars-only --out {output.combined} "
+        "python -m ringsim combine --scalars-only --out {output.combined} "
         "--label {params.label:q} {input.runs} > {log} 2>&1"
 
 

@@ -38,7 +38,7 @@ rule fig07:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -64,7 +64,7 @@ rule fig08:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -90,7 +90,7 @@ rule fig09:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -116,7 +116,7 @@ rule fig10:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
 
 
@@ -143,7 +143,7 @@ rule fig13:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -171,7 +171,7 @@ rule fig14:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -198,7 +198,7 @@ rule fig15:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} "
         "--published {input.published} {input.steady} > {log} 2>&1"
 
@@ -226,7 +226,7 @@ rule fig16:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--published {input.published} --tderiv {input.tderiv} > {log} 2>&1"
 
@@ -254,7 +254,7 @@ rule fig17:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
@@ -284,7 +284,7 @@ rule table2:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
-        "{PYTHON} {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} --tau {params.tau} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} {input.data} "
         "> {log} 2>&1"
