@@ -1,4 +1,4 @@
-# Products of the overstability experiment (SPEC 6.1) and the beta_cr comparison (SPEC 7):
+# Products of the overstability experiment (docs §6.1) and the beta_cr comparison (docs §7):
 # Figs. 2c, 3, 4b, the onset-survey figure, the project's own coefficient table (input of
 # the linear stability analysis) and the beta_cr table and figure (the last rule).
 
@@ -48,8 +48,8 @@ rule fig02c:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig02c.pdf",
-        png="figures/fig02c.png",
+        pdf=f"{PRODUCTS}/fig02c.pdf",
+        png=f"{PRODUCTS}/fig02c.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -76,8 +76,8 @@ rule fig03:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig03.pdf",
-        png="figures/fig03.png",
+        pdf=f"{PRODUCTS}/fig03.pdf",
+        png=f"{PRODUCTS}/fig03.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -103,8 +103,8 @@ rule fig04b:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/fig04b.pdf",
-        png="figures/fig04b.png",
+        pdf=f"{PRODUCTS}/fig04b.pdf",
+        png=f"{PRODUCTS}/fig04b.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -129,8 +129,8 @@ rule onset:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        pdf="figures/onset.pdf",
-        png="figures/onset.png",
+        pdf=f"{PRODUCTS}/onset.pdf",
+        png=f"{PRODUCTS}/onset.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -158,11 +158,11 @@ rule betacr:
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
     output:
-        csv="figures/betacr.csv",
-        md="figures/betacr.md",
-        tex="figures/betacr.tex",
-        pdf="figures/betacr.pdf",
-        png="figures/betacr.png",
+        csv=f"{PRODUCTS}/betacr.csv",
+        md=f"{PRODUCTS}/betacr.md",
+        tex=f"{PRODUCTS}/betacr.tex",
+        pdf=f"{PRODUCTS}/betacr.pdf",
+        png=f"{PRODUCTS}/betacr.png",
     conda:
         "../envs/ringsim.yaml"
     log:

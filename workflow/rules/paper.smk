@@ -20,11 +20,11 @@ rule table1:
         script=script("table1.py"),
         helpers=script("_common.py"),
     output:
-        csv="figures/table1.csv",
-        md="figures/table1.md",
-        tex="figures/table1.tex",
-        cmp_csv="figures/table1_comparison.csv",
-        cmp_md="figures/table1_comparison.md",
+        csv=f"{PRODUCTS}/table1.csv",
+        md=f"{PRODUCTS}/table1.md",
+        tex=f"{PRODUCTS}/table1.tex",
+        cmp_csv=f"{PRODUCTS}/table1_comparison.csv",
+        cmp_md=f"{PRODUCTS}/table1_comparison.md",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -55,8 +55,8 @@ rule fig06:
         script=script("fig06.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig06.pdf",
-        png="figures/fig06.png",
+        pdf=f"{PRODUCTS}/fig06.pdf",
+        png=f"{PRODUCTS}/fig06.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -80,8 +80,8 @@ rule fig11:
         script=script("fig11.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig11.pdf",
-        png="figures/fig11.png",
+        pdf=f"{PRODUCTS}/fig11.pdf",
+        png=f"{PRODUCTS}/fig11.png",
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -105,8 +105,8 @@ rule fig12:
         script=script("fig12.py"),
         helpers=script("_common.py"),
     output:
-        pdf="figures/fig12.pdf",
-        png="figures/fig12.png",
+        pdf=f"{PRODUCTS}/fig12.pdf",
+        png=f"{PRODUCTS}/fig12.png",
     conda:
         "../envs/ringsim.yaml"
     log:

@@ -1,4 +1,4 @@
-# Paper products of the transport-coefficient experiments (SPEC 5): Table II and
+# Paper products of the transport-coefficient experiments (docs §5): Table II and
 # Figs. 7-10 (examples of each measurement, from single runs) and 13-17 (coefficients
 # and derivatives vs tau and w_c, the Enskog comparison). Table I is in paper.smk.
 
@@ -23,8 +23,8 @@ rule fig07:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig07.pdf',
-        png='figures/fig07.png',
+        pdf=f'{PRODUCTS}/fig07.pdf',
+        png=f'{PRODUCTS}/fig07.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -49,8 +49,8 @@ rule fig08:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig08.pdf',
-        png='figures/fig08.png',
+        pdf=f'{PRODUCTS}/fig08.pdf',
+        png=f'{PRODUCTS}/fig08.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -75,8 +75,8 @@ rule fig09:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig09.pdf',
-        png='figures/fig09.png',
+        pdf=f'{PRODUCTS}/fig09.pdf',
+        png=f'{PRODUCTS}/fig09.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -101,8 +101,8 @@ rule fig10:
         helpers=script("_common.py"),
         examples=script("_examples.py"),
     output:
-        pdf='figures/fig10.pdf',
-        png='figures/fig10.png',
+        pdf=f'{PRODUCTS}/fig10.pdf',
+        png=f'{PRODUCTS}/fig10.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -128,8 +128,8 @@ rule fig13:
         script=script("fig13.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig13.pdf',
-        png='figures/fig13.png',
+        pdf=f'{PRODUCTS}/fig13.pdf',
+        png=f'{PRODUCTS}/fig13.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -156,8 +156,8 @@ rule fig14:
         script=script("fig14.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig14.pdf',
-        png='figures/fig14.png',
+        pdf=f'{PRODUCTS}/fig14.pdf',
+        png=f'{PRODUCTS}/fig14.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -183,8 +183,8 @@ rule fig15:
         script=script("fig15.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig15.pdf',
-        png='figures/fig15.png',
+        pdf=f'{PRODUCTS}/fig15.pdf',
+        png=f'{PRODUCTS}/fig15.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -211,8 +211,8 @@ rule fig16:
         script=script("fig16.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig16.pdf',
-        png='figures/fig16.png',
+        pdf=f'{PRODUCTS}/fig16.pdf',
+        png=f'{PRODUCTS}/fig16.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -239,8 +239,8 @@ rule fig17:
         script=script("fig17.py"),
         helpers=script("_common.py"),
     output:
-        pdf='figures/fig17.pdf',
-        png='figures/fig17.png',
+        pdf=f'{PRODUCTS}/fig17.pdf',
+        png=f'{PRODUCTS}/fig17.png',
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -267,9 +267,9 @@ rule table2:
         helpers=script("_common.py"),
         table1_script=script("table1.py"),
     output:
-        csv='figures/table2.csv',
-        md='figures/table2.md',
-        tex='figures/table2.tex',
+        csv=f'{PRODUCTS}/table2.csv',
+        md=f'{PRODUCTS}/table2.md',
+        tex=f'{PRODUCTS}/table2.tex',
     conda:
         "../envs/ringsim.yaml"
     log:
