@@ -119,26 +119,31 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
         return text + " (default: %(default)s)"
 
 
-def add_common_options(p: argparse.ArgumentParser, orbits: bool = True) -> None:
+def add_common_options(
+    p: argparse.ArgumentParser, orbits: bool = True, omegaz: bool = True, n: bool = True
+) -> None:
     """The options every simulation subcommand shares (names are a contract).
 
     ``orbits=False`` leaves out ``--orbits`` for experiments whose length is set by
-    their own options.
+    their own options; ``omegaz=False`` and ``n=False`` leave out ``--omegaz`` and
+    ``--n`` for experiments that set them from other parameters.
     """
     g = p.add_argument_group("system")
-    g.add_argument(
-        "--omegaz", type=float, default=3.6, help="vertical frequency Omega_z/Omega, >= 1"
-    )
+    if omegaz:
+        g.add_argument(
+            "--omegaz", type=float, default=3.6, help="vertical frequency Omega_z/Omega, >= 1"
+        )
     g.add_argument(
         "--tau", type=float, default=1.0, help="dynamical optical depth N pi r^2/(Lx Ly), > 0"
     )
-    g.add_argument(
-        "--n",
-        type=particle_number,
-        default=1000,
-        help=f"number of identical particles of radius r = 1, >= {MIN_PARTICLES}; "
-        "the square box side sqrt(N pi / tau) must be >= 12 r",
-    )
+    if n:
+        g.add_argument(
+            "--n",
+            type=particle_number,
+            default=1000,
+            help=f"number of identical particles of radius r = 1, >= {MIN_PARTICLES}; "
+            "the square box side sqrt(N pi / tau) must be >= 12 r",
+        )
     g.add_argument(
         "--law",
         default="bridges",
