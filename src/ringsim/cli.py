@@ -18,6 +18,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.experiments.heat",
     "ringsim.experiments.tderiv",
     "ringsim.experiments.overstability",
+    "ringsim.experiments.selfgravity",
     "ringsim.overstability_analysis",
     "ringsim.combine",
     "ringsim.stability",

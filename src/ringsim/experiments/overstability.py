@@ -34,11 +34,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 
 import numpy as np
 import xarray as xr
 
 from ringsim.config import BoxConfig, RunConfig
+from ringsim.engine import Acceleration, Simulation
 from ringsim.experiments.common import (
     Runner,
     add_simulation_parser,
@@ -146,6 +148,8 @@ def run_overstability_full(
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
+    acceleration: Callable[[Simulation], Acceleration] | None = None,
+    settings: dict | None = None,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -167,6 +171,12 @@ def run_overstability_full(
         Particle number (default ``round(tau lx ly / pi)``); must match tau within 1 %.
     keep_raw : bool, optional
         Include the raw interval/zone sums; ``None`` = only if under 64 MiB.
+    acceleration : callable, optional
+        ``acceleration(sim)`` returns the external acceleration callback of the engine
+        (e.g. self-gravity, :mod:`ringsim.experiments.selfgravity`), applied as kicks
+        at frame boundaries from the start of the relaxation.
+    settings : dict, optional
+        Further settings that key the checkpoint (those of the acceleration).
 
     Returns
     -------
@@ -208,9 +218,12 @@ def run_overstability_full(
         "relax": relax,
         "seed_amplitude": seed_amplitude,
         "kmax": kmax,
+        **(settings or {}),
     }
     runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run)
     sim = runner.sim
+    if acceleration is not None:
+        sim.acceleration = acceleration(sim)
     phases = seed_phases(seed, kmax)
     runner.run_to(n_relax)
     if sim.n_intervals == n_relax:

@@ -1,0 +1,349 @@
+"""Self-gravitating large-box runs (docs §6.2): the paper's Section 2.
+
+``ringsim selfgravity`` sets up the paper's self-gravitating patch from physical
+parameters -- internal density rho, optical depth tau, the product r rho (450 kg m^-2,
+so that sigma = (4/3) rho r tau = 840 kg m^-2 at tau = 1.4) and the box in units of
+Toomre's critical wavelength lambda_cr = 4 pi^2 G sigma / Omega^2 (58.3 m) -- and runs
+the large-box overstability experiment of :mod:`ringsim.experiments.overstability` with
+self-gravity (:mod:`ringsim.gravity`) applied as kicks at every frame boundary
+(kick - event-driven drift - kick). Without a planet's vertical tide beyond Omega_z =
+Omega, the layer's own gravity provides the vertical confinement.
+
+Gravity variants: ``full`` (mesh + pairs), ``vertical`` (only F_z of the same field)
+and ``cut`` (plain Newton between particles closer than r_cut, default lambda_cr).
+
+Units: the engine measures length in the particle radius r (``radius_m`` metres), time
+in 1/Omega and velocity in r Omega; the physical parameters are stored in SI units.
+Besides the overstability variables (zone profiles, A_k(t), rms v_x) the file holds the
+radial velocity dispersion c_r and Toomre's Q_T = c_r Omega / (pi G sigma) (the paper's
+Eq. 3; the stellar-disk form has 3.36 in place of pi) per interval, and the particle
+positions and velocities at the end of the run (Fig. 1's top and side views).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ringsim.experiments.common import (
+    HelpFormatter,
+    add_common_options,
+    nonneg_float,
+    positive_float,
+    publish_and_report,
+    runner_options,
+)
+from ringsim.experiments.overstability import (
+    DEFAULT_KMAX,
+    DEFAULT_SEED_AMPLITUDE_M_S,
+    default_zones,
+    run_overstability_full,
+)
+from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, particle_parameters, toomre_q
+from ringsim.gravity.solver import VARIANTS, SelfGravity, parse_grid, resolve_settings
+from ringsim.kernels.sampling import LOC_C, LOC_CC, LOC_COUNT
+
+#: the paper's runs: r rho [kg m^-2], tau, box in lambda_cr
+PAPER_R_RHO = 450.0
+PAPER_TAU = 1.4
+PAPER_LX_LAMBDA = 10.0
+PAPER_LY_LAMBDA = 4.0
+
+
+def patch_parameters(
+    rho: float,
+    tau: float = PAPER_TAU,
+    r_rho: float = PAPER_R_RHO,
+    lx_lambda: float = PAPER_LX_LAMBDA,
+    ly_lambda: float = PAPER_LY_LAMBDA,
+    omega: float = OMEGA_SATURN,
+    g: float = G_SI,
+) -> dict:
+    """Physical and engine parameters of a self-gravitating patch of identical spheres.
+
+    Returns
+    -------
+    dict
+        ``radius_m``, ``mass_kg``, ``sigma`` [kg m^-2], ``lambda_cr_m``, ``lx_m``,
+        ``ly_m``, ``n``, and the box in engine units ``lx``, ``ly`` [r] (N from tau).
+    """
+    if not (rho > 0 and tau > 0 and r_rho > 0 and lx_lambda > 0 and ly_lambda > 0):
+        raise ValueError(
+            f"rho, tau, r_rho and the box must be > 0, got rho={rho}, tau={tau}, "
+            f"r_rho={r_rho}, box {lx_lambda} x {ly_lambda} lambda_cr"
+        )
+    radius = r_rho / rho
+    sigma = 4.0 / 3.0 * rho * radius * tau
+    lam = lambda_cr(sigma, omega, g)
+    lx_m, ly_m = lx_lambda * lam, ly_lambda * lam
+    p = particle_parameters(rho, tau, r_rho, lx_m, ly_m)
+    return {
+        "radius_m": radius,
+        "mass_kg": p["mass"],
+        "sigma": sigma,
+        "lambda_cr_m": lam,
+        "lx_m": lx_m,
+        "ly_m": ly_m,
+        "n": p["n"],
+        "lx": lx_m / radius,
+        "ly": ly_m / radius,
+    }
+
+
+def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: float):
+    """``factory(sim) -> acceleration(t, state)`` for the engine, in r Omega^2.
+
+    The field depends on the positions only, so the kick closing one frame and the
+    kick opening the next share one evaluation (cached by time). It is evaluated in
+    particle-identity order, so the result does not depend on the engine's memory order
+    (which changes when it re-sorts): a resumed run is bit-identical.
+    """
+    unit_mass = 4.0 / 3.0 * math.pi * rho * radius_m**3
+    acc_unit = radius_m * omega * omega
+
+    def factory(sim):
+        cache = {"t": None, "acc_by_id": None}
+
+        def acceleration(t: float, state: np.ndarray) -> np.ndarray:
+            if cache["t"] != t:
+                order = np.argsort(sim.ids)  # memory index of each identity
+                pos = state[order, :3] * radius_m
+                mass = sim.mass[order] * unit_mass
+                acc = solver.accelerations(pos, mass, sim.offset * radius_m) / acc_unit
+                cache["t"], cache["acc_by_id"] = t, acc
+            return cache["acc_by_id"][sim.ids]
+
+        return acceleration
+
+    return factory
+
+
+def radial_dispersion(loc: np.ndarray) -> np.ndarray:
+    """c_r per interval [r Omega]: zone-local <c_x^2> - <c_x>^2, count-weighted over zones.
+
+    Local (per radial zone) so that a coherent wave's mean motion is not counted as
+    random motion.
+    """
+    count = loc[..., LOC_COUNT]
+    safe = np.where(count > 0, count, np.nan)
+    var = loc[..., LOC_CC] / safe - (loc[..., LOC_C] / safe) ** 2
+    w = count / count.sum(axis=1, keepdims=True)
+    return np.sqrt(np.nansum(w * var, axis=1))
+
+
+def run_selfgravity(
+    rho: float = 225.0,
+    tau: float = PAPER_TAU,
+    r_rho: float = PAPER_R_RHO,
+    lx_lambda: float = PAPER_LX_LAMBDA,
+    ly_lambda: float = PAPER_LY_LAMBDA,
+    variant: str = "full",
+    grid: tuple[int, int, int] | None = None,
+    rcut: float | None = None,
+    threads: int = 1,
+    orbits: float = 50.0,
+    relax: float = 5.0,
+    seed: int = 1,
+    seed_amplitude_m_s: float = DEFAULT_SEED_AMPLITUDE_M_S,
+    kmax: int | None = None,
+    zones: int | None = None,
+    law: str = "bridges",
+    vc_ratio: float = 1.0,
+    epsilon: float = 0.5,
+    frames_per_orbit: int = 100,
+    omega: float = OMEGA_SATURN,
+    checkpoint: str | None = None,
+    checkpoint_every: float = 120.0,
+    progress: float = 0.0,
+):
+    """Run a seeded self-gravitating patch (module docstring); returns (dataset, runner).
+
+    Parameters
+    ----------
+    rho : float
+        Internal density [kg m^-3]; the radius is r = r_rho / rho [m].
+    tau, r_rho, lx_lambda, ly_lambda
+        Optical depth, r rho [kg m^-2], box sides in lambda_cr.
+    variant : {"full", "vertical", "cut"}
+        Self-gravity variant (:mod:`ringsim.gravity.solver`).
+    grid, rcut, threads
+        Solver settings (defaults: :func:`ringsim.gravity.solver.resolve_settings`,
+        which meet the force-accuracy contract); FFTW threads.
+    frames_per_orbit : int
+        Frames per orbit; one gravity evaluation per frame (the kick interval).
+    seed_amplitude_m_s : float
+        Amplitude of each seed mode k = 1..kmax [m s^-1] (paper: 2e-4).
+    kmax : int, optional
+        Highest seeded and recorded k (default: 30, or half the zones in a small box).
+    """
+    if variant not in VARIANTS:
+        raise ValueError(f"--gravity must be one of {VARIANTS}, got {variant!r}")
+    par = patch_parameters(rho, tau, r_rho, lx_lambda, ly_lambda, omega)
+    settings = resolve_settings(
+        par["lx_m"], par["ly_m"], par["sigma"], omega, grid=grid, rcut=rcut, variant=variant
+    )
+    solver = SelfGravity.from_settings(
+        par["lx_m"], par["ly_m"], settings, variant=variant, threads=threads
+    )
+    r_omega = par["radius_m"] * omega  # velocity unit [m/s]
+    if kmax is None:
+        kmax = min(DEFAULT_KMAX, (default_zones(par["lx"]) if zones is None else zones) // 2)
+    gravity_settings = {
+        "rho": rho,
+        "r_rho": r_rho,
+        "lx_lambda": lx_lambda,
+        "ly_lambda": ly_lambda,
+        "gravity": variant,
+        "grid": list(settings.grid),
+        "rs_m": settings.rs,
+        "rcut_m": settings.rcut,
+        "omega": omega,
+    }
+    ds, runner = run_overstability_full(
+        omegaz=1.0,  # the planet's vertical tide only; the layer's gravity does the rest
+        tau=tau,
+        lx=par["lx"],
+        ly=par["ly"],
+        orbits=orbits,
+        relax=relax,
+        seed=seed,
+        seed_amplitude=seed_amplitude_m_s / r_omega,
+        kmax=kmax,
+        zones=zones,
+        n=par["n"],
+        law=law,
+        vc_ratio=vc_ratio,
+        epsilon=epsilon,
+        frames_per_orbit=frames_per_orbit,
+        keep_raw=False,
+        checkpoint=checkpoint,
+        checkpoint_every=checkpoint_every,
+        progress=progress,
+        acceleration=gravity_callback(solver, par["radius_m"], rho, omega),
+        settings={"experiment": "selfgravity", **gravity_settings},
+    )
+    sim = runner.sim
+    loc = np.array(sim.loc)
+    c_r = radial_dispersion(loc) * r_omega
+    q_t = np.array([toomre_q(c, par["sigma"], omega) for c in c_r])
+    state = sim.state_by_id()
+    ds = ds.assign_coords(particle=np.arange(state.shape[0]))
+    ds["particle"].attrs = {"units": "1", "long_name": "particle identity"}
+    variables = {
+        "c_r": (("interval",), c_r, "m s-1", "radial velocity dispersion (zone-local)"),
+        "Q_T": (("interval",), q_t, "1", "Toomre parameter c_r Omega / (pi G sigma) (Eq. 3)"),
+        "rho": ((), rho, "kg m-3", "internal density of the particles"),
+        "radius_m": ((), par["radius_m"], "m", "particle radius r (the length unit)"),
+        "mass_kg": ((), par["mass_kg"], "kg", "particle mass"),
+        "sigma": ((), par["sigma"], "kg m-2", "surface density (4/3) rho r tau"),
+        "lambda_cr_m": ((), par["lambda_cr_m"], "m", "Toomre wavelength 4 pi^2 G sigma/Omega^2"),
+        "lx_m": ((), par["lx_m"], "m", "radial box size"),
+        "ly_m": ((), par["ly_m"], "m", "azimuthal box size"),
+        "omega_s": ((), omega, "s-1", "orbital frequency Omega"),
+        "rs_m": ((), settings.rs, "m", "split scale of the mesh/pair gravity"),
+        "rcut_m": ((), settings.rcut, "m", "pair cutoff of the gravity"),
+        "x_final": (("particle",), state[:, 0], "r", "radial position at the end"),
+        "y_final": (("particle",), state[:, 1], "r", "azimuthal position at the end"),
+        "z_final": (("particle",), state[:, 2], "r", "vertical position at the end"),
+        "vx_final": (("particle",), state[:, 3], "r Omega", "radial velocity at the end"),
+    }
+    for name, (dims, value, units, long_name) in variables.items():
+        ds[name] = (dims, value, {"units": units, "long_name": long_name})
+    config = {
+        "experiment": "selfgravity",
+        "run": sim.cfg.to_dict(),
+        "orbits": orbits,
+        "relax": relax,
+        "seed_amplitude_m_s": seed_amplitude_m_s,
+        "kmax": kmax,
+        **gravity_settings,
+    }
+    import json
+
+    ds.attrs["config"] = json.dumps(config, sort_keys=True)
+    ds.attrs["gravity"] = variant
+    ds.attrs["gravity_solver"] = settings.describe()
+    return ds, runner
+
+
+def _main(args: argparse.Namespace) -> int:
+    ds, runner = run_selfgravity(
+        rho=args.rho,
+        tau=args.tau,
+        r_rho=args.r_rho,
+        lx_lambda=args.lx_lambda,
+        ly_lambda=args.ly_lambda,
+        variant=args.gravity,
+        grid=parse_grid(args.grid) if args.grid else None,
+        rcut=args.rcut,
+        threads=args.threads,
+        orbits=args.orbits,
+        relax=args.relax,
+        seed=args.seed,
+        seed_amplitude_m_s=args.seed_velocity_m_s,
+        kmax=args.kmax,
+        law=args.law,
+        vc_ratio=args.vc_ratio,
+        epsilon=args.epsilon,
+        frames_per_orbit=args.frames_per_orbit,
+        **runner_options(args),
+    )
+    after = ds["t"].values > 0
+    rms = ds["rms_vx"].values[after] * float(ds["radius_m"]) * float(ds["omega_s"])
+    summary = (
+        f"N = {int(ds['n'])}, r = {float(ds['radius_m']):.3g} m, lambda_cr = "
+        f"{float(ds['lambda_cr_m']):.1f} m, Q_T = {float(ds['Q_T'][-1]):.2f}, "
+        f"rms v_x {rms[0] * 1e3:.3g} -> {rms[-1] * 1e3:.3g} mm/s, dominant k = "
+        f"{int(np.argmax(ds['amp_k'].values[-1])) + 1}"
+    )
+    return publish_and_report(runner, ds, args.out, summary)
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "selfgravity",
+        help="self-gravitating large-box run of the paper's Section 2 (docs §6.2)",
+        description=(
+            "Set up the paper's self-gravitating patch from rho, tau, r rho and the box in "
+            "lambda_cr (N follows), relax with self-gravity, add the seed dv_x = sum_k A "
+            "cos(2 pi k x/Lx - theta_k), and record the zone profiles, A_k(t), rms v_x, "
+            "c_r and Q_T per 0.05 orbit and the final particle state."
+        ),
+        formatter_class=HelpFormatter,
+    )
+    add_common_options(p, omegaz=False, n=False)
+    p.set_defaults(tau=PAPER_TAU, relax=5.0, orbits=50.0, func=_main)
+    g = p.add_argument_group("self-gravity")
+    g.add_argument("--rho", type=positive_float, default=225.0, help="internal density [kg m^-3]")
+    g.add_argument(
+        "--r-rho", type=positive_float, default=PAPER_R_RHO, help="r rho [kg m^-2] (sets r)"
+    )
+    g.add_argument(
+        "--lx-lambda", type=positive_float, default=PAPER_LX_LAMBDA, help="L_x [lambda_cr]"
+    )
+    g.add_argument(
+        "--ly-lambda", type=positive_float, default=PAPER_LY_LAMBDA, help="L_y [lambda_cr]"
+    )
+    g.add_argument("--gravity", choices=VARIANTS, default="full", help="self-gravity variant")
+    g.add_argument(
+        "--grid", default=None, help="mesh NXxNYxNZ (default: meets the force-accuracy contract)"
+    )
+    g.add_argument(
+        "--rcut", type=positive_float, default=None, help="pair cutoff [m] (default: lambda_cr/4)"
+    )
+    g.add_argument("--threads", type=int, default=1, help="FFTW threads")
+    g.add_argument(
+        "--seed-velocity-m-s",
+        type=nonneg_float,
+        default=DEFAULT_SEED_AMPLITUDE_M_S,
+        help="amplitude of each seed mode in m/s (this command's box and particles are "
+        "given in physical units; r Omega differs between runs)",
+    )
+    g.add_argument(
+        "--kmax",
+        type=int,
+        default=None,
+        help=f"highest seeded/recorded k (default: {DEFAULT_KMAX}, or half the zones)",
+    )
