@@ -16,6 +16,7 @@ include: "workflow/rules/overstability.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/transport_products.smk"
 include: "workflow/rules/overstability_products.smk"
+include: "workflow/rules/selfgravity.smk"
 
 
 rule all:

@@ -58,6 +58,18 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.0, lx: 120, orbits: 3}
   fig04b: {omegaz: [1.0, 3.6], tau: 1.0, lx: 60, orbits: 4}
 
+selfgravity:                 # tiny patches (2 x 1 lambda_cr), seconds each
+  tau: 1.4
+  r_rho: 450
+  lx_lambda: 2
+  ly_lambda: 1
+  relax: 0.5
+  orbits: 1
+  seed: 1
+  frames_per_orbit: 100
+  fig01: {rho: [225, 450]}
+  fig04a: {rho: [225, 450]}
+
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 30}
   measure: {threads: 1, mem_mb: 1000, runtime: 10}

@@ -70,6 +70,19 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
+# Self-gravity (docs §6.2): the paper's box (10 x 4 lambda_cr), 200 orbits after the seed.
+selfgravity:
+  tau: 1.4
+  r_rho: 450
+  lx_lambda: 10
+  ly_lambda: 4
+  relax: 2
+  orbits: 200
+  seed: 1
+  frames_per_orbit: 100
+  fig01: {rho: [225, 300, 360, 450]}
+  fig04a: {rho: [225, 300, 450]}
+
 resources:
   simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume
   measure: {threads: 1, mem_mb: 4000, runtime: 30}

@@ -245,6 +245,10 @@ def analyse(ds, t_fit: tuple[float, float] | None = None, t_lomb: float = 20.0) 
 EARLY_WINDOW = (5.0, 50.0)
 
 
+#: scalars copied from a self-gravitating run into its analysis
+PHYSICAL_SCALARS = ("rho", "radius_m", "sigma", "lambda_cr_m", "lx_m", "ly_m", "omega_s")
+
+
 def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: float = 20.0):
     """Small dataset summarising one ``ringsim overstability`` file (for the products).
 
@@ -339,6 +343,18 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         "overlap_count": (float(ds["overlap_count"]), "1", "overlapping pairs found"),
     }
     add_variables(out, scalars)
+    # the physical parameters of a self-gravitating run (ringsim selfgravity), kept so that
+    # products can speak in metres and m/s
+    for name in PHYSICAL_SCALARS:
+        if name in ds:
+            out[name] = ((), float(ds[name]), dict(ds[name].attrs))
+    if "Q_T" in ds:
+        last = ds["t"].values > t_end - 1.0
+        out["Q_T_end"] = (
+            (),
+            float(np.nanmean(ds["Q_T"].values[last])),
+            {"units": "1", "long_name": "Toomre Q_T = c_r Omega/(pi G sigma), last orbit"},
+        )
     for name, (w0, w1) in windows.items():
         out[f"window_{name}"] = (
             ("bound",),
@@ -350,6 +366,7 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         "onset_criterion": onset["criterion"],
         "source_git_commit": ds.attrs.get("git_commit", "unknown"),
         "source_config": ds.attrs.get("config", ""),
+        "gravity": ds.attrs.get("gravity", "none"),
     }
     return out
 

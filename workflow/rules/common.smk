@@ -235,6 +235,8 @@ _check_config(config)
 
 
 wildcard_constraints:
+    rho=r"\d+\.\d+",
+    gravity=r"full|vertical|cut",
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
     vc=r"\d+\.\d+",
@@ -287,6 +289,26 @@ OS_SURVEYS = [
     (fmt(s["omegaz"]), [fmt(t) for t in s["tau"]], int(s["lx"])) for s in OVERSTABILITY["surveys"]
 ]
 
+SELFGRAVITY = config["selfgravity"]
+SG_TAU = fmt(SELFGRAVITY["tau"])
+SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_{gravity}.nc"
+SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_{gravity}.nc"
+
+
+def sg_runs(rhos, gravity="full"):
+    return [SG_RUN.format(rho=fmt(r), tau=SG_TAU, gravity=gravity) for r in rhos]
+
+
+def sg_analyses(rhos, gravity="full"):
+    return [SG_ANALYSIS.format(rho=fmt(r), tau=SG_TAU, gravity=gravity) for r in rhos]
+
+
+def sg_all_analyses():
+    """Every self-gravity run the config asks for (each product's runs), analysed."""
+    rhos = sorted({*SELFGRAVITY["fig01"]["rho"], *SELFGRAVITY["fig04a"]["rho"]})
+    return sg_analyses(rhos)
+
+
 PAPER_PRODUCTS = {
     "table1": [
         f"{PRODUCTS}/table1.csv",
@@ -308,6 +330,9 @@ PAPER_PRODUCTS = {
     "fig03": [f"{PRODUCTS}/fig03.pdf", f"{PRODUCTS}/fig03.png"],
     "fig04b": [f"{PRODUCTS}/fig04b.pdf", f"{PRODUCTS}/fig04b.png"],
     "onset": [f"{PRODUCTS}/onset.pdf", f"{PRODUCTS}/onset.png"],
+    "fig01": [f"{PRODUCTS}/fig01.pdf", f"{PRODUCTS}/fig01.png"],
+    "fig04a": [f"{PRODUCTS}/fig04a.pdf", f"{PRODUCTS}/fig04a.png"],
+    "selfgravity_summary": [f"{PRODUCTS}/selfgravity_summary.csv"],
     "betacr": [
         f"{PRODUCTS}/betacr.csv",
         f"{PRODUCTS}/betacr.md",

@@ -6,7 +6,7 @@ description: >
   rejected (additionalProperties: false), so a typo stops the workflow before any job.
 type: object
 additionalProperties: false
-required: [run_label, paper_quality, steady, table1, transport, table2, examples, overstability]
+required: [run_label, paper_quality, steady, table1, transport, table2, examples, overstability, selfgravity]
 
 $defs:
   omegaz_value:
@@ -27,6 +27,15 @@ $defs:
     type: number
     minimum: 0
     maximum: 100000
+  rho_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items:
+      type: number
+      minimum: 10
+      maximum: 10000
+      description: "internal particle density rho [kg m^-3] (the paper: 225, 300, 360, 450)"
   omegaz_list:
     type: array
     minItems: 1
@@ -338,6 +347,55 @@ properties:
           lx: {$ref: "#/$defs/box_length"}
           orbits: {$ref: "#/$defs/positive_number"}
 
+  selfgravity:
+    type: object
+    description: >
+      self-gravitating large-box runs of the paper's Section 2 (docs §6.2): identical
+      particles of internal density rho and radius r = r_rho / rho, surface density
+      (4/3) rho r tau, box in Toomre wavelengths lambda_cr; gravity kicks every frame
+    additionalProperties: false
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, fig01, fig04a]
+    properties:
+      tau: {$ref: "#/$defs/tau_value"}
+      r_rho:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100000
+        description: "product r rho [kg m^-2] (the paper: 450, so sigma = 840 kg m^-2 at tau = 1.4)"
+      lx_lambda:
+        type: number
+        minimum: 1
+        maximum: 100
+        description: "radial box size in lambda_cr (the paper: 10)"
+      ly_lambda:
+        type: number
+        minimum: 0.5
+        maximum: 100
+        description: "azimuthal box size in lambda_cr (the paper: 4)"
+      relax: {$ref: "#/$defs/nonneg_number", description: orbits with gravity before the seed}
+      orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed (every run)}
+      seed: {type: integer, minimum: 0, maximum: 4294967295}
+      frames_per_orbit:
+        type: integer
+        minimum: 20
+        maximum: 10000
+        multipleOf: 20
+        description: frames per orbit = gravity kicks per orbit (the kick interval)
+      fig01:
+        type: object
+        additionalProperties: false
+        required: [rho]
+        description: Fig. 1, top and side views and v_x profile at the end of each run
+        properties:
+          rho: {$ref: "#/$defs/rho_list"}
+      fig04a:
+        type: object
+        additionalProperties: false
+        required: [rho]
+        description: Fig. 4a, the rms radial velocity against time
+        properties:
+          rho: {$ref: "#/$defs/rho_list"}
+
   resources:
     type: object
     description: per-rule threads, memory (MB) and runtime (minutes)
@@ -362,3 +420,6 @@ properties:
       overstability:
         $ref: "#/$defs/rule_resources"
         default: {threads: 1, mem_mb: 4000, runtime: 240}
+      selfgravity:
+        $ref: "#/$defs/rule_resources"
+        default: {threads: 1, mem_mb: 4000, runtime: 480}

@@ -1,0 +1,137 @@
+# Self-gravitating large-box runs (docs §6.2): simulate -> analyse -> products.
+#
+#   results/selfgravity/runs/rho{rho}_tau{tau}_{gravity}.nc      ringsim selfgravity
+#       (identical particles of internal density rho, r = r_rho / rho, the box in
+#       lambda_cr; gravity full | vertical | cut; resumes from its .ckpt.npz)
+#   results/selfgravity/analysis/rho{rho}_tau{tau}_{gravity}.nc  ringsim onset
+#   Fig. 1 (views and v_x profile at the end), Fig. 4a (rms v_x against time) and
+#   selfgravity_summary.csv (one row per run)
+
+
+localrules:
+    fig01,
+    fig04a,
+    selfgravity_summary,
+
+
+rule selfgravity_simulate:
+    output:
+        run=SG_RUN,
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/selfgravity/simulate/rho{rho}_tau{tau}_{gravity}.log",
+    benchmark:
+        "logs/selfgravity/simulate/rho{rho}_tau{tau}_{gravity}.benchmark.tsv"
+    params:
+        r_rho=SELFGRAVITY["r_rho"],
+        lx=SELFGRAVITY["lx_lambda"],
+        ly=SELFGRAVITY["ly_lambda"],
+        relax=SELFGRAVITY["relax"],
+        orbits=SELFGRAVITY["orbits"],
+        seed=SELFGRAVITY["seed"],
+        frames=SELFGRAVITY["frames_per_orbit"],
+    threads: res("selfgravity", "threads")
+    resources:
+        mem_mb=res("selfgravity", "mem_mb"),
+        runtime=runtime("selfgravity"),
+    shell:
+        "NUMBA_NUM_THREADS={threads} python -m ringsim selfgravity --rho {wildcards.rho} "
+        "--tau {wildcards.tau} --gravity {wildcards.gravity} --r-rho {params.r_rho} "
+        "--lx-lambda {params.lx} --ly-lambda {params.ly} --relax {params.relax} "
+        "--orbits {params.orbits} --seed {params.seed} --frames-per-orbit {params.frames} "
+        "--threads {threads} --progress 120 --out {output.run} > {log} 2>&1"
+
+
+rule selfgravity_analyse:
+    input:
+        run=SG_RUN,
+    output:
+        analysis=SG_ANALYSIS,
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/selfgravity/analyse/rho{rho}_tau{tau}_{gravity}.log",
+    threads: res("measure", "threads")
+    resources:
+        mem_mb=res("measure", "mem_mb"),
+        runtime=runtime("measure"),
+    shell:
+        "python -m ringsim onset {input.run} --out {output.analysis} > {log} 2>&1"
+
+
+rule fig01:
+    input:
+        runs=sg_runs(SELFGRAVITY["fig01"]["rho"]),
+        script=script("fig01.py"),
+        helpers=script("_common.py"),
+    output:
+        pdf=f"{PRODUCTS}/fig01.pdf",
+        png=f"{PRODUCTS}/fig01.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/fig01.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.pdf} --out {output.png} {input.runs} > {log} 2>&1"
+
+
+rule fig04a:
+    input:
+        analyses=sg_analyses(SELFGRAVITY["fig04a"]["rho"]),
+        script=script("fig04a.py"),
+        helpers=script("_common.py"),
+        overstability=script("_overstability.py"),
+    output:
+        pdf=f"{PRODUCTS}/fig04a.pdf",
+        png=f"{PRODUCTS}/fig04a.png",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/fig04a.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
+
+
+rule selfgravity_summary:
+    input:
+        analyses=sg_all_analyses(),
+        runs=[a.replace("/analysis/", "/runs/") for a in sg_all_analyses()],
+        script=script("selfgravity_summary.py"),
+        helpers=script("_common.py"),
+    output:
+        csv=f"{PRODUCTS}/selfgravity_summary.csv",
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/selfgravity_summary.log",
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --out {output.csv} --runs {input.runs} --analyses {input.analyses} "
+        "> {log} 2>&1"

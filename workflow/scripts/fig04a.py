@@ -1,0 +1,65 @@
+"""Fig. 4a: rms radial velocity against time in self-gravitating patches, per density.
+
+The whole-box rms <v_x^2>^(1/2) (one-orbit means, mm/s) after the seed for each internal
+density rho of the self-gravity runs; the legend gives the onset decision of
+``ringsim onset`` and the dominant radial wavenumber (wavelength in m) at the end.
+
+    python workflow/scripts/fig04a.py --config CFG --label LABEL \\
+        (--paper-quality|--not-paper-quality) --out fig04a.pdf --out fig04a.png ANALYSIS.nc ...
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _overstability import load_analyses, plain_log_ticks  # noqa: E402
+
+
+def figure(runs):
+    plt = setup_matplotlib()
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    for i, d in enumerate(sorted(runs, key=lambda d: float(d["rho"]))):
+        r = float(d["radius_m"])
+        v_unit = r * float(d["omega_s"]) * 1e3  # r Omega in mm/s
+        k_end = int(d["dominant_k_orbit"].values[-1])
+        lam_k = float(d["lx_m"]) / k_end
+        ax.plot(
+            d["orbit"].values,
+            d["rms_vx_orbit"].values * v_unit,
+            color=f"C{i}",
+            lw=1.2,
+            label=rf"$\rho$ = {float(d['rho']):g} kg m$^{{-3}}$"
+            + (" (growing)" if int(d["growing"]) else "")
+            + f", k = {k_end} ({lam_k:.0f} m) at the end",
+        )
+    ax.set_yscale("log")
+    plain_log_ticks(ax)
+    ax.set_xlabel("time after the seed [orbits]")
+    ax.set_ylabel(r"rms $\langle v_x^2\rangle^{1/2}$ [mm s$^{-1}$]")
+    d0 = runs[0]
+    ax.set_title(
+        rf"(a) self-gravity, $\tau$ = {float(d0['tau']):.2f}, "
+        rf"$L_x \times L_y$ = {float(d0['lx_m']):.0f} m $\times$ {float(d0['ly_m']):.0f} m",
+        fontsize=8,
+    )
+    ax.legend(fontsize=7)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser(__doc__.splitlines()[0])
+    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    args = parser.parse_args(argv)
+    runs = load_analyses(args.inputs)
+    prov = Provenance(args, runs)
+    fig = figure(runs)
+    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

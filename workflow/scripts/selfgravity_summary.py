@@ -1,0 +1,128 @@
+"""figures/selfgravity_summary.csv: one row per self-gravitating run.
+
+Columns: rho [kg m^-3], radius [m], n, tau, vc_ratio, gravity (full | vertical | cut),
+size_distribution, epsilon_law, lx and ly [m], orbits (after the seed), lambda_cr [m],
+Q_T (last orbit), growing (the onset decision of ``ringsim onset``), dominant_k (at the
+end), dominant_lambda_m, growth_rate [Omega] (fastest-growing k, early window, of
+|A_k|) and frequency [Omega] (Lomb peak of the dominant k).
+
+    python workflow/scripts/selfgravity_summary.py --config CFG --label LABEL \\
+        (--paper-quality|--not-paper-quality) --out summary.csv \\
+        --runs RUN.nc ... --analyses ANALYSIS.nc ...
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import Provenance  # noqa: E402
+
+COLUMNS = [
+    "rho",
+    "radius",
+    "n",
+    "tau",
+    "vc_ratio",
+    "gravity",
+    "size_distribution",
+    "epsilon_law",
+    "lx",
+    "ly",
+    "orbits",
+    "lambda_cr",
+    "Q_T",
+    "growing",
+    "dominant_k",
+    "dominant_lambda_m",
+    "growth_rate",
+    "frequency",
+]
+
+
+def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
+    """The summary row of one run and its onset analysis."""
+    config = json.loads(run.attrs["config"])
+    box = config["run"]["box"]
+    k = int(analysis["dominant_k_orbit"].values[-1])
+    j = int(np.nonzero(analysis["k"].values == k)[0][0])
+    law = box["law"]
+    return {
+        "rho": float(run["rho"]),
+        "radius": float(run["radius_m"]),
+        "n": int(run["n"]),
+        "tau": float(run["tau"]),
+        "vc_ratio": float(box["vc_ratio"]),
+        "gravity": run.attrs["gravity"],
+        "size_distribution": "identical",
+        "epsilon_law": law if law != "constant" else f"constant {box['epsilon']:g}",
+        "lx": float(run["lx_m"]),
+        "ly": float(run["ly_m"]),
+        "orbits": float(run["orbits"]),
+        "lambda_cr": float(run["lambda_cr_m"]),
+        "Q_T": float(analysis["Q_T_end"]),
+        "growing": bool(int(analysis["growing"])),
+        "dominant_k": k,
+        "dominant_lambda_m": float(run["lx_m"]) / k,
+        "growth_rate": float(analysis["rate_early"].values[j]),
+        "frequency": float(analysis["frequency"].values[j]),
+    }
+
+
+def _fmt(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", nargs="+", required=True, help="ringsim selfgravity files")
+    parser.add_argument("--analyses", nargs="+", required=True, help="their onset analyses")
+    parser.add_argument("--out", required=True, help="summary CSV")
+    parser.add_argument("--config", default="(unknown)")
+    parser.add_argument("--label", default="")
+    quality = parser.add_mutually_exclusive_group()
+    quality.add_argument("--paper-quality", dest="paper_quality", action="store_true")
+    quality.add_argument("--not-paper-quality", dest="paper_quality", action="store_false")
+    args = parser.parse_args(argv)
+    if len(args.runs) != len(args.analyses):
+        parser.error("--runs and --analyses must pair up one to one")
+    args.inputs = [*args.runs, *args.analyses]
+    pairs = []
+    for rp, ap in zip(args.runs, args.analyses, strict=True):
+        with xr.open_dataset(rp) as r, xr.open_dataset(ap) as a:
+            pairs.append((r.load(), a.load()))
+    prov = Provenance(args, [r for r, _ in pairs])
+    rows = sorted((row(r, a) for r, a in pairs), key=lambda x: (x["gravity"], x["rho"]))
+    buf = io.StringIO()
+    buf.write("# Self-gravitating runs: one row per run (docs §6.2)\n")
+    for line in prov.lines():
+        buf.write(f"# {line}\n")
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    for r in rows:
+        writer.writerow([_fmt(r[c]) for c in COLUMNS])
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    tmp.write_text(buf.getvalue(), encoding="utf-8")
+    os.replace(tmp, out)
+    print(f"wrote {out} ({len(rows)} runs)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
