@@ -29,6 +29,8 @@ import xarray as xr
 TAU_LABEL = r"optical depth $\tau$"
 WC_LABEL = r"impact frequency $w_c/\Omega$"
 PUBLISHED_LABEL = "SSS01 Table I"
+#: legend name of the published values in the steady-state figures (Figs. 6, 11, 12)
+PUBLISHED_AUTHORS = "Salo et al. (2001)"
 PUBLISHED_COLOR = "0.3"
 
 #: variable that identifies each kind of combined dataset
@@ -374,10 +376,14 @@ def note(ax, text: str, loc: str = "center", **kw) -> None:
     )
 
 
-def omegaz_legend_handles(omegaz, published_omegaz, extra=()) -> tuple[list, int]:
+def omegaz_legend_handles(
+    omegaz, published_omegaz, extra=(), published_label: str = PUBLISHED_LABEL
+) -> tuple[list, int]:
     """Legend handles, one column per Omega_z: simulation above, published below.
 
-    ``extra`` handles get a column each. Returns (handles in column-major order, ncol).
+    ``extra`` handles get a column each; the published entries read
+    ``"{published_label}, Omega_z/Omega = ..."``. Returns (handles in column-major
+    order, ncol).
     """
     from _common import omegaz_label, omegaz_style
     from matplotlib.lines import Line2D
@@ -399,7 +405,7 @@ def omegaz_legend_handles(omegaz, published_omegaz, extra=()) -> tuple[list, int
         )
         if any_pub:
             handles.append(
-                published_handle(st["marker"], f"{PUBLISHED_LABEL}, {omegaz_label(oz)}")
+                published_handle(st["marker"], f"{published_label}, {omegaz_label(oz)}")
                 if oz in published_omegaz
                 else blank
             )

@@ -23,6 +23,13 @@ VARIANTS = [
     ("ii", "(ii) isothermal, measured zeta", True, False),
     ("iii", "(iii) non-isothermal, measured coefficients", False, False),
 ]
+#: short labels of the variants for figure legends (mathtext; (iii) uses every measured
+#: coefficient)
+VARIANT_TEX = {
+    "i": r"(i) isothermal, $\zeta=\nu$",
+    "ii": r"(ii) isothermal, measured $\zeta$",
+    "iii": "(iii) non-isothermal",
+}
 
 
 def load_analyses(paths: Sequence[str | os.PathLike]) -> list[xr.Dataset]:
@@ -107,6 +114,45 @@ def clamp_tau(table: Sequence[stability.Coefficients], tau: float) -> float:
     return tau
 
 
+def smooth_interpolate(
+    table: Sequence[stability.Coefficients], tau: float
+) -> stability.Coefficients:
+    """Coefficients at ``tau``, smooth in tau: monotone cubic (PCHIP) in ln tau.
+
+    Each field is interpolated against ln tau through the table rows, as ln of the
+    value where the column is positive in every row (p, T, nu, zeta, kappa, ...), as the
+    value itself otherwise (log-derivatives that change sign). PCHIP keeps the rows'
+    values, does not overshoot between them and has a continuous first derivative, so
+    curves against tau have no kinks at the table rows (unlike the linear
+    :func:`ringsim.stability.interpolate` used for the tables). No extrapolation:
+    ValueError outside the table's tau range.
+    """
+    from dataclasses import fields
+
+    from scipy.interpolate import PchipInterpolator
+
+    rows = sorted(table, key=lambda r: r.tau)
+    if len(rows) < 2:
+        raise ValueError("smooth interpolation needs at least two coefficient rows")
+    taus = np.array([r.tau for r in rows], float)
+    if not (taus[0] * (1 - 1e-12) <= tau <= taus[-1] * (1 + 1e-12)):
+        raise ValueError(
+            f"tau = {tau:g} is outside the coefficient table [{taus[0]:g}, {taus[-1]:g}]"
+        )
+    tau = min(max(float(tau), taus[0]), taus[-1])
+    x = np.log(taus)
+    values = {}
+    for f in fields(stability.Coefficients):
+        if f.name == "tau":
+            continue
+        y = np.array([getattr(r, f.name) for r in rows], float)
+        if np.all(y > 0):
+            values[f.name] = float(np.exp(PchipInterpolator(x, np.log(y))(math.log(tau))))
+        else:
+            values[f.name] = float(PchipInterpolator(x, y)(math.log(tau)))
+    return stability.Coefficients(tau=tau, **values)
+
+
 def box_modes(
     table: Sequence[stability.Coefficients],
     tau: float,
@@ -114,14 +160,18 @@ def box_modes(
     kmax: int,
     isothermal: bool = False,
     zeta_equals_nu: bool = False,
+    smooth: bool = False,
 ) -> dict[str, np.ndarray] | None:
     """Predicted growth rate and frequency of the box modes lambda = L_x / k, k = 1..kmax.
 
     None when ``tau`` is outside the table (no extrapolation; a realised tau within 1 %
-    of an end of the table uses that end).
+    of an end of the table uses that end). The coefficients at ``tau`` are interpolated
+    linearly in tau (:func:`ringsim.stability.interpolate`, as for the tables) or, with
+    ``smooth``, by :func:`smooth_interpolate` (for curves against tau).
     """
+    interpolate = smooth_interpolate if smooth else stability.interpolate
     try:
-        c = stability.interpolate(table, clamp_tau(table, tau))
+        c = interpolate(table, clamp_tau(table, tau))
     except ValueError:
         return None
     k = np.arange(1, kmax + 1)

@@ -48,6 +48,7 @@ from _common import (  # noqa: E402
     setup_matplotlib,
 )
 from _overstability import (  # noqa: E402
+    VARIANT_TEX,
     VARIANTS,
     box_modes,
     by_omegaz,
@@ -62,6 +63,7 @@ from _overstability import (  # noqa: E402
     markdown_table,
     onset_bracket,
     run_window,
+    smooth_interpolate,
     write_text,
 )
 
@@ -334,115 +336,277 @@ def _agree(flag) -> str:
     return "yes" if int(flag) else "NO"
 
 
-def figure(groups, results, tables_by_oz, prov, outputs):
-    plt = setup_matplotlib()
-    n = len(groups)
-    fig, axes = plt.subplots(n, 2, figsize=(10.0, 3.6 * n + 0.5), squeeze=False)
+#: growth-rate axes of the tau panels: symmetric log, linear within +-LINTHRESH [Omega]
+LINTHRESH = 1e-4
+#: tau points of the theory curves against tau
+N_TAU_CURVE = 241
+THEORY_COLOUR = {"i": "#1f77b4", "ii": "#ff7f0e", "iii": "#2ca02c"}
+SOURCE_STYLE = {"own": ("-", "ringsim"), "published": ("--", "SSS01")}
+CAPTION = (
+    "Lines: linear hydrodynamic theory ((iii) with every measured coefficient), growth "
+    "rate of the fastest box mode "
+    r"$\lambda = L_x/k$ ($k = 1, \ldots, k_{\max}$), with the coefficients interpolated "
+    r"smoothly in $\tau$ (monotone cubic in $\ln\tau$; kinks only where the fastest $k$ "
+    "changes); ringsim = this project's coefficients, SSS01 = the published Table I of "
+    "Salo et al. (2001).",
+    r"Points: measured in the large-box runs, growth rate of the fastest $|A_k|$ (squares; "
+    r"filled: growing by the onset criterion) and of rms $v_x$ (circles; the onset "
+    "criterion). They are fitted over a finite window of a noisy run and are NOT the same "
+    "quantity as the theory's linear growth rate of the fastest mode: compare where the "
+    "rates change sign (onset, grey band), not their magnitudes.",
+)
+#: characters per caption line (the caption is wrapped to the figure width)
+CAPTION_WIDTH = 205
+
+
+def theory_vs_tau(table, lx: float, kmax: int, iso: bool, zen: bool, n: int = N_TAU_CURVE):
+    """(tau, growth rate of the fastest box mode) on a fine tau grid over the table."""
+    lo, hi = min(r.tau for r in table), max(r.tau for r in table)
+    grid = np.geomspace(lo, hi, n)
+    growth = np.array(
+        [
+            fastest_box_mode(box_modes(table, t, lx, kmax, iso, zen, smooth=True))["growth"]
+            for t in grid
+        ]
+    )
+    return grid, growth
+
+
+def _wavelength_panel(ax, runs, table, name, lx, kmax, letter, omegaz):
+    """Growth rate against wavelength at the surveyed tau: theory (iii) lines, run points."""
+    import matplotlib.pyplot as plt
+
     cmap = plt.get_cmap("viridis")
+    lam = np.geomspace(lx / kmax, lx, 300)
+    curves, points = [], []
+    for j, d in enumerate(runs):
+        tau = float(d["tau"])
+        colour = cmap(j / max(1, len(runs) - 1))
+        if table and box_modes(table, tau, lx, kmax) is not None:
+            c = smooth_interpolate(table, clamp_tau(table, tau))
+            g, _ = stability.growth_rate(c, 2 * np.pi / lam)
+            (line,) = ax.plot(lam, g, color=colour, lw=1.2)
+            curves.append((line, colour))
+        rate = d[f"rate_{run_window(d)}"].values
+        err = d[f"rate_err_{run_window(d)}"].values
+        points.append((rate, err))
+        ax.errorbar(
+            d["wavelength"].values,
+            rate,
+            yerr=err,
+            fmt="o",
+            ms=3,
+            color=colour,
+            lw=0.6,
+            label=rf"$\tau = {tau:.3g}$" + (" (growing)" if int(d["growing"]) else ""),
+        )
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    plain_log_axis(ax, lam)
+    ax.set_xlabel(r"wavelength $\lambda = L_x/k$  [$r$]")
+    ax.set_ylabel(r"growth rate  [$\Omega$]")
+    ax.set_title(
+        f"({letter}) {omegaz_label(omegaz)}: runs (points) vs (iii) with {name} "
+        "coefficients (lines)",
+        fontsize=8,
+    )
+    # limits: every run point and the theory maxima; the strongly damped short waves
+    # (growth ~ -nu k^2) are clipped at the bottom, deliberately and marked
+    hi_pts = max(float(np.nanmax(r + np.nan_to_num(e))) for r, e in points)
+    lo_pts = min(float(np.nanmin(r - np.nan_to_num(e))) for r, e in points)
+    theory_max = max([float(np.nanmax(ln.get_ydata())) for ln, _ in curves], default=0.0)
+    top = 1.15 * max(hi_pts, theory_max, 1e-4)
+    bottom = -max(top, 1.25 * abs(min(lo_pts, 0.0)))
+    ax.set_ylim(bottom, top)
+    clipped = []
+    for line, colour in curves:
+        x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
+        below = np.flatnonzero(y < bottom)
+        if below.size:
+            clipped.append(float(np.nanmin(y)))
+            i = int(below.max())  # the longest wavelength still below the axis
+            ax.plot(
+                x[i],
+                bottom,
+                marker="v",
+                ms=6,
+                color=colour,
+                clip_on=False,
+                zorder=6,
+                linestyle="none",
+            )
+    if clipped:
+        ax.text(
+            0.98,
+            0.03,
+            rf"$\blacktriangledown$: theory leaves the axis (viscous damping at short $\lambda$, "
+            rf"down to {min(clipped):.2g} $\Omega$)",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=6.5,
+            color="0.3",
+        )
+    ax.legend(fontsize=6.5, ncol=2, loc="upper left", frameon=False)
+
+
+def _tau_panel(ax, runs, tables_oz, info, letter, omegaz):
+    """Fastest-mode growth rate against tau: theories (i)-(iii), runs, onset bracket."""
+    lx, kmax = info["lx"], info["kmax"]
+    for key, _label, iso, zen in VARIANTS:
+        for src, (style, name) in SOURCE_STYLE.items():
+            t = tables_oz.get(src)
+            if not t:
+                continue
+            grid, g = theory_vs_tau(t, lx, kmax, iso, zen)
+            ax.plot(
+                grid,
+                g,
+                style,
+                color=THEORY_COLOUR[key],
+                lw=1.2,
+                label=f"{VARIANT_TEX[key]} [{name}]",
+            )
+    taus_run = np.array([float(d["tau"]) for d in runs])
+    fm = [fastest_mode(d, run_window(d)) for d in runs]
+    grow = np.array([bool(int(d["growing"])) for d in runs])
+    rate = np.array([f["rate"] for f in fm])
+    err = np.array([f["rate_err"] for f in fm])
+    rms = np.array([float(d["rms_rate"]) for d in runs])
+    rms_err = np.array([float(d["rms_rate_err"]) for d in runs])
+    ax.errorbar(
+        taus_run[grow],
+        rate[grow],
+        yerr=err[grow],
+        fmt="ks",
+        ms=4,
+        label=r"runs: fastest $|A_k|$, growing",
+    )
+    ax.errorbar(
+        taus_run[~grow],
+        rate[~grow],
+        yerr=err[~grow],
+        fmt="s",
+        mfc="white",
+        mec="k",
+        ecolor="k",
+        ms=4,
+        label=r"runs: fastest $|A_k|$, not growing",
+    )
+    ax.errorbar(
+        taus_run,
+        rms,
+        yerr=rms_err,
+        fmt="o",
+        ms=3.5,
+        color="0.45",
+        mfc="0.45",
+        label=r"runs: rms $v_x$",
+    )
+    b = info["bracket"]
+    if np.isfinite(b["tau_low"]) and np.isfinite(b["tau_high"]):
+        ax.axvspan(b["tau_low"], b["tau_high"], color="0.88", zorder=0, label="runs: onset bracket")
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    ax.set_yscale("symlog", linthresh=LINTHRESH, linscale=0.6)
+    ax.set_xlabel(r"optical depth $\tau$")
+    ax.set_ylabel(
+        r"growth rate  [$\Omega$]" + "\n"
+        rf"(symmetric log, linear for $|s| < 10^{{{int(round(np.log10(LINTHRESH)))}}}$)"
+    )
+    ax.set_title(
+        f"({letter}) {omegaz_label(omegaz)}, $L_x$ = {lx:g} $r$: fastest box mode, theory vs runs",
+        fontsize=8,
+    )
+
+
+def plain_log_axis(ax, values) -> None:
+    """Logarithmic x axis with plain-number labels (10, 20, 50, 100)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    ax.set_xscale("log")
+    plain = FuncFormatter(lambda x, _pos: f"{x:g}")
+    ax.xaxis.set_major_formatter(plain)
+    v = np.asarray(values, float)
+    if v.max() / v.min() < 100:
+        ax.xaxis.set_minor_locator(LogLocator(base=10, subs=(2.0, 3.0, 5.0)))
+        ax.xaxis.set_minor_formatter(plain)
+    else:
+        ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def figure(groups, results, tables_by_oz):
+    """The beta_cr figure: per Omega_z/Omega, growth rate vs wavelength and vs tau.
+
+    Returns (figure, rect for :func:`_common.finish`: the room left for the axes between
+    the caption and the legend under the title).
+    """
+    import textwrap
+
+    plt = setup_matplotlib()
+    from matplotlib.lines import Line2D
+
+    n = len(groups)
+    caption = "\n".join(textwrap.fill(par, CAPTION_WIDTH) for par in CAPTION)
+    n_caption = caption.count("\n") + 1
+    height = 3.9 * n + 1.9 + 0.13 * n_caption
+    fig, axes = plt.subplots(n, 2, figsize=(11.0, height), squeeze=False)
     for row, (omegaz, runs) in enumerate(groups.items()):
         info = results[omegaz]
-        lx, kmax = info["lx"], info["kmax"]
         tables_oz = tables_by_oz[omegaz]
         source = "own" if tables_oz.get("own") else "published"
-        table = tables_oz.get(source)
-        ax = axes[row, 0]
-        for j, d in enumerate(runs):
-            tau = float(d["tau"])
-            colour = cmap(j / max(1, len(runs) - 1))
-            modes = box_modes(table, tau, lx, kmax) if table else None
-            if modes is not None:
-                lam = np.geomspace(lx / kmax, lx, 200)
-                c = stability.interpolate(table, clamp_tau(table, tau))
-                g, _ = stability.growth_rate(c, 2 * np.pi / lam)
-                ax.plot(lam, g, color=colour, lw=1.2)
-            rate = d[f"rate_{run_window(d)}"].values
-            err = d[f"rate_err_{run_window(d)}"].values
-            ax.errorbar(
-                d["wavelength"].values,
-                rate,
-                yerr=err,
-                fmt="o",
-                ms=3,
-                color=colour,
-                lw=0.6,
-                label=f"tau = {tau:.3g}" + (" (growing)" if int(d["growing"]) else ""),
-            )
-        ax.axhline(0.0, color="0.5", lw=0.6)
-        ax.set_xscale("log")
-        ax.set_xlabel(r"wavelength $\lambda = L_x/k$ [r]")
-        ax.set_ylabel(r"growth rate [$\Omega$]")
         name = "ringsim" if source == "own" else "SSS01 Table I"
-        ax.set_title(
-            f"({'abcdefgh'[2 * row]}) {omegaz_label(omegaz)}: runs (points) "
-            f"vs (iii) with {name} coefficients (lines)",
-            fontsize=7.5,
+        _wavelength_panel(
+            axes[row, 0],
+            runs,
+            tables_oz.get(source),
+            name,
+            info["lx"],
+            info["kmax"],
+            "abcdefgh"[2 * row],
+            omegaz,
         )
-        ax.legend(fontsize=6, ncol=2, loc="lower left")
-        ymax = np.nanmax([np.nanmax(d[f"rate_{run_window(d)}"].values) for d in runs])
-        ax.set_ylim(-max(0.01, 2 * abs(ymax)), max(0.004, 1.6 * ymax))
-
-        ax = axes[row, 1]
-        taus_run = np.array([float(d["tau"]) for d in runs])
-        for key, label, iso, zen in VARIANTS:
-            for src, style in (("own", "-"), ("published", "--")):
-                t = tables_oz.get(src)
-                if not t:
-                    continue
-                lo, hi = min(r.tau for r in t), max(r.tau for r in t)
-                grid = np.linspace(lo, hi, 60)
-                g = [fastest_box_mode(box_modes(t, x, lx, kmax, iso, zen))["growth"] for x in grid]
-                colour = {"i": "#1f77b4", "ii": "#ff7f0e", "iii": "#2ca02c"}[key]
-                ax.plot(
-                    grid,
-                    g,
-                    style,
-                    color=colour,
-                    lw=1.2,
-                    label=f"{label} [{'ringsim' if src == 'own' else 'SSS01'}]",
-                )
-        fm = [fastest_mode(d, run_window(d)) for d in runs]
-        grow = np.array([bool(int(d["growing"])) for d in runs])
-        rate = np.array([f["rate"] for f in fm])
-        err = np.array([f["rate_err"] for f in fm])
-        ax.errorbar(
-            taus_run[grow], rate[grow], yerr=err[grow], fmt="ks", ms=4, label="runs: growing"
-        )
-        ax.errorbar(
-            taus_run[~grow],
-            rate[~grow],
-            yerr=err[~grow],
-            fmt="s",
-            mfc="white",
-            mec="k",
-            ecolor="k",
-            ms=4,
-            label="runs: not growing",
-        )
-        b = info["bracket"]
-        if np.isfinite(b["tau_low"]) and np.isfinite(b["tau_high"]):
-            ax.axvspan(b["tau_low"], b["tau_high"], color="0.85", zorder=0, label="runs: onset")
-        ax.axhline(0.0, color="0.5", lw=0.6)
-        ax.set_xlabel(r"$\tau$")
-        ax.set_ylabel(r"fastest box mode growth rate [$\Omega$]")
-        ax.set_title(
-            f"({'abcdefgh'[2 * row + 1]}) {omegaz_label(omegaz)}, $L_x$ = {lx:g} r: "
-            "predicted and measured",
-            fontsize=7.5,
-        )
-        finite = np.concatenate([rate[np.isfinite(rate)], [0.005]])
-        top = 1.8 * np.max(finite)
-        ax.set_ylim(-1.2 * np.max(np.abs(finite)), top)
-        ax.text(
-            0.02,
-            0.97,
-            "curves leaving the top continue upwards",
-            transform=ax.transAxes,
-            fontsize=6,
-            va="top",
-            color="0.4",
-        )
-        ax.legend(fontsize=5.5, loc="lower right", ncol=1)
-    finish(fig, prov, outputs, rect=(0, 0.05, 1, 1))
+        _tau_panel(axes[row, 1], runs, tables_oz, info, "abcdefgh"[2 * row + 1], omegaz)
+    fig.suptitle(
+        r"$\beta_{\rm cr}$ comparison: onset of viscous overstability, linear hydrodynamic "
+        "theory (i)-(iii) vs large-box runs (iv)",
+        fontsize=10,
+        y=1 - 0.12 / height,
+        va="top",
+    )
+    # one legend for the tau panels (the same entries in every row), under the title:
+    # a column per theory variant (ringsim above SSS01), then the runs
+    found: dict[str, object] = {}
+    for ax in axes[:, 1]:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            found.setdefault(lab, h)
+    blank = Line2D([], [], linestyle="none", label=" ")
+    order = [
+        [f"{VARIANT_TEX[key]} [{name}]" for _, name in SOURCE_STYLE.values()]
+        for key, *_ in VARIANTS
+    ]
+    runs_labels = [lab for lab in found if lab.startswith("runs")]
+    order += [runs_labels[i : i + 2] for i in range(0, len(runs_labels), 2)]
+    handles = []
+    for column in order:
+        column = [found.get(lab, blank) for lab in column]
+        handles += column + [blank] * (2 - len(column))
+    ncol = len(order)
+    fig.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 1 - 0.4 / height),
+        ncol=ncol,
+        frameon=False,
+        fontsize=7,
+        columnspacing=1.5,
+        title=r"right-hand panels ($\tau$ axis):",
+        title_fontsize=7,
+    )
+    rows = 3  # title and two rows of entries
+    top = 1 - (0.35 + 0.14 * rows) / height
+    bottom_caption = 0.42 / height  # above the provenance footer
+    fig.text(0.5, bottom_caption, caption, ha="center", va="bottom", fontsize=6.8, color="0.2")
+    bottom = bottom_caption + (0.12 * n_caption + 0.1) / height
+    return fig, (0, bottom, 1, top)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -514,7 +678,8 @@ def main(argv: list[str] | None = None) -> int:
         ]
     )
     write_text(args.out_tex, tex)
-    figure(groups, results, tables_by_oz, prov, args.out)
+    fig, rect = figure(groups, results, tables_by_oz)
+    finish(fig, prov, args.out, rect=rect)
     print(f"wrote {args.out_csv}, {args.out_md}, {args.out_tex}, {', '.join(args.out)}")
     return 0
 

@@ -9,11 +9,13 @@ period 2 pi / Omega,
 
     E_G = 2 pi (9/4) nu / (r^2 Omega),    E_Gamma = 2 pi Gamma_sim / (tau r^2 Omega^3).
 
+The published values (grey crosses, "Salo et al. (2001)") are the viscous gain of the
+published Table I viscosity, E_G = 2 pi (9/4) nu (in the steady state Gamma_sim = G_sim).
 The lower panels show Gamma_sim / G_sim - 1 (per cent; the runs' own ``energy_balance``
 when the datasets have it); steady state requires 0 within ~1% (shaded band).
 
     python workflow/scripts/fig06.py --config CONFIG --label LABEL --out fig06.pdf \
-        --out fig06.png results/steady/steady_omegaz*.nc
+        --out fig06.png [--published table1_published.csv] results/steady/steady_omegaz*.nc
 """
 
 from __future__ import annotations
@@ -24,6 +26,15 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _coefficients import (  # noqa: E402
+    PUBLISHED_AUTHORS,
+    add_dataset_options,
+    add_inputs_to_provenance,
+    draw_published,
+    published_for,
+    published_path,
+    read_published,
+)
 from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
@@ -40,6 +51,8 @@ from _common import (  # noqa: E402
 )
 
 TWO_PI = 2.0 * np.pi
+PUBLISHED_MARKER = "x"
+PUBLISHED_TEXT = rf"{PUBLISHED_AUTHORS}, from Table I $\nu$"
 
 
 def energy_terms(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -54,12 +67,13 @@ def energy_terms(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 6: viscous gain vs collisional dissipation")
-    parser.add_argument("--out", action="append", required=True, help="output file(s)")
-    args = parser.parse_args(argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
+def published_gain(pub: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(tau, 2 pi (9/4) nu) of the published Table I columns of one Omega_z/Omega."""
+    return pub["tau"], TWO_PI * 2.25 * pub["nu"]
+
+
+def figure(ds, published: dict | None):
+    """Fig. 6 of the steady datasets ``ds`` and the published Table I (``read_published``)."""
     plt = setup_matplotlib()
 
     omegaz = [float(v) for v in ds.omegaz.values]
@@ -74,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
         gridspec_kw={"height_ratios": [3, 1.2], "hspace": 0.06, "wspace": 0.06},
         squeeze=False,
     )
-    all_e = []
+    all_e, all_tau = [], [tau]
     for j, oz in enumerate(omegaz):
         style = omegaz_style(oz, j)
         ax, axr = axes[0, j], axes[1, j]
@@ -104,6 +118,12 @@ def main(argv: list[str] | None = None) -> int:
             ecolor=style["color"],
             label=r"$\Gamma_{\rm sim}$ (measured)",
         )
+        pub = published_for(published, oz)
+        if pub is not None:
+            all_tau.append(pub["tau"])
+            all_e.append(
+                draw_published(ax, *published_gain(pub), PUBLISHED_MARKER, label=PUBLISHED_TEXT)
+            )
         ax.set_title(omegaz_label(oz), fontsize=9)
         # balance
         if "energy_balance" in ds:  # measured per run with its own (correlated) error
@@ -129,8 +149,13 @@ def main(argv: list[str] | None = None) -> int:
                 r"$2\pi G_{\rm sim}/(\tau\Omega)$,  $2\pi\Gamma_{\rm sim}/(\tau\Omega)$"
             )
             axr.set_ylabel(r"$\Gamma_{\rm sim}/G_{\rm sim}-1$  [%]")
-            ax.legend(loc="upper left", frameon=False)
-    log_axis_if_wide(axes[0, 0], "x", tau)
+    # one legend: the entries of every panel (the published values may be in any of them)
+    found: dict[str, object] = {}
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            found.setdefault(lab, h)
+    axes[0, 0].legend(list(found.values()), list(found), loc="upper left", frameon=False)
+    log_axis_if_wide(axes[0, 0], "x", np.concatenate(all_tau))
     log_axis_if_wide(axes[0, 0], "y", np.concatenate(all_e) if all_e else [])
     fig.suptitle(
         r"Fig. 6: energy balance, viscous gain $G_{\rm sim}=\frac{9}{4}\Omega^2\tau\nu$ "
@@ -139,6 +164,18 @@ def main(argv: list[str] | None = None) -> int:
         y=0.985,
     )
     fig.subplots_adjust(left=0.12 if ncol > 1 else 0.2, right=0.98, top=0.88, bottom=0.19)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser("Fig. 6: viscous gain vs collisional dissipation")
+    add_dataset_options(parser, published="optional")
+    args = parser.parse_args(argv)
+    ds = load_steady(args.inputs)
+    prov = Provenance(args, [ds])
+    published = published_path(args.published)
+    add_inputs_to_provenance(prov, published)
+    fig = figure(ds, read_published(published))
     stamp(fig, prov)
     save(fig, args.out, prov)
     print(f"fig06: {', '.join(args.out)}")

@@ -4,9 +4,11 @@ Upper row against the optical depth tau: temperature T, simulation pressure divi
 tau (total, local, nonlocal), shear viscosity nu (total, local, nonlocal). Lower row:
 impact frequency w_c against tau, and p/tau and nu against w_c. Colours/markers
 distinguish Omega_z/Omega; line styles the local (dotted) and nonlocal (dashed) parts.
+Open grey symbols: the totals of the published Table I ("Salo et al. (2001)"; T, p/tau,
+nu and w_c at their tau, p/tau and nu at their w_c).
 
     python workflow/scripts/fig11.py --config CONFIG --label LABEL --out fig11.pdf \
-        --out fig11.png results/steady/steady_omegaz*.nc
+        --out fig11.png [--published table1_published.csv] results/steady/steady_omegaz*.nc
 """
 
 from __future__ import annotations
@@ -17,6 +19,17 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _coefficients import (  # noqa: E402
+    PUBLISHED_AUTHORS,
+    add_dataset_options,
+    add_inputs_to_provenance,
+    draw_published,
+    omegaz_legend_handles,
+    published_for,
+    published_path,
+    read_published,
+    top_legend,
+)
 from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
@@ -80,19 +93,30 @@ def plot_components(ax, x, comps, style, xerr=None):
     return np.concatenate(vals) if vals else np.array([])
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 11: steady-state T, p/tau, nu, w_c")
-    parser.add_argument("--out", action="append", required=True, help="output file(s)")
-    args = parser.parse_args(argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
+def published_columns(pub: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The published Table I columns that Fig. 11 shows: tau, T, p/tau, nu, w_c."""
+    return {
+        "tau": pub["tau"],
+        "T": pub["T"],
+        "p": pub["p"] / pub["tau"],
+        "nu": pub["nu"],
+        "wc": pub["wc_over_omega"],
+    }
+
+
+def figure(ds, published: dict | None):
+    """Fig. 11 of the steady datasets ``ds`` and the published Table I (``read_published``).
+
+    Returns (figure, the free top of the figure under the legend, for ``finish``).
+    """
     plt = setup_matplotlib()
-    from matplotlib.lines import Line2D
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
-    fig, axes = plt.subplots(2, 3, figsize=(10.0, 6.4))
+    fig, axes = plt.subplots(2, 3, figsize=(10.0, 6.8))
     collected = {k: [] for k in ("T", "p", "nu", "wc")}
+    taus = [tau]
+    pubs = {}
     for j, oz in enumerate(omegaz):
         st = omegaz_style(oz, j)
         T, Te = series(ds, "T", oz)
@@ -113,15 +137,32 @@ def main(argv: list[str] | None = None) -> int:
         collected["wc"].append(wc[ok])
         plot_components(axes[1, 1], wc, p, st, xerr=wce)
         plot_components(axes[1, 2], wc, nu, st, xerr=wce)
+        pub = published_for(published, oz)
+        if pub is None:
+            continue
+        pubs[oz] = pub
+        cols = published_columns(pub)
+        label = f"{PUBLISHED_AUTHORS}, {omegaz_label(oz)}"
+        for ax, x, q in (
+            (axes[0, 0], "tau", "T"),
+            (axes[0, 1], "tau", "p"),
+            (axes[0, 2], "tau", "nu"),
+            (axes[1, 0], "tau", "wc"),
+            (axes[1, 1], "wc", "p"),
+            (axes[1, 2], "wc", "nu"),
+        ):
+            collected[q].append(draw_published(ax, cols[x], cols[q], st["marker"], label=label))
+        taus.append(cols["tau"])
 
     def cat(key):
         return np.concatenate(collected[key]) if collected[key] else np.array([])
 
+    tau_all = np.concatenate(taus)
     for ax in axes[0]:
         ax.set_xlabel(TAU_LABEL)
-        log_axis_if_wide(ax, "x", tau)
+        log_axis_if_wide(ax, "x", tau_all)
     axes[1, 0].set_xlabel(TAU_LABEL)
-    log_axis_if_wide(axes[1, 0], "x", tau)
+    log_axis_if_wide(axes[1, 0], "x", tau_all)
     for ax in axes[1, 1:]:
         ax.set_xlabel(WC_LABEL)
         log_axis_if_wide(ax, "x", cat("wc"))
@@ -137,25 +178,28 @@ def main(argv: list[str] | None = None) -> int:
         log_axis_if_wide(ax, "y", cat("nu"))
     log_axis_if_wide(axes[1, 0], "y", cat("wc"))
 
-    oz_handles = [
-        Line2D(
-            [],
-            [],
-            color=omegaz_style(oz, j)["color"],
-            marker=omegaz_style(oz, j)["marker"],
-            label=omegaz_label(oz),
-        )
-        for j, oz in enumerate(omegaz)
-    ]
+    oz_handles, ncol = omegaz_legend_handles(omegaz, pubs, published_label=PUBLISHED_AUTHORS)
     comp_handles = component_handles(("total", "local", "nonlocal"))
-    axes[0, 0].legend(handles=oz_handles, frameon=False, loc="best")
     axes[0, 2].legend(handles=comp_handles, frameon=False, loc="best")
     for ax, letter in zip(axes.flat, "abcdef", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     fig.suptitle(
         r"Fig. 11: steady state vs optical depth $\tau$ and impact frequency $w_c$", fontsize=9.5
     )
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, 0.97))
+    top = top_legend(fig, oz_handles, y=0.955, ncol=ncol)
+    return fig, top
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser("Fig. 11: steady-state T, p/tau, nu, w_c")
+    add_dataset_options(parser, published="optional")
+    args = parser.parse_args(argv)
+    ds = load_steady(args.inputs)
+    prov = Provenance(args, [ds])
+    published = published_path(args.published)
+    add_inputs_to_provenance(prov, published)
+    fig, top = figure(ds, read_published(published))
+    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
     print(f"fig11: {', '.join(args.out)}")
     return 0
 

@@ -44,7 +44,6 @@ from _common import (  # noqa: E402
     COMPONENT_STYLE,
     Provenance,
     base_parser,
-    component_handles,
     finish,
     load_steady,
     log_axis_if_wide,
@@ -58,6 +57,11 @@ QUANTITY_STYLE = {
     "nu": {"color": "#222222", "marker": "o", "tex": r"\nu"},
     "zeta": {"color": "#d95f02", "marker": "s", "tex": r"\zeta"},
     "kappa": {"color": "#7570b3", "marker": "D", "tex": r"\kappa"},
+}
+QUANTITY_NAME = {
+    "nu": r"shear viscosity $\nu$",
+    "zeta": r"bulk viscosity $\zeta$",
+    "kappa": r"heat conductivity $\kappa$",
 }
 
 
@@ -98,9 +102,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     oz = choose_omegaz(ds, args.omegaz)
     pub = published_for(read_published(published_path(args.published)), oz)
+    fig = figure(ds, oz, pub, args.zeta_variant)
+    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
+    print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")
+    return 0
+
+
+def figure(ds, oz: float, pub: dict | None, zeta_variant: str):
+    """Fig. 13 of the gathered coefficients ``ds`` at ``oz`` and the published columns
+    ``pub`` there (``published_for``; None if the table has none)."""
     tau = np.asarray(ds.tau.values, float)
     plt = setup_matplotlib()
-    from matplotlib.lines import Line2D
 
     data = {
         q: {
@@ -138,6 +150,7 @@ def main(argv: list[str] | None = None) -> int:
                 marker=st["marker"],
                 mfc="white" if comp == "local" else st["color"],
                 linestyle=COMPONENT_STYLE[comp]["linestyle"],
+                label=f"${st['tex']}$ {COMPONENT_STYLE[comp]['label']}",
             )
             hidden += int(np.isfinite(v).sum()) - shown.size
         v, e = data[q]["total"]
@@ -151,6 +164,7 @@ def main(argv: list[str] | None = None) -> int:
             color=st["color"],
             marker=st["marker"],
             linestyle="-",
+            label=QUANTITY_NAME[q],
         )
         if pub is not None:
             draw_published(ax_tot, pub["tau"], pub[q], st["marker"], log_y=log_y, log_x=log_x)
@@ -165,38 +179,31 @@ def main(argv: list[str] | None = None) -> int:
     ax_parts.set_title("(a) local and nonlocal contributions", loc="left", fontsize=8.5)
     ax_tot.set_title("(b) total values", loc="left", fontsize=8.5)
 
-    q_handles = [
-        Line2D(
-            [],
-            [],
-            color=st["color"],
-            marker=st["marker"],
-            ms=4,
-            label={
-                "nu": r"shear viscosity $\nu$",
-                "zeta": r"bulk viscosity $\zeta$",
-                "kappa": r"heat conductivity $\kappa$",
-            }[q],
+    # legends list exactly the drawn artists: (a) local parts in the first column,
+    # nonlocal parts in the second; (b) the totals and, if drawn, the published values
+    handles, labels = ax_parts.get_legend_handles_labels()
+    order = sorted(range(len(labels)), key=lambda i: "nonlocal" in labels[i])
+    if handles:
+        ax_parts.legend(
+            [handles[i] for i in order],
+            [labels[i] for i in order],
+            frameon=False,
+            loc="upper left",
+            ncol=2,
+            handlelength=3.2,
         )
-        for q, st in QUANTITY_STYLE.items()
-    ]
-    comp_handles = component_handles(("local", "nonlocal"), markers=True)
-    leg = ax_parts.legend(handles=q_handles, frameon=False, loc="upper left")
-    ax_parts.add_artist(leg)
-    ax_parts.legend(handles=comp_handles, frameon=False, loc="center left", handlelength=3.2)
-    tot_handles = [*q_handles]
+    tot_handles, _ = ax_tot.get_legend_handles_labels()
     if pub is not None:
         tot_handles.append(published_handle("o", f"{PUBLISHED_LABEL} (same symbol shapes)"))
     else:
         note(ax_tot, f"no published values for {omegaz_label(oz)}", loc="lower right")
-    ax_tot.legend(handles=tot_handles, frameon=False, loc="lower right")
+    if tot_handles:
+        ax_tot.legend(handles=tot_handles, frameon=False, loc="lower right")
     fig.suptitle(
         rf"Fig. 13: transport coefficients vs optical depth, {omegaz_label(oz)}", fontsize=9.5
     )
-    fig.text(0.5, 0.915, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
-    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
-    print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")
-    return 0
+    fig.text(0.5, 0.915, ZETA_VARIANT_TEXT[zeta_variant], fontsize=7, ha="center", color="0.3")
+    return fig
 
 
 if __name__ == "__main__":
