@@ -196,21 +196,27 @@ def analysis(tau: float, growing: bool, rate_scale: float) -> xr.Dataset:
             "rms_rate": 0.5 * rate_scale,
             "rms_rate_err": 1e-4,
             "t_end": 100.0,
+            "ly": 20.0,
+            "rms_vx_orbit": (("orbit",), 2.0 * np.exp(0.5 * rate_scale * np.arange(100))),
         },
-        coords={"k": k},
+        coords={"k": k, "orbit": np.arange(100) + 0.5},
     )
     return ds
 
 
-def betacr_figure():
-    betacr = load_script("betacr")
-    ov = load_script("_overstability")
-    runs = [
+def survey_runs() -> list[xr.Dataset]:
+    return [
         analysis(0.6, False, 1e-4),
         analysis(0.8, False, 3e-4),
         analysis(1.0, True, 3e-3),
         analysis(1.2, True, 5e-3),
     ]
+
+
+def betacr_figure():
+    betacr = load_script("betacr")
+    ov = load_script("_overstability")
+    runs = survey_runs()
     table = stability.load_coefficients(PUBLISHED, 3.6)
     groups = {3.6: runs}
     results = {3.6: {"lx": LX, "kmax": KMAX, "bracket": ov.onset_bracket(runs)}}
@@ -281,6 +287,18 @@ def test_betacr_wavelength_panels_clip_only_deliberately(betacr_fig):
     assert len(markers) == clipped  # every curve that leaves the bottom is marked
     if clipped:
         assert any("leaves the axis" in t.get_text() for t in ax.texts)
+
+
+def test_onset_figure_title_and_mathtext_legends():
+    onset = load_script("onset")
+    fig = onset.figure({3.6: survey_runs()})
+    assert fig._suptitle is not None and fig._suptitle.get_text()
+    texts = legend_texts(fig)
+    assert any(r"$\tau = 0.6$" in t for t in texts)
+    for t in texts:
+        plain = _outside_math(t)
+        assert not re.search(r"\b(tau|v_x|A_k)\b", plain), t
+    assert fig.axes[1].get_xlabel() == r"optical depth $\tau$"
 
 
 def test_smooth_interpolation_has_no_kinks_at_the_table_rows():

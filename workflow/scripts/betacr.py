@@ -445,6 +445,7 @@ def _wavelength_panel(ax, runs, table, name, lx, kmax, letter, omegaz):
             va="bottom",
             fontsize=6.5,
             color="0.3",
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
         )
     ax.legend(fontsize=6.5, ncol=2, loc="upper left", frameon=False)
 
@@ -583,7 +584,11 @@ def figure(groups, results, tables_by_oz):
         [f"{VARIANT_TEX[key]} [{name}]" for _, name in SOURCE_STYLE.values()]
         for key, *_ in VARIANTS
     ]
-    runs_labels = [lab for lab in found if lab.startswith("runs")]
+
+    def rank(lab: str) -> int:
+        return 1 if "not growing" in lab else 0 if "growing" in lab else 2 if "rms" in lab else 3
+
+    runs_labels = sorted((lab for lab in found if lab.startswith("runs")), key=rank)
     order += [runs_labels[i : i + 2] for i in range(0, len(runs_labels), 2)]
     handles = []
     for column in order:

@@ -36,14 +36,9 @@ from _overstability import (  # noqa: E402
 )
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = base_parser(__doc__.splitlines()[0])
-    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
-    args = parser.parse_args(argv)
-    analyses = load_analyses(args.inputs)
-    prov = Provenance(args, analyses)
+def figure(groups):
+    """The onset figure of the runs grouped by Omega_z/Omega (``by_omegaz``)."""
     plt = setup_matplotlib()
-    groups = by_omegaz(analyses)
     fig, axes = plt.subplots(len(groups), 2, figsize=(9.0, 3.3 * len(groups) + 0.5), squeeze=False)
     cmap = plt.get_cmap("plasma")
     for row, (omegaz, runs) in enumerate(groups.items()):
@@ -57,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
                 "-" if grow else "--",
                 color=colour,
                 lw=1.1,
-                label=f"tau = {float(d['tau']):.3g}" + (" growing" if grow else ""),
+                label=rf"$\tau = {float(d['tau']):.3g}$" + (" growing" if grow else ""),
             )
         ax.set_yscale("log")
         plain_log_ticks(ax)
@@ -69,13 +64,13 @@ def main(argv: list[str] | None = None) -> int:
             f"$L_x \\times L_y$ = {lx:g} r x {float(runs[0]['ly']):g} r",
             fontsize=8,
         )
-        ax.legend(fontsize=6, ncol=2)
+        ax.legend(fontsize=7, ncol=2)
         ax = axes[row, 1]
         tau = np.array([float(d["tau"]) for d in runs])
         rate = np.array([float(d["rms_rate"]) for d in runs])
         err = np.array([float(d["rms_rate_err"]) for d in runs])
         fm = [fastest_mode(d, run_window(d)) for d in runs]
-        ax.errorbar(tau, rate, yerr=err, fmt="ko-", ms=4, lw=0.8, label="rms v_x, second half")
+        ax.errorbar(tau, rate, yerr=err, fmt="ko-", ms=4, lw=0.8, label=r"rms $v_x$, second half")
         ax.errorbar(
             tau,
             [f["rate"] for f in fm],
@@ -84,16 +79,27 @@ def main(argv: list[str] | None = None) -> int:
             color="#d62728",
             ms=4,
             lw=0.8,
-            label="fastest |A_k| (5-50 orbits; 2nd half if > 150 orbits)",
+            label=r"fastest $|A_k|$ (5-50 orbits; 2nd half if > 150 orbits)",
         )
         b = onset_bracket(runs)
         if np.isfinite(b["tau_low"]) and np.isfinite(b["tau_high"]):
             ax.axvspan(b["tau_low"], b["tau_high"], color="0.85", zorder=0, label="onset bracket")
         ax.axhline(0.0, color="0.5", lw=0.6)
-        ax.set_xlabel(r"$\tau$")
+        ax.set_xlabel(r"optical depth $\tau$")
         ax.set_ylabel(r"growth rate [$\Omega$]")
         ax.set_title(f"({'abcdefgh'[2 * row + 1]}) growth rates; onset: {b['status']}", fontsize=8)
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=7)
+    fig.suptitle("Onset of viscous overstability in the large-box runs", fontsize=9.5)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = base_parser(__doc__.splitlines()[0])
+    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    args = parser.parse_args(argv)
+    analyses = load_analyses(args.inputs)
+    prov = Provenance(args, analyses)
+    fig = figure(by_omegaz(analyses))
     finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
     print(f"wrote {', '.join(args.out)}")
     return 0
