@@ -324,3 +324,81 @@ def test_smooth_interpolation_has_no_kinks_at_the_table_rows():
     assert not math.isclose((lin[1] - lin[0]) / h, (lin[2] - lin[1]) / h, rel_tol=0.1)
     with pytest.raises(ValueError):
         ov.smooth_interpolate(table, 3.0)
+
+
+# --------------------------------------------------------------------------- Figs. 2c, 3
+def all_texts(fig) -> list[str]:
+    """Titles, axis labels, legend entries and free texts of a figure."""
+    out = legend_texts(fig) + [t.get_text() for t in fig.texts]
+    if fig._suptitle is not None:
+        out.append(fig._suptitle.get_text())
+    for ax in fig.axes:
+        out += [ax.get_xlabel(), ax.get_ylabel(), ax.get_title(), ax.get_title("left")]
+        out += [t.get_text() for t in ax.texts]
+    return [t for t in out if t]
+
+
+PLAIN_SYMBOL = re.compile(r"\b(tau|zeta|nu|kappa|Omega_z|v_x|A_k)\b|\[r\]|\d r\b")
+
+
+def assert_symbols_in_mathtext(fig) -> None:
+    for text in all_texts(fig):
+        assert not PLAIN_SYMBOL.search(_outside_math(text)), text
+
+
+def test_fig02c_units_and_symbols_in_mathtext():
+    fig02c = load_script("fig02c")
+    t = 99.0 + 0.05 * np.arange(21)
+    x = np.linspace(-290, 290, 30)
+    wave = np.sin(2 * np.pi * x / 120)[None, :] * np.cos(2 * np.pi * t)[:, None]
+    ds = xr.Dataset(
+        {
+            "tau_zone": (("t", "x"), 1.4 + 0.5 * wave),
+            "H_zone": (("t", "x"), 2.5 + wave),
+            "vx_zone": (("t", "x"), 10 * wave),
+            "vy_zone": (("t", "x"), 5 * wave),
+            "x_zone": (("x",), x),
+            "omegaz": 3.6,
+            "tau": 1.4,
+        },
+        coords={"t": t},
+        attrs={"lx": 583.0, "ly": 20.0},
+    )
+    fig = fig02c.figure(ds)
+    assert fig.axes[-1].get_xlabel() == r"radial position $x$  [$r$]"
+    assert_symbols_in_mathtext(fig)
+
+
+@pytest.mark.parametrize("covered", [True, False])
+def test_fig03_units_and_symbols_in_mathtext(covered):
+    fig03 = load_script("fig03")
+    lx, k = 1166.0, np.arange(1, 31)
+    lam = lx / k
+    d = xr.Dataset(
+        {
+            "wavelength": (("k",), lam),
+            "frequency": (("k",), 1 + 300 / lam**1.5),
+            "frequency_fap": (("k",), np.where(k < 25, 1e-4, 0.5)),
+            "omegaz": 3.6,
+            "tau": 1.4 if covered else 3.0,
+            "lx": lx,
+            "t_end": 40.0,
+        },
+        coords={"k": k},
+    )
+    table = stability.load_coefficients(PUBLISHED, 3.6)
+    fig = fig03.figure(d, [("ringsim", table, "-"), ("SSS01", None, "--")])
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == r"wavelength $\lambda = L_x/k$  [$r$]"
+    labels = [
+        t.get_text() for t in ax.get_xticklabels(minor=False) + ax.get_xticklabels(minor=True)
+    ]
+    assert not any("times" in lab or "^" in lab for lab in labels)  # plain numbers
+    assert len(ax.get_lines()) > (2 if covered else 0)
+    assert_symbols_in_mathtext(fig)
+    assert any("outside its table" in t.get_text() for t in ax.texts) != covered
+
+
+def test_onset_and_betacr_symbols_in_mathtext(betacr_fig):
+    assert_symbols_in_mathtext(betacr_fig[0])
+    assert_symbols_in_mathtext(load_script("onset").figure({3.6: survey_runs()}))

@@ -250,3 +250,18 @@ def plain_log_ticks(ax, axis: str = "y") -> None:
     plain = FuncFormatter(lambda v, _pos: f"{v:g}")
     target.set_major_formatter(plain)
     target.set_minor_formatter(plain)
+
+
+def plain_log_axis(ax, values) -> None:
+    """Logarithmic x axis with plain-number labels (10, 20, 50, 100)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    ax.set_xscale("log")
+    plain = FuncFormatter(lambda x, _pos: f"{x:g}")
+    ax.xaxis.set_major_formatter(plain)
+    v = np.asarray(values, float)
+    if v.max() / v.min() < 100:
+        ax.xaxis.set_minor_locator(LogLocator(base=10, subs=(2.0, 3.0, 5.0)))
+        ax.xaxis.set_minor_formatter(plain)
+    else:
+        ax.xaxis.set_minor_formatter(NullFormatter())

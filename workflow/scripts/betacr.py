@@ -62,6 +62,7 @@ from _overstability import (  # noqa: E402
     load_table,
     markdown_table,
     onset_bracket,
+    plain_log_axis,
     run_window,
     smooth_interpolate,
     write_text,
@@ -517,21 +518,6 @@ def _tau_panel(ax, runs, tables_oz, info, letter, omegaz):
         f"({letter}) {omegaz_label(omegaz)}, $L_x$ = {lx:g} $r$: fastest box mode, theory vs runs",
         fontsize=8,
     )
-
-
-def plain_log_axis(ax, values) -> None:
-    """Logarithmic x axis with plain-number labels (10, 20, 50, 100)."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-    ax.set_xscale("log")
-    plain = FuncFormatter(lambda x, _pos: f"{x:g}")
-    ax.xaxis.set_major_formatter(plain)
-    v = np.asarray(values, float)
-    if v.max() / v.min() < 100:
-        ax.xaxis.set_minor_locator(LogLocator(base=10, subs=(2.0, 3.0, 5.0)))
-        ax.xaxis.set_minor_formatter(plain)
-    else:
-        ax.xaxis.set_minor_formatter(NullFormatter())
 
 
 def figure(groups, results, tables_by_oz):

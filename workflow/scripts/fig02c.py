@@ -24,7 +24,7 @@ from _common import Provenance, base_parser, finish, fmt_grid, setup_matplotlib 
 
 PANELS = [
     ("tau_zone", r"$\tau$"),
-    ("H_zone", r"$H = \sqrt{6\langle z^2\rangle}$ [r]"),
+    ("H_zone", r"$H = \sqrt{6\langle z^2\rangle}$ [$r$]"),
     ("vx_zone", r"$v_x$ [$r\Omega$]"),
     ("vy_zone", r"$v_y + \frac{3}{2}\Omega x$ [$r\Omega$]"),
 ]
@@ -39,6 +39,14 @@ def main(argv: list[str] | None = None) -> int:
     with xr.open_dataset(args.inputs[0]) as ds:
         ds = ds.load()
     prov = Provenance(args, [ds])
+    fig = figure(ds)
+    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+def figure(ds):
+    """Fig. 2c of one overstability run dataset (zone profiles over its last orbit)."""
     t = ds["t"].values
     t_end = float(t.max())
     last = np.nonzero(t > t_end - 1.0 + 1e-9)[0]
@@ -49,20 +57,18 @@ def main(argv: list[str] | None = None) -> int:
         prof = ds[name].values
         for i in last[1:-1]:
             ax.plot(x, prof[i], color="0.75", lw=0.5)
-        ax.plot(x, prof[last[0]], "k-", lw=1.6, label=f"t = {t[last[0]]:.2f} orbits")
-        ax.plot(x, prof[last[-1]], "k--", lw=1.6, label=f"t = {t[last[-1]]:.2f} orbits")
+        ax.plot(x, prof[last[0]], "k-", lw=1.6, label=f"$t$ = {t[last[0]]:.2f} orbits")
+        ax.plot(x, prof[last[-1]], "k--", lw=1.6, label=f"$t$ = {t[last[-1]]:.2f} orbits")
         ax.set_ylabel(label)
     axes[0].legend(fontsize=7, loc="upper right")
-    axes[-1].set_xlabel("radial position x [r]")
+    axes[-1].set_xlabel(r"radial position $x$  [$r$]")
     axes[0].set_title(
         rf"(c) no self-gravity, $\Omega_z/\Omega$ = {fmt_grid(float(ds['omegaz']))}, "
-        rf"$\tau$ = {float(ds['tau']):.3g}, $L_x \times L_y$ = {ds.attrs['lx']:g} r x "
-        f"{ds.attrs['ly']:g} r: one orbit after {t[last[0]]:.0f} orbits",
+        rf"$\tau$ = {float(ds['tau']):.3g}, $L_x \times L_y$ = {ds.attrs['lx']:g} $r$ $\times$ "
+        f"{ds.attrs['ly']:g} $r$: one orbit after {t[last[0]]:.0f} orbits",
         fontsize=8,
     )
-    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return fig
 
 
 if __name__ == "__main__":

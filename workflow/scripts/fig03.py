@@ -24,7 +24,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, finish, fmt_grid, setup_matplotlib  # noqa: E402
-from _overstability import clamp_tau, load_analyses, load_table  # noqa: E402
+from _overstability import (  # noqa: E402
+    clamp_tau,
+    load_analyses,
+    load_table,
+    plain_log_axis,
+)
 
 from ringsim import stability  # noqa: E402
 
@@ -39,8 +44,20 @@ def main(argv: list[str] | None = None) -> int:
     if len(analyses) != 1:
         parser.error("give exactly one analysis file")
     d = analyses[0]
-    omegaz, tau, lx = float(d["omegaz"]), float(d["tau"]), float(d["lx"])
     prov = Provenance(args, analyses)
+    sources = [("ringsim", args.coefficients, "-"), ("SSS01", args.published, "--")]
+    fig = figure(
+        d, [(name, load_table(path, float(d["omegaz"])), style) for name, path, style in sources]
+    )
+    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+def figure(d, sources):
+    """Fig. 3 of one analysis dataset ``d``; ``sources``: (name, coefficient table or
+    None, line style) of the theory curves."""
+    omegaz, tau, lx = float(d["omegaz"]), float(d["tau"]), float(d["lx"])
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.6, 4.2))
     lam = d["wavelength"].values
@@ -58,18 +75,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     grid = np.geomspace(lam.min() * 0.8, lx * 1.5, 300)
     notes = []
-    for source, path, style in (
-        ("ringsim", args.coefficients, "-"),
-        ("SSS01", args.published, "--"),
-    ):
-        table = load_table(path, omegaz)
+    for source, table, style in sources:
         if table is None:
-            notes.append(f"{source}: no coefficients for this Omega_z")
+            notes.append(rf"{source}: no coefficients for $\Omega_z/\Omega$ = {fmt_grid(omegaz)}")
             continue
         try:
             c = stability.interpolate(table, clamp_tau(table, tau))
         except ValueError:
-            notes.append(f"{source}: tau = {tau:.3g} outside its table")
+            notes.append(rf"{source}: $\tau$ = {tau:.3g} outside its table")
             continue
         for iso, colour, name in (
             (False, "#2ca02c", "(iii) non-isothermal"),
@@ -83,12 +96,12 @@ def main(argv: list[str] | None = None) -> int:
             f = np.abs(w.imag[np.arange(grid.size), j])
             ax.plot(grid, f, style, color=colour, lw=1.2, label=f"{name} [{source}]")
     ax.axhline(1.0, color="0.6", lw=0.6, ls=":")
-    ax.set_xscale("log")
-    ax.set_xlabel(r"wavelength $\lambda = L_x/k$ [r]")
+    plain_log_axis(ax, grid)
+    ax.set_xlabel(r"wavelength $\lambda = L_x/k$  [$r$]")
     ax.set_ylabel(r"oscillation frequency [$\Omega$]")
     ax.set_title(
         rf"no self-gravity, $\Omega_z/\Omega$ = {fmt_grid(omegaz)}, $\tau$ = {tau:.3g}, "
-        f"$L_x$ = {lx:g} r (first {min(20.0, float(d['t_end'])):g} orbits)",
+        f"$L_x$ = {lx:g} $r$ (first {min(20.0, float(d['t_end'])):g} orbits)",
         fontsize=8,
     )
     top = np.nanmax(np.concatenate([freq, [1.2]]))
@@ -96,9 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     if notes:
         ax.text(0.02, 0.02, "; ".join(notes), transform=ax.transAxes, fontsize=6, color="0.4")
     ax.legend(fontsize=6.5, loc="upper right")
-    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return fig
 
 
 if __name__ == "__main__":

@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     d0 = runs[0]
     ax.set_title(
         rf"(b) no self-gravity, $\tau$ = {float(d0['tau']):.3g}, "
-        f"$L_x \\times L_y$ = {float(d0['lx']):g} r x {float(d0['ly']):g} r",
+        f"$L_x \\times L_y$ = {float(d0['lx']):g} $r$ $\\times$ {float(d0['ly']):g} $r$",
         fontsize=8,
     )
     ax.legend(fontsize=7)

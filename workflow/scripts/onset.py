@@ -61,7 +61,7 @@ def figure(groups):
         lx = float(runs[0]["lx"])
         ax.set_title(
             f"({'abcdefgh'[2 * row]}) {omegaz_label(omegaz)}, "
-            f"$L_x \\times L_y$ = {lx:g} r x {float(runs[0]['ly']):g} r",
+            f"$L_x \\times L_y$ = {lx:g} $r$ $\\times$ {float(runs[0]['ly']):g} $r$",
             fontsize=8,
         )
         ax.legend(fontsize=7, ncol=2)
