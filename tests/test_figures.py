@@ -399,6 +399,19 @@ def test_fig03_units_and_symbols_in_mathtext(covered):
     assert any("outside its table" in t.get_text() for t in ax.texts) != covered
 
 
+def test_fig04b_units_and_symbols_in_mathtext():
+    runs = []
+    for oz, scale in ((3.6, 5e-3), (1.0, 1e-4)):
+        d = analysis(1.4, oz == 3.6, scale)
+        d["omegaz"] = oz
+        d["dominant_k_orbit"] = (("orbit",), np.full(d.sizes["orbit"], 4))
+        runs.append(d)
+    fig = load_script("fig04b").figure(runs)
+    assert r"$L_x \times L_y$ = 310 $r$ $\times$ 20 $r$" in fig.axes[0].get_title()
+    assert any("$k$ = 4" in t for t in legend_texts(fig))
+    assert_symbols_in_mathtext(fig)
+
+
 def test_onset_and_betacr_symbols_in_mathtext(betacr_fig):
     assert_symbols_in_mathtext(betacr_fig[0])
     assert_symbols_in_mathtext(load_script("onset").figure({3.6: survey_runs()}))

@@ -33,6 +33,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     runs = sorted(load_analyses(args.inputs), key=lambda d: -float(d["omegaz"]))
     prov = Provenance(args, runs)
+    fig = figure(runs)
+    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+def figure(runs):
+    """Fig. 4b of the analyses of the runs (one per Omega_z/Omega, same tau and box)."""
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.2, 4.0))
     for i, d in enumerate(runs):
@@ -46,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
             lw=1.2,
             label=rf"$\Omega_z/\Omega$ = {fmt_grid(oz)}"
             + (" (growing)" if int(d["growing"]) else "")
-            + f", k = {k_end} at the end",
+            + f", $k$ = {k_end} at the end",
         )
     ax.set_yscale("log")
     plain_log_ticks(ax)
@@ -59,9 +67,7 @@ def main(argv: list[str] | None = None) -> int:
         fontsize=8,
     )
     ax.legend(fontsize=7)
-    finish(fig, prov, args.out, rect=(0, 0.07, 1, 1))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return fig
 
 
 if __name__ == "__main__":
