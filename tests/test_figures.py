@@ -252,6 +252,9 @@ def test_betacr_says_runs_and_theory_rates_differ(betacr_fig):
     text = " ".join(t.get_text() for t in fig.texts).replace("\n", " ")
     assert "NOT the same quantity" in text
     assert "rms $v_x$" in text and "fastest" in text
+    for t in fig.texts:  # wrapped lines never split a $...$ expression
+        for line in t.get_text().splitlines():
+            assert line.count("$") % 2 == 0, line
 
 
 def test_betacr_tau_panels_contain_the_theory_curves(betacr_fig):

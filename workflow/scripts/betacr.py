@@ -32,6 +32,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -349,12 +350,15 @@ CAPTION = (
     r"$\lambda = L_x/k$ ($k = 1, \ldots, k_{\max}$), with the coefficients interpolated "
     r"smoothly in $\tau$ (monotone cubic in $\ln\tau$; kinks only where the fastest $k$ "
     "changes); ringsim = this project's coefficients, SSS01 = the published Table I of "
-    "Salo et al. (2001).",
+    "Salo et al. (2001). The tabulated $\\tau_{\\rm cr}$ (betacr.md) interpolate the coefficients "
+    "linearly in $\\tau$, so the curves can cross zero at a slightly different $\\tau$: the "
+    "difference measures the interpolation uncertainty between the table rows.",
     r"Points: measured in the large-box runs, growth rate of the fastest $|A_k|$ (squares; "
     r"filled: growing by the onset criterion) and of rms $v_x$ (circles; the onset "
     "criterion). They are fitted over a finite window of a noisy run and are NOT the same "
     "quantity as the theory's linear growth rate of the fastest mode: compare where the "
-    "rates change sign (onset, grey band), not their magnitudes.",
+    "rates change sign (onset; grey band: the runs' bracket, where they have one), not "
+    "their magnitudes.",
 )
 #: characters per caption line (the caption is wrapped to the figure width)
 CAPTION_WIDTH = 205
@@ -532,7 +536,12 @@ def figure(groups, results, tables_by_oz):
     from matplotlib.lines import Line2D
 
     n = len(groups)
-    caption = "\n".join(textwrap.fill(par, CAPTION_WIDTH) for par in CAPTION)
+
+    def wrap(par: str) -> str:  # never break a line inside $...$
+        keep = re.sub(r"\$[^$]*\$", lambda m: m.group(0).replace(" ", "\0"), par)
+        return textwrap.fill(keep, CAPTION_WIDTH).replace("\0", " ")
+
+    caption = "\n".join(wrap(par) for par in CAPTION)
     n_caption = caption.count("\n") + 1
     height = 3.9 * n + 1.9 + 0.13 * n_caption
     fig, axes = plt.subplots(n, 2, figsize=(11.0, height), squeeze=False)
