@@ -54,6 +54,7 @@ rule fig06:
         steady=steady_combined(),
         script=script("fig06.py"),
         helpers=script("_common.py"),
+        coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig06.pdf",
         png=f"{PRODUCTS}/fig06.png",
@@ -79,6 +80,7 @@ rule fig11:
         steady=steady_combined(),
         script=script("fig11.py"),
         helpers=script("_common.py"),
+        coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig11.pdf",
         png=f"{PRODUCTS}/fig11.png",
@@ -104,6 +106,7 @@ rule fig12:
         steady=steady_combined(),
         script=script("fig12.py"),
         helpers=script("_common.py"),
+        coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig12.pdf",
         png=f"{PRODUCTS}/fig12.png",

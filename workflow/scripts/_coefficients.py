@@ -10,8 +10,8 @@
 - plotting: error bars that skip missing points, the published-point style, notes;
 - dense-gas theory: ratios kappa/nu and zeta/nu of Enskog (Chapman & Cowling 1970),
   Lun et al. (1984), Garzo & Dufty (1999) and the reconstructed Jenkins & Richman (1985)
-  form, from ``shared/notes/dense_gas_transport.md`` (each function says the section and
-  how far the notes verify it).
+  form, as docs §5.6 (``docs/measurements.md``) states them (each function says which
+  form it implements and how far it is verified).
 """
 
 from __future__ import annotations
@@ -455,7 +455,7 @@ LAMBDA0_OVER_ETA0_SONINE1 = 15.0 / 4.0
 def g0_carnahan_starling(phi):
     """Contact value of the pair distribution, g0 = (1 - phi/2) / (1 - phi)^3.
 
-    Carnahan-Starling (notes section 0; SPEC 5.6). It does not diverge at random close
+    Carnahan-Starling (notes section 0; docs §5.6). It does not diverge at random close
     packing, so curves beyond phi ~ 0.5 are only indicative (notes section 5).
     """
     phi = np.asarray(phi, float)
@@ -468,7 +468,7 @@ def enskog_ratios(phi) -> dict[str, np.ndarray]:
     Status: coefficients DERIVED (notes section 1: re-derived from the e = 1 limit of the
     Lun et al. / Garzo-Dufty expressions and rescaled to the converged dilute values;
     they reproduce the quoted 0.7614, 1.002 and 0.7574). With y = 4 phi g0 (Carnahan-
-    Starling g0) and the converged dilute eta0, lambda0 (SPEC 5.6):
+    Starling g0) and the converged dilute eta0, lambda0 (docs §5.6):
 
         eta/eta0       = 4 phi (1/y + 0.8 + 0.7614 y)
         xi/eta0        = 1.002 * 4 phi * y                 (bulk viscosity)

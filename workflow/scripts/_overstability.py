@@ -17,7 +17,7 @@ import xarray as xr
 
 from ringsim import stability
 
-#: the three theory variants of SPEC 7: (key, label, isothermal, zeta_equals_nu)
+#: the three theory variants of docs §7: (key, label, isothermal, zeta_equals_nu)
 VARIANTS = [
     ("i", "(i) isothermal, zeta = nu", True, True),
     ("ii", "(ii) isothermal, measured zeta", True, False),

@@ -1,4 +1,4 @@
-"""The beta_cr comparison (SPEC 7): hydrodynamic onset of overstability against the runs.
+"""The beta_cr comparison (docs §7): hydrodynamic onset of overstability against the runs.
 
 Per Omega_z/Omega of the onset surveys:
 

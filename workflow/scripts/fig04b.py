@@ -1,6 +1,6 @@
 """Fig. 4b: evolution of the total rms radial velocity for Omega_z/Omega = 3.6, 2.0, 1.0.
 
-Large boxes without self-gravity (SPEC 6.1), the same tau and box for every
+Large boxes without self-gravity (docs §6.1), the same tau and box for every
 Omega_z/Omega: the whole-box rms <v_x^2>^(1/2) (one-orbit means) against time after the
 seed; the dominant radial wavenumber at the end of each run is given in the legend.
 (The paper's Fig. 4a, the self-gravitating runs, needs the self-gravity solver and is

@@ -3,7 +3,7 @@
 Viscous gain G_sim = (9/4) Omega^2 tau nu (total solid, local dotted, nonlocal dashed) and
 the directly measured collisional dissipation Gamma_sim (symbols) against tau, one panel
 per Omega_z/Omega. As in the paper, the energies are the change of energy per particle
-per orbital period in units of (r Omega)^2: the SPEC's tau-weighted rates (per unit mass
+per orbital period in units of (r Omega)^2: the tau-weighted rates (per unit mass
 of the simulation "surface density" tau) are divided by tau and multiplied by the orbital
 period 2 pi / Omega,
 

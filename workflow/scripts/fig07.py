@@ -1,6 +1,6 @@
 """Fig. 7 of Salo, Schmidt & Spahn (2001): example of the bulk-viscosity measurement.
 
-One ``ringsim bulk`` run (SPEC 5.2): after the relaxation a standing compression wave
+One ``ringsim bulk`` run (docs §5.2): after the relaxation a standing compression wave
 is kicked, dv_x = A_v cos(2 pi x / L_x), every few orbits; in each 0.05-orbit
 collection interval and each radial zone the run records tau, p_local, p_nonlocal and
 the mean radial velocity du_x, whose centred differences across the (periodic) zones

@@ -1,6 +1,6 @@
 """Fig. 8 of Salo, Schmidt & Spahn (2001): example of the heat-conductivity measurement.
 
-One ``ringsim heat`` run (SPEC 5.3): the Bridges velocity scale varies across the box,
+One ``ringsim heat`` run (docs §5.3): the Bridges velocity scale varies across the box,
 v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)], which maintains a steady, non-uniform
 temperature profile; the time-averaged zone profiles give kappa from
 q = -kappa tau d_x T (local and nonlocal flux separately).

@@ -1,6 +1,6 @@
 """Fig. 10 of Salo, Schmidt & Spahn (2001): example of the temperature derivatives.
 
-One ``ringsim tderiv`` run (SPEC 5.4): the shear-corrected velocities are multiplied by
+One ``ringsim tderiv`` run (docs §5.4): the shear-corrected velocities are multiplied by
 a factor f (11 values 0.5 ... 2.0, each applied several times) and the relaxation back
 to the steady temperature T_st is followed in 0.05-orbit intervals.
 

@@ -8,7 +8,7 @@ Columns: kappa/nu (left) and zeta/nu (right), total coefficients.
 - (c, d) the same simulations against their mean volume filling factor
   phi = (4/3) tau r / H_eff (steady-state ``filling_factor``, H_eff = sqrt(12 <z^2>)),
   with the Enskog curve of (e, f) for reference.
-- (e, f) Enskog theory of dense elastic hard spheres (Chapman & Cowling 1970, SPEC 5.6):
+- (e, f) Enskog theory of dense elastic hard spheres (Chapman & Cowling 1970, docs §5.6):
   converged dilute eta0, lambda0 (lambda0/eta0 = 3.784), y = 4 phi g0 with the
   Carnahan-Starling g0. Coefficients DERIVED in the notes (section 1).
 - (g, h) dissipative dense-gas theory for a few normal restitution coefficients e
@@ -26,7 +26,7 @@ w_c/Omega > 10). All theory curves use the Carnahan-Starling g0 and T = <c^2>/3,
 the simulation's convention: ``ringsim.transport`` fits q = -kappa tau d_x T with
 T = (1/3) tr <cc> and q_l = (tau/2) <c^2 c_x>, i.e. kappa = lambda/rho, nu = eta/rho for
 q = -lambda grad T, so kappa/nu = lambda/eta needs no conversion factor. The theory
-formulas are in ``_coefficients.py`` (from ``shared/notes/dense_gas_transport.md``).
+formulas are in ``_coefficients.py`` (from docs §5.6 (``docs/measurements.md``)).
 ``--zeta-variant`` picks the plain or smoothed bulk-viscosity fit (the figure says which).
 
     python workflow/scripts/fig17.py --config CONFIG --label LABEL --not-paper-quality \

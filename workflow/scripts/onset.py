@@ -1,4 +1,4 @@
-"""Onset surveys of overstability (SPEC 6.1): rms radial velocity growth against tau.
+"""Onset surveys of overstability (docs §6.1): rms radial velocity growth against tau.
 
 One row per Omega_z/Omega of the surveys: (left) the whole-box rms <v_x^2>^(1/2), one
 orbit means, against time after the seed for every surveyed tau (solid: judged

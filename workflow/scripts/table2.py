@@ -2,7 +2,7 @@
 
 Rows: every (v_c/v_B, Omega_z/Omega) present in the inputs, at the table's tau (the single
 tau common to the bulk and heat datasets, tau = 1 in the paper; ``--tau`` overrides).
-Columns (SPEC 5.5): sqrt(T), nu, zeta, kappa, kappa/nu, zeta/nu, beta, each with its
+Columns (docs §5.5): sqrt(T), nu, zeta, kappa, kappa/nu, zeta/nu, beta, each with its
 standard error, and -- where the published table has the row (here only v_c/v_B = 1) --
 the published value and the deviation in units of the reproduced error and in per cent.
 Written as CSV, Markdown and LaTeX with the provenance header of the other products.
