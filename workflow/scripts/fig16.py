@@ -1,6 +1,7 @@
 """Fig. 16 of Salo, Schmidt & Spahn (2001): temperature derivatives.
 
-dln p/dln T, dln nu/dln T and the net-cooling derivative E_T (``ringsim tderiv``, docs §5.4: E_T = (2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau, per unit mass as
+dln p/dln T, dln nu/dln T and the net-cooling derivative E_T (``ringsim tderiv``, docs
+§5.4: E_T = (2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau, per unit mass as
 in the published table), upper frames against the optical depth tau for every
 Omega_z/Omega, lower frames against the impact frequency w_c/Omega (w_c from the steady
 state at the same (Omega_z, tau); points without a steady w_c are left out). Open grey
