@@ -1,0 +1,115 @@
+"""Self-gravitating runs (docs §6.2): the patch parameters, the gravity kicks in the
+engine (momentum, vertical confinement, exact restart) and the command line."""
+
+from __future__ import annotations
+
+import math
+import signal
+
+import numpy as np
+import pytest
+
+from ringsim import cli, interrupts
+from ringsim.experiments.overstability import run_overstability_full
+from ringsim.experiments.selfgravity import patch_parameters, run_selfgravity
+
+#: a 2 x 1 lambda_cr patch of r = 2 m particles (N = 763): seconds per orbit
+TINY = dict(rho=225.0, lx_lambda=2.0, ly_lambda=1.0, relax=0.0, seed=3)
+
+
+@pytest.mark.parametrize(
+    "rho, radius, n_paper",
+    [(225.0, 2.0, 15_100), (300.0, 1.5, 26_900), (360.0, 1.25, 38_700), (450.0, 1.0, 60_500)],
+)
+def test_patch_parameters_of_the_paper(rho, radius, n_paper):
+    p = patch_parameters(rho)
+    assert p["radius_m"] == pytest.approx(radius)
+    assert p["sigma"] == pytest.approx(840.0)  # (4/3) rho r tau with r rho = 450
+    assert p["mass_kg"] == pytest.approx(4.0 / 3.0 * math.pi * rho * radius**3)
+    # lambda_cr = 4 pi^2 G sigma / Omega^2: 58.3 m in the paper, 58.5 m with G = 6.674e-11
+    assert 58.0 < p["lambda_cr_m"] < 58.8
+    assert p["lx_m"] == pytest.approx(10 * p["lambda_cr_m"])
+    assert p["ly_m"] == pytest.approx(4 * p["lambda_cr_m"])
+    # N = tau Lx Ly / (pi r^2): the paper's 583 m x 233 m box gives n_paper
+    assert p["n"] == pytest.approx(n_paper * (p["lx_m"] * p["ly_m"]) / (583.0 * 233.0), rel=0.01)
+
+
+def test_bad_patch_parameters_are_rejected():
+    with pytest.raises(ValueError, match="must be > 0"):
+        patch_parameters(-1.0)
+
+
+@pytest.fixture(scope="module")
+def tiny_runs():
+    full, _ = run_selfgravity(**TINY, orbits=2.0)
+    p = patch_parameters(225.0, lx_lambda=2.0, ly_lambda=1.0)
+    kmax = full.sizes["k"]
+    plain, _ = run_overstability_full(
+        omegaz=1.0, tau=1.4, lx=p["lx"], ly=p["ly"], n=p["n"], relax=0.0, orbits=2.0,
+        seed=3, kmax=kmax, seed_amplitude=float(full["seed_amplitude"]),
+    )  # fmt: skip
+    return full, plain
+
+
+def test_gravity_conserves_momentum_and_confines_the_layer(tiny_runs):
+    full, plain = tiny_runs
+    assert int(full["overlap_count"]) == 0
+    # mesh and pairs conserve momentum, impacts too: the box mean v_x stays at round-off
+    assert np.max(np.abs(full["mean_vx"].values)) < 1e-10
+    # the layer's own gravity pulls it together vertically (Omega_z = Omega otherwise)
+    last = full["t"].values > 1.0
+    h_grav = np.nanmean(full["H_zone"].values[last])
+    h_plain = np.nanmean(plain["H_zone"].values[last])
+    assert h_grav < 0.9 * h_plain, (h_grav, h_plain)
+    # the physical parameters and Toomre's Q_T are recorded
+    assert float(full["sigma"]) == pytest.approx(840.0)
+    q = full["Q_T"].values
+    assert np.all(np.isfinite(q)) and np.all(q > 0)
+    c_r = full["c_r"].values
+    expect = c_r * float(full["omega_s"]) / (math.pi * 6.674e-11 * float(full["sigma"]))
+    np.testing.assert_allclose(q, expect, rtol=1e-12)
+    assert full["x_final"].size == int(full["n"])
+
+
+def test_vertical_variant_differs_from_full(tiny_runs):
+    full, _ = tiny_runs
+    vertical, _ = run_selfgravity(**TINY, orbits=2.0, variant="vertical")
+    assert vertical.attrs["gravity"] == "vertical"
+    assert not np.array_equal(vertical["loc_sums"].values if "loc_sums" in vertical else
+                              vertical["vx_zone"].values, full["vx_zone"].values)  # fmt: skip
+
+
+def test_interrupted_run_resumes_bit_identically(tmp_path, monkeypatch):
+    reference, _ = run_selfgravity(**TINY, orbits=0.5)
+    ckpt = tmp_path / "sg.ckpt.npz"
+    calls = {"n": 0}
+
+    def stop_after_four():
+        calls["n"] += 1
+        return signal.SIGTERM if calls["n"] > 4 else None
+
+    monkeypatch.setattr(interrupts, "stop_requested", stop_after_four)
+    with pytest.raises(interrupts.RunInterrupted):
+        run_selfgravity(**TINY, orbits=0.5, checkpoint=str(ckpt))
+    assert ckpt.exists()
+    monkeypatch.undo()
+    resumed, runner = run_selfgravity(**TINY, orbits=0.5, checkpoint=str(ckpt))
+    assert runner.resumed
+    for name in ("vx_zone", "H_zone", "amp_k", "c_r", "x_final", "vx_final"):
+        np.testing.assert_array_equal(resumed[name].values, reference[name].values, err_msg=name)
+
+
+def test_cli_checks_the_box_against_the_cutoff(tmp_path, capsys):
+    out = tmp_path / "sg.nc"
+    argv = ["selfgravity", "--lx-lambda", "2", "--ly-lambda", "1", "--gravity", "cut"]
+    rc = cli.main([*argv, "--orbits", "1", "--relax", "0", "--out", str(out)])
+    assert rc == 2 and "rcut" in capsys.readouterr().err and not out.exists()
+
+
+def test_cli_help_has_physical_options():
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    text = sub.choices["selfgravity"].format_help()
+    for option in ("--rho", "--r-rho", "--lx-lambda", "--gravity", "--seed-velocity-m-s"):
+        assert option in text
+    assert "--omegaz" not in text and "--n " not in text
