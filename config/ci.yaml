@@ -69,6 +69,9 @@ selfgravity:                 # tiny patches (2 x 1 lambda_cr), seconds each
   frames_per_orbit: 100
   fig01: {rho: [225, 450]}
   fig04a: {rho: [225, 450]}
+  fig02ab: {rho: 225}
+  fig03: {rho: 225, lx_lambda: 4, orbits: 1}
+  fig05: {rho: 225, tau: [1.0, 1.4], vc_ratio: [1.0, 5.0], lx_lambda: 2, orbits: 1}
 
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 30}

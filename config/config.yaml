@@ -76,12 +76,15 @@ selfgravity:
   r_rho: 450
   lx_lambda: 10
   ly_lambda: 4
-  relax: 2
+  relax: 5
   orbits: 200
   seed: 1
   frames_per_orbit: 100
   fig01: {rho: [225, 300, 360, 450]}
   fig04a: {rho: [225, 300, 450]}
+  fig02ab: {rho: 300}
+  fig03: {rho: 225, lx_lambda: 20, orbits: 20}
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 10, orbits: 200}
 
 resources:
   simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume

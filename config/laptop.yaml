@@ -75,12 +75,15 @@ selfgravity:
   r_rho: 450
   lx_lambda: 10
   ly_lambda: 4
-  relax: 2
+  relax: 5
   orbits: 50
   seed: 1
   frames_per_orbit: 100
   fig01: {rho: [225, 300, 360, 450]}
   fig04a: {rho: [225, 300, 450]}
+  fig02ab: {rho: 300}
+  fig03: {rho: 225, lx_lambda: 20, orbits: 20}
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50}
 
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 120}

@@ -236,6 +236,7 @@ _check_config(config)
 
 wildcard_constraints:
     rho=r"\d+\.\d+",
+    lxl=r"\d+\.\d+",
     gravity=r"full|vertical|cut",
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
@@ -290,23 +291,71 @@ OS_SURVEYS = [
 ]
 
 SELFGRAVITY = config["selfgravity"]
-SG_TAU = fmt(SELFGRAVITY["tau"])
-SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_{gravity}.nc"
-SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_{gravity}.nc"
+SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
+SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
 
 
-def sg_runs(rhos, gravity="full"):
-    return [SG_RUN.format(rho=fmt(r), tau=SG_TAU, gravity=gravity) for r in rhos]
+def _sg_specs(cfg):
+    """((rho, tau, vc, gravity, lx_lambda), orbits) of every self-gravity run asked for."""
+    sg = cfg["selfgravity"]
+    base = (fmt(sg["tau"]), "1.0")
+    lx = fmt(sg["lx_lambda"])
+    specs = []
+    for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
+        specs.append(((fmt(rho), *base, "full", lx), sg["orbits"]))
+    for gravity in ("full", "vertical"):
+        specs.append(((fmt(sg["fig02ab"]["rho"]), *base, gravity, lx), sg["orbits"]))
+    f3 = sg["fig03"]
+    specs.append(((fmt(f3["rho"]), *base, "full", fmt(f3["lx_lambda"])), f3["orbits"]))
+    f5 = sg["fig05"]
+    for tau in f5["tau"]:
+        for vc in f5["vc_ratio"]:
+            key = (fmt(f5["rho"]), fmt(tau), fmt(vc), "full", fmt(f5["lx_lambda"]))
+            specs.append((key, f5["orbits"]))
+    return specs
 
 
-def sg_analyses(rhos, gravity="full"):
-    return [SG_ANALYSIS.format(rho=fmt(r), tau=SG_TAU, gravity=gravity) for r in rhos]
+#: orbits of each self-gravity run: the longest any product asks for
+SG_ORBITS = {}
+for _key, _orbits in _sg_specs(config):
+    SG_ORBITS[_key] = max(_orbits, SG_ORBITS.get(_key, 0))
+
+
+def sg_file(pattern, rho, tau=None, vc=1.0, gravity="full", lx_lambda=None):
+    return pattern.format(
+        rho=fmt(rho),
+        tau=fmt(SELFGRAVITY["tau"] if tau is None else tau),
+        vc=fmt(vc),
+        gravity=gravity,
+        lxl=fmt(SELFGRAVITY["lx_lambda"] if lx_lambda is None else lx_lambda),
+    )
+
+
+def sg_orbits(wildcards):
+    key = (wildcards.rho, wildcards.tau, wildcards.vc, wildcards.gravity, wildcards.lxl)
+    if key not in SG_ORBITS:
+        raise WorkflowError(
+            f"no self-gravity run rho={key[0]}, tau={key[1]}, vc={key[2]}, gravity={key[3]}, "
+            f"lx={key[4]} lambda_cr in the config (selfgravity.fig01 ... fig05)"
+        )
+    return SG_ORBITS[key]
 
 
 def sg_all_analyses():
-    """Every self-gravity run the config asks for (each product's runs), analysed."""
-    rhos = sorted({*SELFGRAVITY["fig01"]["rho"], *SELFGRAVITY["fig04a"]["rho"]})
-    return sg_analyses(rhos)
+    """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
+    keys = sorted(SG_ORBITS)
+    return [
+        SG_ANALYSIS.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys
+    ]
+
+
+def fig05_analyses():
+    f5 = SELFGRAVITY["fig05"]
+    return [
+        sg_file(SG_ANALYSIS, f5["rho"], tau, vc, "full", f5["lx_lambda"])
+        for vc in f5["vc_ratio"]
+        for tau in f5["tau"]
+    ]
 
 
 PAPER_PRODUCTS = {
@@ -332,6 +381,9 @@ PAPER_PRODUCTS = {
     "onset": [f"{PRODUCTS}/onset.pdf", f"{PRODUCTS}/onset.png"],
     "fig01": [f"{PRODUCTS}/fig01.pdf", f"{PRODUCTS}/fig01.png"],
     "fig04a": [f"{PRODUCTS}/fig04a.pdf", f"{PRODUCTS}/fig04a.png"],
+    "fig02ab": [f"{PRODUCTS}/fig02ab.pdf", f"{PRODUCTS}/fig02ab.png"],
+    "fig03sg": [f"{PRODUCTS}/fig03sg.pdf", f"{PRODUCTS}/fig03sg.png"],
+    "fig05": [f"{PRODUCTS}/fig05.pdf", f"{PRODUCTS}/fig05.png"],
     "selfgravity_summary": [f"{PRODUCTS}/selfgravity_summary.csv"],
     "betacr": [
         f"{PRODUCTS}/betacr.csv",

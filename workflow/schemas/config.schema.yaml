@@ -27,15 +27,21 @@ $defs:
     type: number
     minimum: 0
     maximum: 100000
+  rho_value:
+    type: number
+    minimum: 10
+    maximum: 10000
+    description: "internal particle density rho [kg m^-3] (the paper: 225, 300, 360, 450)"
+  lambda_box:
+    type: number
+    minimum: 1
+    maximum: 100
+    description: box size in Toomre wavelengths lambda_cr
   rho_list:
     type: array
     minItems: 1
     uniqueItems: true
-    items:
-      type: number
-      minimum: 10
-      maximum: 10000
-      description: "internal particle density rho [kg m^-3] (the paper: 225, 300, 360, 450)"
+    items: {$ref: "#/$defs/rho_value"}
   omegaz_list:
     type: array
     minItems: 1
@@ -352,9 +358,11 @@ properties:
     description: >
       self-gravitating large-box runs of the paper's Section 2 (docs §6.2): identical
       particles of internal density rho and radius r = r_rho / rho, surface density
-      (4/3) rho r tau, box in Toomre wavelengths lambda_cr; gravity kicks every frame
+      (4/3) rho r tau, box in Toomre wavelengths lambda_cr; gravity kicks every frame.
+      A run is named by (rho, tau, v_c/v_B, gravity variant, L_x); a run that several
+      products ask for runs to the longest of their orbits
     additionalProperties: false
-    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, fig01, fig04a]
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, fig01, fig02ab, fig03, fig04a, fig05]
     properties:
       tau: {$ref: "#/$defs/tau_value"}
       r_rho:
@@ -362,18 +370,14 @@ properties:
         exclusiveMinimum: 0
         maximum: 100000
         description: "product r rho [kg m^-2] (the paper: 450, so sigma = 840 kg m^-2 at tau = 1.4)"
-      lx_lambda:
-        type: number
-        minimum: 1
-        maximum: 100
-        description: "radial box size in lambda_cr (the paper: 10)"
+      lx_lambda: {$ref: "#/$defs/lambda_box", description: "radial box size in lambda_cr (the paper: 10)"}
       ly_lambda:
         type: number
         minimum: 0.5
         maximum: 100
-        description: "azimuthal box size in lambda_cr (the paper: 4)"
+        description: "azimuthal box size in lambda_cr, every run (the paper: 4)"
       relax: {$ref: "#/$defs/nonneg_number", description: orbits with gravity before the seed}
-      orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed (every run)}
+      orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed (Figs. 1, 2a/b, 4a)}
       seed: {type: integer, minimum: 0, maximum: 4294967295}
       frames_per_orbit:
         type: integer
@@ -388,6 +392,22 @@ properties:
         description: Fig. 1, top and side views and v_x profile at the end of each run
         properties:
           rho: {$ref: "#/$defs/rho_list"}
+      fig02ab:
+        type: object
+        additionalProperties: false
+        required: [rho]
+        description: Figs. 2a/2b, profiles over the last orbit, full and vertical-only gravity
+        properties:
+          rho: {$ref: "#/$defs/rho_value"}
+      fig03:
+        type: object
+        additionalProperties: false
+        required: [rho, lx_lambda, orbits]
+        description: Fig. 3 (left), frequency against wavelength with self-gravity
+        properties:
+          rho: {$ref: "#/$defs/rho_value"}
+          lx_lambda: {$ref: "#/$defs/lambda_box"}
+          orbits: {$ref: "#/$defs/positive_number"}
       fig04a:
         type: object
         additionalProperties: false
@@ -395,6 +415,21 @@ properties:
         description: Fig. 4a, the rms radial velocity against time
         properties:
           rho: {$ref: "#/$defs/rho_list"}
+      fig05:
+        type: object
+        additionalProperties: false
+        required: [rho, tau, vc_ratio, lx_lambda, orbits]
+        description: Fig. 5, onset against tau for several v_c/v_B
+        properties:
+          rho: {$ref: "#/$defs/rho_value"}
+          tau: {$ref: "#/$defs/tau_list"}
+          vc_ratio:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/$defs/positive_number"}
+          lx_lambda: {$ref: "#/$defs/lambda_box"}
+          orbits: {$ref: "#/$defs/positive_number"}
 
   resources:
     type: object
