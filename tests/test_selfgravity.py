@@ -113,3 +113,41 @@ def test_cli_help_has_physical_options():
     for option in ("--rho", "--r-rho", "--lx-lambda", "--gravity", "--seed-velocity-m-s"):
         assert option in text
     assert "--omegaz" not in text and "--n " not in text
+
+
+# ----------------------------------------------------------------- linear theory
+def _cold(c_sound2: float = 0.0):
+    """Inviscid coefficients with pressure p = c^2 tau (Dp_Dtau = 1, isothermal)."""
+    from ringsim.stability import Coefficients
+
+    fields = Coefficients.__dataclass_fields__
+    values = {name: 0.0 for name in fields}
+    values.update(tau=1.0, T=1.0, p=c_sound2, Dp_Dtau=1.0, omegaz_over_omega=3.6)
+    return Coefficients(**{k: v for k, v in values.items() if k in fields})
+
+
+@pytest.mark.parametrize("g, c2", [(0.0, 0.0), (0.6, 0.0), (0.6, 0.3), (2.0, 1.0)])
+def test_self_gravity_term_gives_toomres_dispersion_relation(g, c2):
+    """Cold/inviscid limit: s^2 = Omega^2 - g |k| + c^2 k^2 (g = 2 pi G sigma)."""
+    from ringsim.stability import eigenvalues
+
+    k = np.array([0.1, 0.3, 0.7, 1.5])
+    w = eigenvalues(_cold(c2), k, isothermal=True, self_gravity=g)
+    s2 = 1.0 - g * np.abs(k) + c2 * k**2
+    for i in range(k.size):
+        # the epicyclic pair: omega = +-i s (s^2 > 0) or +-s_real (Jeans-unstable, s^2 < 0)
+        pair = sorted(w[i], key=lambda z: -abs(z))[:2]
+        np.testing.assert_allclose(sorted(np.real(np.array(pair) ** 2)), [-s2[i], -s2[i]], atol=1e-9)
+
+
+def test_self_gravity_lowers_the_long_wave_frequency():
+    from ringsim.stability import default_coefficients_path, growth_rate, interpolate
+    from ringsim.stability import load_coefficients, self_gravity_term
+
+    c = interpolate(load_coefficients(default_coefficients_path(), 3.6), 1.4)
+    k = 2 * math.pi / 150.0
+    _, f0 = growth_rate(c, k)
+    _, f1 = growth_rate(c, k, self_gravity=self_gravity_term(29.25))
+    assert f0 > 1.0 > f1  # above Omega without gravity, below with it (the paper's Fig. 3)
+    with pytest.raises(ValueError, match="lambda-cr"):
+        self_gravity_term(-1.0)

@@ -39,6 +39,8 @@ NEW_FIGURES = (
     "onset",
     "betacr",
 )
+#: figures of the self-gravity experiment (docs §6.2)
+SELFGRAVITY_FIGURES = ("fig01", "fig02ab", "fig03sg", "fig04a", "fig05")
 #: tables and figures of a full workflow run, relative to its products directory
 PRODUCTS = [
     "table1.csv",
@@ -59,6 +61,8 @@ PRODUCTS = [
     "betacr.csv",
     "betacr.md",
     "betacr.tex",
+    *(f"{name}.{ext}" for name in SELFGRAVITY_FIGURES for ext in ("pdf", "png")),
+    "selfgravity_summary.csv",
 ]
 #: where a reduced (not paper-quality) configuration puts them: never the committed figures/
 REDUCED_PRODUCTS = "results/figures"
@@ -394,6 +398,16 @@ def check_ci_products(work: Path) -> None:
     assert "zeta" in coeffs and "NOT paper quality" in coeffs
     for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
         assert (work / log).is_dir(), log
+
+    # one summary row per self-gravity run, with the columns the docs name
+    lines = (work / REDUCED_PRODUCTS / "selfgravity_summary.csv").read_text().splitlines()
+    rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
+    sg = cfg["selfgravity"]
+    assert {r["gravity"] for r in rows} == {"full", "vertical"}
+    assert {float(r["rho"]) for r in rows} >= set(sg["fig01"]["rho"])
+    for r in rows:
+        assert r["growing"] in ("true", "false") and float(r["lambda_cr"]) > 0
+        assert float(r["Q_T"]) > 0 and int(r["dominant_k"]) >= 1
 
 
 #: the PATH of a new user's shell: the system's, without this test run's venv

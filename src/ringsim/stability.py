@@ -255,7 +255,11 @@ def interpolate(table: Sequence[Coefficients], tau: float) -> Coefficients:
 
 
 def stability_matrix(
-    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
+    coeffs: Coefficients,
+    k: ArrayLike,
+    isothermal: bool = False,
+    zeta_equals_nu: bool = False,
+    self_gravity: float = 0.0,
 ) -> NDArray[np.complex128]:
     """Matrix M of the linearised system ``ω X = M X`` for ``X = (a, u, v, θ)``.
 
@@ -269,6 +273,11 @@ def stability_matrix(
         Drop the energy equation (θ ≡ 0): 3×3 system for ``(a, u, v)``.
     zeta_equals_nu : bool, optional
         Replace the bulk viscosity ζ₀ by ν₀ (Schmit & Tscharnuter's assumption).
+    self_gravity : float, optional
+        g = 2πGσ₀ in units of rΩ² (= λ_cr / (2π r)); 0 without self-gravity. The
+        perturbed surface density δσ = σ₀ a of a thin layer has the potential
+        Φ₁ = −g a / |k|, so the radial momentum equation gains −ik Φ₁ = i sgn(k) g a
+        (the cold, inviscid limit is s² = Ω² − g|k| + c²k², Toomre's dispersion relation).
 
     Returns
     -------
@@ -287,7 +296,7 @@ def stability_matrix(
     # continuity
     m[..., a, u] = -ik
     # radial momentum
-    m[..., u, a] = -ik * (c.p / c.tau) * c.Dp_Dtau
+    m[..., u, a] = -ik * (c.p / c.tau) * c.Dp_Dtau + 1j * np.sign(kk) * self_gravity
     m[..., u, u] = -(4.0 * c.nu / 3.0 + zeta) * k2
     m[..., u, v] = 2.0 * OMEGA
     # azimuthal momentum
@@ -304,20 +313,35 @@ def stability_matrix(
     return m
 
 
+def self_gravity_term(lambda_cr: float) -> float:
+    """2πGσ₀ in rΩ² from Toomre's λ_cr = 4π²Gσ₀/Ω² in r: g = λ_cr / (2π)."""
+    if not (lambda_cr >= 0 and math.isfinite(lambda_cr)):
+        raise ValueError(f"--lambda-cr must be a finite number >= 0, got {lambda_cr}")
+    return lambda_cr / (2.0 * math.pi)
+
+
 def eigenvalues(
-    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
+    coeffs: Coefficients,
+    k: ArrayLike,
+    isothermal: bool = False,
+    zeta_equals_nu: bool = False,
+    self_gravity: float = 0.0,
 ) -> NDArray[np.complex128]:
     """Eigenvalues ω [Ω] of :func:`stability_matrix`, sorted by decreasing real part.
 
     Returns an array of shape ``k.shape + (n,)`` with n = 4 (3 if ``isothermal``).
     """
-    w = np.linalg.eigvals(stability_matrix(coeffs, k, isothermal, zeta_equals_nu))
+    w = np.linalg.eigvals(stability_matrix(coeffs, k, isothermal, zeta_equals_nu, self_gravity))
     order = np.argsort(-w.real, axis=-1)
     return np.take_along_axis(w, order, axis=-1)
 
 
 def growth_rate(
-    coeffs: Coefficients, k: ArrayLike, isothermal: bool = False, zeta_equals_nu: bool = False
+    coeffs: Coefficients,
+    k: ArrayLike,
+    isothermal: bool = False,
+    zeta_equals_nu: bool = False,
+    self_gravity: float = 0.0,
 ) -> tuple[Any, Any]:
     """Growth rate and oscillation frequency of the least stable mode at wavenumber k.
 
@@ -329,6 +353,8 @@ def growth_rate(
         Radial wavenumber(s) in 1/r.
     isothermal, zeta_equals_nu : bool, optional
         See :func:`stability_matrix`.
+    self_gravity : float, optional
+        2πGσ₀ in rΩ² (:func:`stability_matrix`).
 
     Returns
     -------
@@ -338,7 +364,7 @@ def growth_rate(
         |Im ω| of that eigenvalue, in Ω (≈ Ω for the overstable epicyclic mode).
         Floats for scalar ``k``, arrays of ``k``'s shape otherwise.
     """
-    w = eigenvalues(coeffs, k, isothermal, zeta_equals_nu)[..., 0]
+    w = eigenvalues(coeffs, k, isothermal, zeta_equals_nu, self_gravity)[..., 0]
     growth, freq = w.real, np.abs(w.imag)
     if np.ndim(k) == 0:
         return float(growth), float(freq)
@@ -352,6 +378,7 @@ def most_unstable(
     lambda_min: float = LAMBDA_MIN_DEFAULT,
     lambda_max: float = LAMBDA_MAX_DEFAULT,
     n_grid: int = 400,
+    self_gravity: float = 0.0,
 ) -> dict[str, Any]:
     """Wavelength of maximum growth rate within ``[lambda_min, lambda_max]``.
 
@@ -368,6 +395,8 @@ def most_unstable(
         Scanned wavelength range in r (default 10–10⁴ r).
     n_grid : int, optional
         Number of grid points of the logarithmic scan.
+    self_gravity : float, optional
+        2πGσ₀ in rΩ² (:func:`stability_matrix`).
 
     Returns
     -------
@@ -385,13 +414,15 @@ def most_unstable(
     if n_grid < 3:
         raise ValueError(f"n_grid must be >= 3, got {n_grid}")
     loglam = np.linspace(math.log(lambda_min), math.log(lambda_max), n_grid)
-    g, _ = growth_rate(coeffs, 2.0 * np.pi / np.exp(loglam), isothermal, zeta_equals_nu)
+    sg = self_gravity
+    g, _ = growth_rate(coeffs, 2.0 * np.pi / np.exp(loglam), isothermal, zeta_equals_nu, sg)
     i = int(np.argmax(g))
     best_ll, best_g = float(loglam[i]), float(g[i])
     if 0 < i < n_grid - 1:
 
         def neg(ll: float) -> float:
-            return -growth_rate(coeffs, 2.0 * np.pi / math.exp(ll), isothermal, zeta_equals_nu)[0]
+            k = 2.0 * np.pi / math.exp(ll)
+            return -growth_rate(coeffs, k, isothermal, zeta_equals_nu, sg)[0]
 
         res = minimize_scalar(
             neg,
@@ -403,7 +434,7 @@ def most_unstable(
             best_ll, best_g = float(res.x), float(-res.fun)
     lam = math.exp(best_ll)
     k = 2.0 * math.pi / lam
-    growth, freq = growth_rate(coeffs, k, isothermal, zeta_equals_nu)
+    growth, freq = growth_rate(coeffs, k, isothermal, zeta_equals_nu, sg)
     return {
         "growth_rate": growth,
         "wavelength": lam,
@@ -671,6 +702,15 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         help="longest scanned wavelength in r (default: %(default)g)",
     )
     parser.add_argument(
+        "--lambda-cr",
+        type=float,
+        default=0.0,
+        metavar="R",
+        help="add the self-gravity of a thin layer with Toomre wavelength lambda_cr = "
+        "4 pi^2 G sigma / Omega^2, in r (e.g. 58.5 m / 2 m = 29.3 for the paper's rho = 225 "
+        "runs); 0 = no self-gravity (default)",
+    )
+    parser.add_argument(
         "--json",
         action="store_true",
         help='print a JSON object: {"growth_rate": ..., "wavelength": ..., "frequency": '
@@ -702,6 +742,8 @@ def _main(args: argparse.Namespace) -> int:
         lambda_max=args.lambda_max,
     )
     if args.critical:
+        if args.lambda_cr:
+            raise ValueError("--lambda-cr is for a single --tau (critical_tau has no gravity)")
         res = critical_tau(table, **opts)
         if args.json:
             out = {
@@ -732,7 +774,7 @@ def _main(args: argparse.Namespace) -> int:
             )
         return 0
     coeffs = interpolate(table, args.tau)
-    res = most_unstable(coeffs, **opts)
+    res = most_unstable(coeffs, **opts, self_gravity=self_gravity_term(args.lambda_cr))
     if args.json:
         out = {key: res[key] for key in ("growth_rate", "wavelength", "frequency")}
         print(json.dumps(out, allow_nan=False))
