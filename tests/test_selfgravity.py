@@ -137,12 +137,18 @@ def test_self_gravity_term_gives_toomres_dispersion_relation(g, c2):
     for i in range(k.size):
         # the epicyclic pair: omega = +-i s (s^2 > 0) or +-s_real (Jeans-unstable, s^2 < 0)
         pair = sorted(w[i], key=lambda z: -abs(z))[:2]
-        np.testing.assert_allclose(sorted(np.real(np.array(pair) ** 2)), [-s2[i], -s2[i]], atol=1e-9)
+        squares = sorted(np.real(np.array(pair) ** 2))
+        np.testing.assert_allclose(squares, [-s2[i], -s2[i]], atol=1e-9)
 
 
 def test_self_gravity_lowers_the_long_wave_frequency():
-    from ringsim.stability import default_coefficients_path, growth_rate, interpolate
-    from ringsim.stability import load_coefficients, self_gravity_term
+    from ringsim.stability import (
+        default_coefficients_path,
+        growth_rate,
+        interpolate,
+        load_coefficients,
+        self_gravity_term,
+    )
 
     c = interpolate(load_coefficients(default_coefficients_path(), 3.6), 1.4)
     k = 2 * math.pi / 150.0
