@@ -434,3 +434,72 @@ def test_cli_forces_matches_the_api_and_rejects_bad_input(tmp_path):
         assert msg in res.stderr, (msg, res.stderr)
         assert len(res.stderr.strip().splitlines()) == 1, res.stderr
         assert not target.exists()
+
+
+# --------------------------------------------------------------------------- engine
+
+
+#: wavelength band edges of the density spectrum [lambda_cr]
+BANDS = np.array([4.0, 2.0, 1.5, 1.2, 1.0, 0.85, 0.7, 0.55, 0.45, 0.35])
+
+
+def _density_spectrum(state, side, offset, lam, ng=32):
+    """Density power summed per wavelength band (BANDS, in lambda_cr), and mode counts.
+
+    Binned on the sheared grid (x, eta = y + s x), which is exactly periodic, with the
+    physical wavenumber K = (kappa_x + s kappa_y, kappa_y).
+    """
+    s = (offset - side * math.floor(offset / side + 0.5)) / side
+    eta = state[:, 1] + s * state[:, 0]
+    eta -= side * np.floor(eta / side + 0.5)
+    lim = [-side / 2, side / 2]
+    h, _, _ = np.histogram2d(state[:, 0], eta, bins=ng, range=[lim, lim])
+    p = (np.abs(np.fft.fft2(h / h.mean() - 1.0)) ** 2).ravel()
+    kap = 2 * np.pi * np.fft.fftfreq(ng, side / ng)
+    kx, ky = np.meshgrid(kap, kap, indexing="ij")
+    k = np.hypot(kx + s * ky, ky).ravel()
+    band = np.digitize(k, 2 * np.pi / (BANDS * lam))
+    bands = range(1, len(BANDS))
+    return np.array(
+        [[p[(band == b) & (k > 0)].sum(), np.sum((band == b) & (k > 0))] for b in bands]
+    )
+
+
+@pytest.mark.slow
+def test_wakes_at_the_toomre_wavelength():
+    """Engine + gravity kicks: a Q ~ 1 layer (rho = 900 kg/m^3, r = 1 m, tau = 0.5) in a
+    3 lambda_cr box forms wakes.  Averaged over orbits 2-6, the density power peaks in
+    a wavelength band within 0.7-2 lambda_cr (the box allows only a few modes there, and
+    the wakes' spectrum is broad), is > 20x that of the same box without gravity, and
+    falls below 0.3 of the peak at 0.4 lambda_cr."""
+    from ringsim.config import BoxConfig, RunConfig
+    from ringsim.engine import Simulation
+
+    rho, tau = 900.0, 0.5
+    sigma = 4 / 3 * rho * tau
+    lam = lambda_cr(sigma)
+    side = 3 * lam
+    n = int(round(tau * side * side / math.pi))
+    centres = np.sqrt(BANDS[:-1] * BANDS[1:])
+    spectra = {}
+    for gravity in (True, False):
+        # without gravity Omega_z/Omega = 3.6 mimics the vertical pull, as in the paper
+        box = BoxConfig(omegaz=1.0 if gravity else 3.6, tau=tau, n=n, lx=side, ly=side)
+        cfg = RunConfig(box, seed=3, frames_per_orbit=200)
+        sim = Simulation(cfg)
+        if gravity:
+            solver = SelfGravity.from_settings(side, side, resolve_settings(side, side, sigma))
+            sim.acceleration = engine_acceleration(solver, sim, 1.0, rho)
+        acc = []
+        for k in range(24):  # 6 orbits, spectra over the last 4
+            for _ in range(cfg.frames_per_orbit // 4):
+                sim.step_frame()
+            if k >= 8:
+                acc.append(_density_spectrum(sim.state, side, sim.offset, lam))
+        assert sim.max_overlap_depth < 1e-9
+        total = np.sum(acc, axis=0)
+        spectra[gravity] = total[:, 0] / total[:, 1]
+    peak = int(np.argmax(spectra[True]))
+    assert 0.7 < centres[peak] < 2.0, (centres, spectra)
+    assert spectra[True][peak] > 20 * spectra[False][peak], (centres, spectra)
+    assert spectra[True][-1] < 0.3 * spectra[True][peak], (centres, spectra)

@@ -271,8 +271,9 @@ def engine_acceleration(
 
     The engine measures lengths in the particle radius unit (``length_m`` metres),
     time in 1/Omega, and masses in units of an r = 1 sphere (its ``mass`` array,
-    read from ``sim`` at every call because the engine reorders particles).  The
-    solver must have been built for the box in metres, L * length_m.
+    read from ``sim`` at every call because the engine reorders particles; so is its
+    shear offset ``sim.offset`` [r], when present).  The solver must have been built
+    for the box in metres, L * length_m.  Attach it with ``sim.acceleration = ...``.
 
     Returns
     -------
@@ -284,7 +285,11 @@ def engine_acceleration(
     acc_unit = length_m * omega * omega
 
     def acceleration(t: float, state: np.ndarray) -> np.ndarray:
-        offset = (1.5 * lx * t) % ly
+        # the engine's own shear offset when it has one (no round-off drift), else
+        # 1.5 Omega L_x t
+        offset = getattr(sim, "offset", None)
+        if offset is None:
+            offset = (1.5 * lx * t) % ly
         acc = solver.accelerations(state[:, :3] * length_m, sim.mass * unit_mass, offset * length_m)
         return acc / acc_unit
 
