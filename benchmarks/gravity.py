@@ -94,8 +94,10 @@ def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dic
     if mesh is not None:
         # the mesh's stages, timed separately (their sum is a lower bound of mesh_ms)
         s = reduce_offset(offset, solver.ly) / solver.lx
-        z0, dz, k = mesh.planes(pos[:, 2])
-        ptab, dtab, h = mesh._table(k, dz)
+        z0, dz, k, nz = mesh.planes(pos[:, 2])
+        mesh._use(nz)
+        ptab, dtab, h = mesh._table(k, dz, nz)
+        out["planes"] = nz
         acc = np.empty((pos.shape[0], 3))
         args = (solver.lx, solver.ly, s)
         out["stages_ms"] = {

@@ -38,6 +38,8 @@ RS_OVER_CELL = 1.25
 DEFAULT_NZ = 10
 DEFAULT_ORDER = 3
 DEFAULT_ZORDER = 4
+#: largest plane spacing of the default (adaptive) planes, in r_s
+DZ_MAX_OVER_RS = 0.75
 #: refuse default grids larger than this (a tiny lambda_cr from tiny masses)
 MAX_DEFAULT_CELLS = 1 << 23
 
@@ -77,11 +79,13 @@ class Settings:
     rcut: float
     order: int
     zorder: int
+    dz_max: float | None = None
 
     def describe(self) -> str:
         nx, ny, nz = self.grid
+        planes = "" if self.dz_max is None else f" (more planes if dz > {self.dz_max:.3g} m)"
         return (
-            f"grid {nx}x{ny}x{nz}, r_s = {self.rs:.4g} m, r_cut = {self.rcut:.4g} m, "
+            f"grid {nx}x{ny}x{nz}{planes}, r_s = {self.rs:.4g} m, r_cut = {self.rcut:.4g} m, "
             f"{'TSC' if self.order == 3 else 'CIC'} in-plane, "
             f"{'cubic' if self.zorder == 4 else 'linear'} in z"
         )
@@ -102,12 +106,12 @@ def resolve_settings(
 ) -> Settings:
     """Fill in the defaults that were not given.
 
-    - Nothing given: r_cut = lambda_cr / 3 (lambda_cr from ``sigma``, ``omega``),
-      r_s = r_cut / 5.5, and the smallest FFT-friendly grid with cells <= r_s / 1.5,
-      n_z = 8.
-    - ``grid`` only: r_s = 1.5 max(dx, dy), r_cut = 5.5 r_s.
-    - ``rcut`` given: r_s = r_cut / 5.5 (unless ``rs`` is given) and, without a grid,
-      cells <= r_s / 1.5.
+    - Nothing given: r_cut = lambda_cr / 4 (lambda_cr from ``sigma``, ``omega``),
+      r_s = r_cut / 4.5, and the smallest FFT-friendly grid with cells <= r_s / 1.25,
+      n_z = 10 planes at least, more when the layer is thicker than 7 x 0.75 r_s.
+    - ``grid`` only: r_s = 1.25 max(dx, dy), r_cut = 4.5 r_s; exactly n_z planes.
+    - ``rcut`` given: r_s = r_cut / 4.5 (unless ``rs`` is given) and, without a grid,
+      cells <= r_s / 1.25 with the adaptive planes.
     - variant "cut": r_cut defaults to lambda_cr and no mesh is used.
     """
     lam = lambda_cr(sigma, omega, g) if sigma > 0 else float("nan")
@@ -115,6 +119,7 @@ def resolve_settings(
         if rcut is None:
             rcut = lam
         return Settings(grid or (0, 0, 0), float(rs or rcut), float(rcut), order, zorder)
+    adaptive = grid is None
     if grid is not None and rcut is None and rs is None:
         rs = RS_OVER_CELL * max(lx / grid[0], ly / grid[1])
     if rcut is None:
@@ -131,7 +136,8 @@ def resolve_settings(
             f"grid: the default grid {grid[0]}x{grid[1]}x{grid[2]} for r_s = {rs:.3g} m "
             f"(lambda_cr = {lam:.3g} m) is too large; give the grid or rcut explicitly"
         )
-    return Settings(tuple(int(v) for v in grid), float(rs), float(rcut), order, zorder)
+    dz_max = DZ_MAX_OVER_RS * rs if adaptive else None
+    return Settings(tuple(int(v) for v in grid), float(rs), float(rcut), order, zorder, dz_max)
 
 
 class SelfGravity:
@@ -157,7 +163,9 @@ class SelfGravity:
     threads : int
         FFTW threads.
     planner : str
-        FFTW planner effort.
+        FFTW planner effort (:class:`ringsim.gravity.mesh.MeshGravity`).
+    dz_max : float, optional
+        Largest z-plane spacing [m] before planes are added (None: exactly n_z).
     """
 
     def __init__(
@@ -174,6 +182,7 @@ class SelfGravity:
         deconvolve: bool = True,
         threads: int = 1,
         planner: str = "FFTW_ESTIMATE",
+        dz_max: float | None = None,
     ) -> None:
         if variant not in VARIANTS:
             raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
@@ -190,7 +199,9 @@ class SelfGravity:
         self.mesh = (
             None
             if variant == "cut"
-            else MeshGravity(lx, ly, grid, rs, g, order, zorder, deconvolve, threads, planner)
+            else MeshGravity(
+                lx, ly, grid, rs, g, order, zorder, deconvolve, threads, planner, dz_max
+            )
         )
         self._table = kernel_table(self.rcut, self.rs, variant == "cut", N_TABLE)
         self.last_pairs = 0
@@ -205,6 +216,7 @@ class SelfGravity:
             settings.rcut,
             order=settings.order,
             zorder=settings.zorder,
+            dz_max=settings.dz_max,
             **kw,
         )
 
