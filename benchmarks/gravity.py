@@ -4,8 +4,8 @@ Kick cost: the rho = 225 kg m^-3 Fig. 1 configuration of Salo et al. (2001) (r =
 L = 583 m x 233 m, tau = 1.4, N = 15,133 particles, sigma = 840 kg m^-2): particles
 uniform in the plane, z ~ N(0, --thickness), one call of the mesh part and one of
 the pair part of ``SelfGravity`` timed separately (best of --repeat after a warm-up;
-the engine's frame restart after a kick is *not* included).  On a shared machine
-only the best-of-N times mean anything.  Force error: the
+the engine's frame restart after a kick is *not* included).  Times are best-of-N
+process CPU times (single-threaded, so equal to the wall time on a free core).  Force error: the
 200-particle contract layer (:mod:`ringsim.gravity.checks`) against the slab-Ewald
 reference at the shear offsets --offsets (fractions of L_y).
 
@@ -71,16 +71,22 @@ def fig1_layer(thickness: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]
 
 
 def _best(func, repeat: int) -> float:
+    """Best-of-``repeat`` CPU time of this process [ms].
+
+    CPU time, not wall time: on a shared machine the wall time of a 10 ms call
+    includes whatever the other processes took; the single-threaded CPU time is the
+    cost on one free core.
+    """
     best = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         func()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.process_time() - t0)
     return 1e3 * best
 
 
 def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dict:
-    """Best-of-``repeat`` wall times [ms] of the kick's parts (after a warm-up call)."""
+    """Best-of-``repeat`` CPU times [ms] of the kick's parts (after a warm-up call)."""
     pos = solver.in_box(pos, offset)
     solver.accelerations(pos, mass, offset)  # compile and warm up
     out = {

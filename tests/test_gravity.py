@@ -503,3 +503,14 @@ def test_wakes_at_the_toomre_wavelength():
     assert 0.7 < centres[peak] < 2.0, (centres, spectra)
     assert spectra[True][peak] > 20 * spectra[False][peak], (centres, spectra)
     assert spectra[True][-1] < 0.3 * spectra[True][peak], (centres, spectra)
+
+
+def test_accuracy_contract_thick_layer_adds_planes():
+    """A layer with z rms 6 m: the default planes multiply and the contract still holds."""
+    pos, m = contract_layer(9)
+    pos[:, 2] *= 6.0 / 2.5
+    solver = default_solver(m.sum() / (LX * LY))
+    assert solver.mesh.planes(pos[:, 2])[3] > solver.mesh.grid[2]
+    off = 0.4999 * LY
+    e = force_errors(solver.accelerations(pos, m, off), exact_accelerations(pos, m, LX, LY, off), m)
+    assert e["rms"] <= 0.01 and e["worst"] <= 0.05

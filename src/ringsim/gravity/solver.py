@@ -45,16 +45,20 @@ MAX_DEFAULT_CELLS = 1 << 23
 
 
 def fft_size(n: float) -> int:
-    """Smallest even integer >= n whose prime factors are 2, 3 and 5 (FFT friendly)."""
+    """Smallest integer >= n of the form 2^a c, a >= 1, c in {1, 3, 5} (FFT friendly).
+
+    Sizes with several odd factors (240 = 2^4 3 5, 90 = 2 3^2 5) plan worse under
+    FFTW_ESTIMATE: 256 x 96 transforms faster than 240 x 90.
+    """
     m = max(4, int(math.ceil(n)))
     while True:
-        if m % 2 == 0:
-            k = m
-            for p in (2, 3, 5):
-                while k % p == 0:
-                    k //= p
-            if k == 1:
-                return m
+        k = m
+        a = 0
+        while k % 2 == 0:
+            k //= 2
+            a += 1
+        if a >= 1 and k in (1, 3, 5):
+            return m
         m += 1
 
 
