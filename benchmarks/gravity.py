@@ -184,10 +184,12 @@ def main(argv: list[str] | None = None) -> int:
         )
         print(f"{name:>9}: {st.describe()}")
         print(f"          {errs}")
+        planes = f", {row['planes']} z planes" if "planes" in row else ""
         print(
             f"          kick: mesh {row['mesh_ms']:.1f} ms + pairs {row['pairs_ms']:.1f} ms"
             f" + wrap {row['wrap_ms']:.1f} ms = {row['total_ms']:.1f} ms"
-            f" ({row['pairs_per_particle']:.0f} partners/particle)"
+            f" ({row['pairs_per_particle']:.0f} partners/particle"
+            f"{planes})"
         )
         if "stages_ms" in row:
             print(

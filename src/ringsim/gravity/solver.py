@@ -35,7 +35,7 @@ METHODS = ("mesh", "ewald")
 DEFAULT_RCUT_OVER_LAMBDA = 0.25
 RCUT_OVER_RS = 4.5
 RS_OVER_CELL = 1.25
-DEFAULT_NZ = 10
+DEFAULT_NZ = 8
 DEFAULT_ORDER = 3
 DEFAULT_ZORDER = 4
 #: largest plane spacing of the default (adaptive) planes, in r_s
@@ -112,7 +112,7 @@ def resolve_settings(
 
     - Nothing given: r_cut = lambda_cr / 4 (lambda_cr from ``sigma``, ``omega``),
       r_s = r_cut / 4.5, and the smallest FFT-friendly grid with cells <= r_s / 1.25,
-      n_z = 10 planes at least, more when the layer is thicker than 7 x 0.75 r_s.
+      n_z = 8 planes at least, more when the layer is thicker than 5 x 0.75 r_s.
     - ``grid`` only: r_s = 1.25 max(dx, dy), r_cut = 4.5 r_s; exactly n_z planes.
     - ``rcut`` given: r_s = r_cut / 4.5 (unless ``rs`` is given) and, without a grid,
       cells <= r_s / 1.25 with the adaptive planes.
