@@ -4,8 +4,8 @@ Kick cost: the rho = 225 kg m^-3 Fig. 1 configuration of Salo et al. (2001) (r =
 L = 583 m x 233 m, tau = 1.4, N = 15,133 particles, sigma = 840 kg m^-2): particles
 uniform in the plane, z ~ N(0, --thickness), one call of the mesh part and one of
 the pair part of ``SelfGravity`` timed separately (best of --repeat after a warm-up;
-the engine's frame restart after a kick is *not* included).  On a shared machine
-only the best-of-N times mean anything.  Force error: the
+the engine's frame restart after a kick is *not* included).  Times are best-of-N
+process CPU times (single-threaded, so equal to the wall time on a free core).  Force error: the
 200-particle contract layer (:mod:`ringsim.gravity.checks`) against the slab-Ewald
 reference at the shear offsets --offsets (fractions of L_y).
 
@@ -71,16 +71,22 @@ def fig1_layer(thickness: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]
 
 
 def _best(func, repeat: int) -> float:
+    """Best-of-``repeat`` CPU time of this process [ms].
+
+    CPU time, not wall time: on a shared machine the wall time of a 10 ms call
+    includes whatever the other processes took; the single-threaded CPU time is the
+    cost on one free core.
+    """
     best = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         func()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.process_time() - t0)
     return 1e3 * best
 
 
 def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dict:
-    """Best-of-``repeat`` wall times [ms] of the kick's parts (after a warm-up call)."""
+    """Best-of-``repeat`` CPU times [ms] of the kick's parts (after a warm-up call)."""
     pos = solver.in_box(pos, offset)
     solver.accelerations(pos, mass, offset)  # compile and warm up
     out = {
@@ -94,8 +100,10 @@ def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dic
     if mesh is not None:
         # the mesh's stages, timed separately (their sum is a lower bound of mesh_ms)
         s = reduce_offset(offset, solver.ly) / solver.lx
-        z0, dz, k = mesh.planes(pos[:, 2])
-        ptab, dtab, h = mesh._table(k, dz)
+        z0, dz, k, nz = mesh.planes(pos[:, 2])
+        mesh._use(nz)
+        ptab, dtab, h = mesh._table(k, dz, nz)
+        out["planes"] = nz
         acc = np.empty((pos.shape[0], 3))
         args = (solver.lx, solver.ly, s)
         out["stages_ms"] = {
@@ -176,10 +184,12 @@ def main(argv: list[str] | None = None) -> int:
         )
         print(f"{name:>9}: {st.describe()}")
         print(f"          {errs}")
+        planes = f", {row['planes']} z planes" if "planes" in row else ""
         print(
             f"          kick: mesh {row['mesh_ms']:.1f} ms + pairs {row['pairs_ms']:.1f} ms"
             f" + wrap {row['wrap_ms']:.1f} ms = {row['total_ms']:.1f} ms"
-            f" ({row['pairs_per_particle']:.0f} partners/particle)"
+            f" ({row['pairs_per_particle']:.0f} partners/particle"
+            f"{planes})"
         )
         if "stages_ms" in row:
             print(
