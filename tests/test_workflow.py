@@ -169,6 +169,15 @@ def test_full_config_is_the_paper_grid():
     assert set(ci["table1"]["tau"]) <= set(ci["steady"]["tau"])
 
 
+def test_reduced_config_labels_say_what_it_runs():
+    ci = load_config("ci")
+    n_tau = len(ci["steady"]["tau"])
+    assert f"{n_tau} tau" in ci["run_label"], ci["run_label"]
+    assert f"N={ci['steady']['n']}" in ci["run_label"]
+    header = CONFIGS["ci"].read_text().split("run_label:")[0]
+    assert "every rule" in header.lower() and "only the steady" not in header.lower()
+
+
 def test_single_product_target(tmp_path):
     res = snakemake(
         tmp_path,
