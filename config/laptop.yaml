@@ -68,13 +68,14 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
-# Self-gravity (docs §6.2): the paper's box (10 x 4 lambda_cr = 585 m x 234 m), 50 orbits
-# after the seed (the paper's Fig. 1 time), N = 15,253 (rho = 225) to 60,670 (rho = 450).
+# Self-gravity (docs §6.2): a quarter of the paper's box (5 x 2 lambda_cr = 293 m x 117 m;
+# the paper's 10 x 4 lambda_cr is in config/config.yaml), 50 orbits after the seed (the
+# paper's Fig. 1 time); N = 3,813 (rho = 225) to 15,168 (rho = 450).
 selfgravity:
   tau: 1.4
   r_rho: 450
-  lx_lambda: 10
-  ly_lambda: 4
+  lx_lambda: 5
+  ly_lambda: 2
   relax: 5
   orbits: 50
   seed: 1
