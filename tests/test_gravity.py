@@ -514,3 +514,11 @@ def test_accuracy_contract_thick_layer_adds_planes():
     off = 0.4999 * LY
     e = force_errors(solver.accelerations(pos, m, off), exact_accelerations(pos, m, LX, LY, off), m)
     assert e["rms"] <= 0.01 and e["worst"] <= 0.05
+
+
+def test_positions_far_outside_the_box_are_refused():
+    pos, m = contract_layer(1, n=10)
+    solver = default_solver()
+    pos[3, 0] += 2.2 * LX
+    with pytest.raises(ValueError, match="within one box"):
+        solver.accelerations(pos, m, 0.0)

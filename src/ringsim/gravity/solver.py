@@ -225,9 +225,17 @@ class SelfGravity:
         )
 
     def in_box(self, pos: np.ndarray, offset: float) -> np.ndarray:
-        """Copy of ``pos`` (N, 3) wrapped into the box with the boundary module's images."""
+        """Copy of ``pos`` (N, 3) wrapped into the box with the boundary module's images.
+
+        x may be up to one box length outside [-L_x/2, L_x/2) (the engine never
+        leaves it by more); y may be anywhere.
+        """
         state = np.zeros((pos.shape[0], 6))
         state[:, :3] = pos
+        if not np.all((state[:, 0] >= -1.5 * self.lx) & (state[:, 0] < 1.5 * self.lx)):
+            raise ValueError(
+                f"positions: x must lie within one box of [-lx/2, lx/2) = +-{0.5 * self.lx:g}"
+            )
         wrap_state(state, self.lx, self.ly, reduce_offset(offset, self.ly) % self.ly)
         return np.ascontiguousarray(state[:, :3])
 
