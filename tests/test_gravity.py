@@ -415,6 +415,12 @@ def test_cli_forces_matches_the_api_and_rejects_bad_input(tmp_path):
     assert res.returncode == 0, res.stderr
     ref = np.loadtxt(ew, delimiter=",", skiprows=1)
     assert force_errors(got, ref, m)["rms"] < 0.01
+    vert = tmp_path / "vertical.csv"
+    res = run_cli(str(src), *common, "--variant", "vertical", "--out", str(vert), cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    v = np.loadtxt(vert, delimiter=",", skiprows=1)
+    assert np.all(v[:, :2] == 0.0)
+    np.testing.assert_allclose(v[:, 2], got[:, 2], rtol=1e-12, atol=1e-14 * abs(got).max())
 
     bad = tmp_path / "bad.csv"
     bad.write_text("x,y,m\n1,2,3\n")

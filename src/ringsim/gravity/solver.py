@@ -30,7 +30,7 @@ from ringsim.kernels.boundary import wrap_state
 VARIANTS = ("full", "vertical", "cut")
 METHODS = ("mesh", "ewald")
 
-#: production defaults (benchmarks/README.md, "Self-gravity solver"): r_cut in lambda_cr,
+#: production defaults (README.md, "Self-gravity solver"): r_cut in lambda_cr,
 #: r_s = r_cut / RCUT_OVER_RS, in-plane cells <= r_s / RS_OVER_CELL, n_z planes
 DEFAULT_RCUT_OVER_LAMBDA = 0.25
 RCUT_OVER_RS = 4.5
@@ -130,16 +130,19 @@ def resolve_settings(
         rcut = RCUT_OVER_RS * rs if rs is not None else DEFAULT_RCUT_OVER_LAMBDA * lam
     if rs is None:
         rs = rcut / RCUT_OVER_RS
+    if not (math.isfinite(rcut) and rcut > 0 and math.isfinite(rs) and rs > 0):
+        raise ValueError(
+            f"rcut and rs must be positive (lambda_cr = {lam:.3g} m from sigma = {sigma:.3g}"
+            f" kg/m^2), got rcut={rcut:.3g}, rs={rs:.3g}"
+        )
     if grid is None:
         cell = rs / RS_OVER_CELL
+        if lx * ly / cell**2 * DEFAULT_NZ > MAX_DEFAULT_CELLS:
+            raise ValueError(
+                f"grid: the default grid for r_s = {rs:.3g} m (lambda_cr = {lam:.3g} m) "
+                f"would have more than {MAX_DEFAULT_CELLS} cells; give the grid or rcut"
+            )
         grid = (fft_size(lx / cell), fft_size(ly / cell), DEFAULT_NZ)
-    if not (math.isfinite(rcut) and rcut > 0 and rs > 0):
-        raise ValueError(f"rcut and rs must be positive, got rcut={rcut}, rs={rs}")
-    if grid[0] * grid[1] * grid[2] > MAX_DEFAULT_CELLS:
-        raise ValueError(
-            f"grid: the default grid {grid[0]}x{grid[1]}x{grid[2]} for r_s = {rs:.3g} m "
-            f"(lambda_cr = {lam:.3g} m) is too large; give the grid or rcut explicitly"
-        )
     dz_max = DZ_MAX_OVER_RS * rs if adaptive else None
     return Settings(tuple(int(v) for v in grid), float(rs), float(rcut), order, zorder, dz_max)
 
