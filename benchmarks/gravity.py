@@ -150,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     paper = {"grid": (256, 64, 8), "rcut": lam / 5.0}
     cases = {
         "default": resolve_settings(lx, ly, CONTRACT_SIGMA),
-        # the paper's grid and cutoff; r_s = r_cut / 5.5 as in notes/selfgravity.md 10
+        # the paper's grid and cutoff; r_s = r_cut / 5.5 as in docs/gravity.md §7
         "paper": resolve_settings(lx, ly, CONTRACT_SIGMA, rs=paper["rcut"] / 5.5, **paper),
         "paper-cic": resolve_settings(
             lx, ly, CONTRACT_SIGMA, rs=paper["rcut"] / 5.5, order=2, zorder=2, **paper

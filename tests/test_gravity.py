@@ -44,7 +44,7 @@ def default_solver(sigma: float = CONTRACT_SIGMA, **kw) -> SelfGravity:
 
 
 def test_physical_helpers():
-    # SPEC 6.2: lambda_cr = 58.3 m for sigma = 840 kg/m^2 (58.5 with G = 6.674e-11)
+    # docs §6.2: lambda_cr = 58.3 m for sigma = 840 kg/m^2 (58.5 with G = 6.674e-11)
     assert lambda_cr(840.0) == pytest.approx(58.3, rel=5e-3)
     par = particle_parameters(225.0, 1.4, 450.0, 583.0, 233.0)
     assert par["radius"] == pytest.approx(2.0)
@@ -80,7 +80,7 @@ def test_special_functions():
 
 
 def test_ewald_reference_value_and_split_independence():
-    """The worked example of notes/selfgravity.md section 7 (G = m = 1)."""
+    """A worked example (docs/gravity.md §9) (G = m = 1)."""
     pos = np.array([[0.31, -0.22, 0.13], [0.0, 0.0, 0.0]])
     m = np.array([0.0, 1.0])
     a = [ewald_accelerations(pos, m, 2.0, 1.0, 0.37, 1.0, re)[0] for re in (0.1, 0.15, 0.25, 0.4)]

@@ -1,7 +1,7 @@
 """Self-gravity of the sheared ring patch: FFT mesh + pairs (Gaussian split).
 
 See :mod:`ringsim.gravity.solver` (the solver and its defaults),
-:mod:`ringsim.gravity.ewald` (the exact reference) and ``notes/selfgravity.md``.
+:mod:`ringsim.gravity.ewald` (the exact reference) and ``docs/gravity.md``.
 """
 
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, particle_parameters, toomre_q

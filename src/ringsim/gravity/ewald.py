@@ -2,7 +2,7 @@
 
 Sources at r_j have images at r_j + p a1 + q a2 with a1 = (L_x, -D, 0) and
 a2 = (0, L_y, 0) (D the shear offset); the box is periodic in the plane and isolated
-in z.  The acceleration of particle i is (notes/selfgravity.md, section 7), with
+in z.  The acceleration of particle i is (docs/gravity.md §5), with
 d = r_i - r_j, A = L_x L_y and the reciprocal vectors K = (2 pi p / L_x + (D/L_x) K_y,
 2 pi q / L_y),
 

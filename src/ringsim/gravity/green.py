@@ -3,7 +3,7 @@
 For an in-plane grid mode kappa = (kappa_x, kappa_y) at shear slope s the physical
 wavevector is K = (kappa_x + s kappa_y, kappa_y).  With plane surface densities
 sigma_l (Fourier coefficients) the long-range accelerations on plane k are
-(notes/selfgravity.md, section 2 step 4; :mod:`ringsim.gravity.special`)
+(docs/gravity.md §3; :mod:`ringsim.gravity.special`)
 
     a_x = i (K_x / K) G pi sum_l P(K, |z_k - z_l|) sigma_l,   a_y likewise with K_y,
     a_z = G pi sum_l sign(z_k - z_l) D(K, |z_k - z_l|) sigma_l,

@@ -1,6 +1,6 @@
 """Physical parameters of a self-gravitating ring patch (SI units).
 
-Conventions (SPEC sections 1 and 6.2): Omega = 1.945e-4 s^-1 (100,000 km from
+Conventions (docs §1 and §6.2): Omega = 1.945e-4 s^-1 (100,000 km from
 Saturn), identical spheres of radius r and internal density rho.
 """
 
@@ -10,7 +10,7 @@ import math
 
 #: gravitational constant [m^3 kg^-1 s^-2]
 G_SI = 6.674e-11
-#: orbital frequency at 100,000 km from Saturn [s^-1] (SPEC section 1)
+#: orbital frequency at 100,000 km from Saturn [s^-1] (docs §1)
 OMEGA_SATURN = 1.945e-4
 
 

@@ -12,7 +12,7 @@ vertical separation zeta, is built from
     P(K, zeta) = exp(K zeta) erfc(a + b) + exp(-K zeta) erfc(a - b),
     D(K, zeta) = exp(K zeta) erfc(a + b) - exp(-K zeta) erfc(a - b),
 
-with a = K r_s, b = zeta / (2 r_s), zeta >= 0 (notes/selfgravity.md, section 2 step 4):
+with a = K r_s, b = zeta / (2 r_s), zeta >= 0 (docs/gravity.md §3):
 the Green's function is G_L = -G pi P / K and its zeta-derivative -G pi D.  The first
 term is evaluated as exp(-a^2 - b^2) erfcx(a + b) so that it cannot overflow.
 """
