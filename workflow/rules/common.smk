@@ -341,12 +341,15 @@ def sg_orbits(wildcards):
     return SG_ORBITS[key]
 
 
-def sg_all_analyses():
+def sg_all_analyses(pattern=SG_ANALYSIS):
     """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
     keys = sorted(SG_ORBITS)
-    return [
-        SG_ANALYSIS.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys
-    ]
+    return [pattern.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys]
+
+
+def sg_all_runs():
+    """Every self-gravity run the config asks for (in the order of sg_all_analyses)."""
+    return sg_all_analyses(SG_RUN)
 
 
 def fig05_analyses():

@@ -118,7 +118,7 @@ rule fig04a:
 rule selfgravity_summary:
     input:
         analyses=sg_all_analyses(),
-        runs=[a.replace("/analysis/", "/runs/") for a in sg_all_analyses()],
+        runs=sg_all_runs(),
         script=script("selfgravity_summary.py"),
         helpers=script("_common.py"),
     output:
