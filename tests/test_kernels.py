@@ -190,3 +190,22 @@ def test_heap_orders_events():
         heap_update(heap, where, key, i)
         assert key[heap[0]] == key.min()
         assert np.all(heap[where] == np.arange(200))
+
+
+def test_event_queue_orders_events_by_time_then_id():
+    from ringsim.kernels.heap import queue_build, queue_update
+
+    rng = np.random.default_rng(3)
+    n = 203
+    key = rng.uniform(size=n)
+    key[::7] = math.inf
+    key[::11] = 0.5  # ties
+    qtime, qid, where = np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    queue_build(qtime, qid, where, key)
+    for _ in range(2000):
+        first = min(range(n), key=lambda i: (key[i], i))
+        assert qid[0] == first and qtime[0] == key[first]
+        assert np.all(qid[where] == np.arange(n)) and np.all(qtime[where] == key)
+        i = int(rng.integers(n))
+        key[i] = rng.choice([rng.uniform(), math.inf, 0.5])
+        queue_update(qtime, qid, where, i, key[i])

@@ -21,11 +21,22 @@ import numpy as np
 from numba import njit
 
 from ringsim.config import TWO_PI, RunConfig
-from ringsim.kernels.boundary import advance_offset, minimal_image, wrap_state
-from ringsim.kernels.frame import DIAG_MAX_OVERLAP, DIAG_SPLITS, N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.boundary import advance_offset, minimal_image, shear_velocity, wrap_state
+from ringsim.kernels.frame import advance_frame
+from ringsim.kernels.layout import (
+    DIAG_IMPACTS,
+    DIAG_MAX_IMPACT_DEPTH,
+    DIAG_MAX_OVERLAP,
+    DIAG_NAMES,
+    DIAG_OVERLAP_PAIRS,
+    DIAG_SPLITS,
+    N_COLL,
+    N_DIAG,
+    N_LOC,
+)
 from ringsim.kernels.neighbours import STATUS_FRAME_TOO_LONG, STATUS_OK
 from ringsim.kernels.restitution import law_parameters
-from ringsim.kernels.sampling import N_LOC, sample_local
+from ringsim.kernels.sampling import sample_local
 
 Acceleration = Callable[[float, np.ndarray], np.ndarray]
 
@@ -129,7 +140,7 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     weight = mass / mass.sum()
     state[:, 2] -= weight @ state[:, 2]
     state[:, 3:] -= weight @ state[:, 3:]
-    state[:, 4] += -1.5 * state[:, 0]
+    state[:, 4] += shear_velocity(state[:, 0])
     return state, radius, mass
 
 
@@ -331,26 +342,14 @@ class Simulation:
     # ---- diagnostics -------------------------------------------------------------
     @property
     def n_impacts(self) -> int:
-        return int(self.diag[2])
+        return int(self.diag[DIAG_IMPACTS])
 
     @property
     def max_overlap_depth(self) -> float:
-        return float(max(self.diag[DIAG_MAX_OVERLAP], self.diag[8]))
+        return float(max(self.diag[DIAG_MAX_OVERLAP], self.diag[DIAG_MAX_IMPACT_DEPTH]))
 
     def diagnostics(self) -> dict[str, float]:
-        names = [
-            "overlap_pairs",
-            "max_overlap_depth_frames",
-            "n_impacts",
-            "stale_events",
-            "root_iterations",
-            "rechecks",
-            "list_extensions",
-            "predictions",
-            "max_impact_depth",
-            "frame_splits",
-        ]
-        return {k: float(v) for k, v in zip(names, self.diag, strict=True)}
+        return {k: float(v) for k, v in zip(DIAG_NAMES, self.diag, strict=True)}
 
     # ---- checkpointing -----------------------------------------------------------
     def snapshot(self) -> dict[str, np.ndarray]:
@@ -418,7 +417,7 @@ def print_progress_every(seconds: float = 10.0, stream=sys.stderr) -> Callable[[
             rate = sim.n_impacts / max(sim.wall_time, 1e-9)
             print(
                 f"[ringsim] t = {sim.orbits:8.2f} orbits  impacts = {sim.n_impacts:,}  "
-                f"({rate:,.0f}/s)  overlaps = {int(sim.diag[0])}",
+                f"({rate:,.0f}/s)  overlaps = {int(sim.diag[DIAG_OVERLAP_PAIRS])}",
                 file=stream,
                 flush=True,
             )

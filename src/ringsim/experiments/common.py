@@ -14,48 +14,7 @@ import xarray as xr
 from ringsim.config import TWO_PI, BoxConfig, RunConfig
 from ringsim.engine import Simulation, print_progress_every
 from ringsim.io import load_checkpoint, provenance, save_checkpoint, write_netcdf
-from ringsim.kernels.frame import N_COLL
-from ringsim.kernels.sampling import N_LOC
-
-LOC_COLUMNS = [
-    "count",
-    "area",
-    "c_x",
-    "c_y",
-    "c_z",
-    "cc_xx",
-    "cc_yy",
-    "cc_zz",
-    "cc_xy",
-    "cc_xz",
-    "cc_yz",
-    "c2c_x",
-    "c2c_y",
-    "c2c_z",
-    "z",
-    "z2",
-    "mass",
-    "z_cz",
-    "z2_cx",
-]
-COLL_COLUMNS = [
-    "impacts",
-    "pnl_xx",
-    "pnl_xy",
-    "pnl_xz",
-    "pnl_yx",
-    "pnl_yy",
-    "pnl_yz",
-    "pnl_zx",
-    "pnl_zy",
-    "pnl_zz",
-    "e_loss",
-    "qnl_x",
-    "qnl_y",
-    "qnl_z",
-    "eps_sum",
-]
-assert len(LOC_COLUMNS) == N_LOC and len(COLL_COLUMNS) == N_COLL
+from ringsim.kernels.layout import COLL_COLUMNS, DIAG_OVERLAP_PAIRS, LOC_COLUMNS, N_COLL, N_LOC
 
 
 def positive_float(text: str) -> float:
@@ -275,7 +234,11 @@ def add_fit_results(ds: xr.Dataset, fit: dict, names: dict) -> xr.Dataset:
 def run_diagnostics(sim: Simulation) -> dict:
     """Overlap and wall-time scalars of a finished run, ``{name: (value, units, long_name)}``."""
     return {
-        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
+        "overlap_count": (
+            sim.diag[DIAG_OVERLAP_PAIRS],
+            "1",
+            "pairs found overlapping at frame starts",
+        ),
         "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
         "wall_time_total_s": (sim.wall_time, "s", "wall time of the run"),
     }

@@ -48,6 +48,7 @@ from ringsim.experiments.common import (
     run_attributes,
     runner_options,
 )
+from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_OVERLAP_PAIRS
 from ringsim.kernels.sampling import LOC_AREA, LOC_C, LOC_CC, LOC_COUNT, LOC_Z2
 
 #: r Omega in m/s for r = 1 m at Saturn's A/B ring (Omega = 1.945e-4 s^-1)
@@ -345,8 +346,13 @@ def _dataset(
         "relax": ((), relax, "orbit", "orbits of relaxation before the seed"),
         "orbits": ((), orbits, "orbit", "orbits recorded after the seed"),
         "seed": ((), cfg.seed, "1", "random seed (initial state and seed phases)"),
-        "overlap_count": ((), sim.diag[0], "1", "pairs found overlapping at frame starts"),
-        "n_impacts_total": ((), sim.diag[2], "1", "impacts in the whole run"),
+        "overlap_count": (
+            (),
+            sim.diag[DIAG_OVERLAP_PAIRS],
+            "1",
+            "pairs found overlapping at frame starts",
+        ),
+        "n_impacts_total": ((), sim.diag[DIAG_IMPACTS], "1", "impacts in the whole run"),
         "wall_time_total_s": ((), sim.wall_time, "s", "wall time of the whole run"),
     }
     for name, (dims, value, units, long_name) in add.items():

@@ -25,6 +25,7 @@ from ringsim.experiments.common import (
     run_config_from_args,
 )
 from ringsim.io import provenance, read_netcdf, write_netcdf
+from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_OVERLAP_PAIRS
 from ringsim.measure import STEADY_VARIABLES, steady_state, temperature_series
 
 DEFAULT_BLOCK_ORBITS = 2.0
@@ -141,10 +142,14 @@ def _run(
         "n": (cfg.box.n, "1", "number of particles"),
         "seed": (cfg.seed, "1", "random seed"),
         "orbits": (orbits, "orbit", "orbits averaged"),
-        "overlap_count": (sim.diag[0], "1", "pairs found overlapping at frame starts"),
+        "overlap_count": (
+            sim.diag[DIAG_OVERLAP_PAIRS],
+            "1",
+            "pairs found overlapping at frame starts",
+        ),
         "max_overlap_depth": (sim.max_overlap_depth, "r", "deepest overlap seen"),
         "n_impacts": (impacts_window, "1", "impacts in the averaging window"),
-        "n_impacts_total": (sim.diag[2], "1", "impacts in the whole run"),
+        "n_impacts_total": (sim.diag[DIAG_IMPACTS], "1", "impacts in the whole run"),
         "wall_time_s": (wall_window, "s", "wall time of the averaging window"),
         "wall_time_total_s": (sim.wall_time, "s", "wall time of the whole run"),
     }

@@ -13,11 +13,36 @@ import math
 
 from numba import njit
 
+#: Keplerian shear rate q = -dln Omega/dln r: the mean flow is v_y = -q Omega x
+SHEAR_RATE = 1.5
+
 
 @njit(cache=True, inline="always")
 def shear_speed(lx):
     """Velocity jump 1.5 Omega Lx between the two radial edges [r Omega]."""
-    return 1.5 * lx
+    return SHEAR_RATE * lx
+
+
+@njit(cache=True, inline="always")
+def shear_velocity(x):
+    """Azimuthal velocity -1.5 Omega x of the mean shear flow at radius x [r Omega]."""
+    return -SHEAR_RATE * x
+
+
+@njit(cache=True, inline="always")
+def pair_shrink(h):
+    """Factor 1 - 1.5 Omega h by which shear can shorten a pair separation within h.
+
+    Two guiding centres a distance d0 apart separate azimuthally at up to 1.5 Omega d0,
+    so their distance stays above d0 (1 - 1.5 Omega h) over a frame of length h.
+    """
+    return 1.0 - SHEAR_RATE * h
+
+
+@njit(cache=True, inline="always")
+def image_y_drift(n, lx, s):
+    """Azimuthal displacement -1.5 Omega n Lx s of radial image ``n`` after time s [r]."""
+    return -SHEAR_RATE * n * lx * s
 
 
 @njit(cache=True, inline="always")

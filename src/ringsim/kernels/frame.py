@@ -1,29 +1,61 @@
 """The event loop over one frame: every impact located in time and taken in order.
 
-Per frame (length h): allowances and neighbour lists are built at frame time 0; each
-particle's earliest contact with its listed partners is predicted and kept in an
-indexed heap; events are popped in time order.  A popped event whose partner has
-had an impact since the prediction is re-predicted (not dropped).  After an impact
-only the two partners are re-predicted; other particles whose events named them
-find out through the partner's impact counter.  States are stored as frame-start
-reference states (:mod:`ringsim.kernels.hill`), so particles are never advanced one
-by one; at frame end everybody is brought to time h.
+Per frame (length h), :func:`start_frame` builds allowances and neighbour lists at
+frame time 0, predicts each particle's earliest contact with its listed partners
+and puts it into the event queue; :func:`advance_frame` then pops events in time
+order.  A popped event whose partner has had an impact since the prediction is
+re-predicted (not dropped).  After an impact only the two partners are
+re-predicted; other particles whose events named them find out through the
+partner's impact counter.  States are stored as frame-start reference states
+(:mod:`ringsim.kernels.hill`), so particles are never advanced one by one; at frame
+end everybody is brought to time h.
+
+Everything a kernel touches is passed in a few named bundles (numba named tuples,
+free at run time): :class:`Box` (geometry of the frame), :class:`Clock` (a frame
+time with its trigonometric factors), :class:`Lists` (neighbour lists),
+:class:`Events` (per-particle predictions) and :class:`Frame` (what
+:func:`start_frame` sets up).
 
 Collisional sums per radial zone (contact midpoint) are accumulated into
-``coll[zone, :]`` with the columns ``COLL_*``.
+``coll[zone, :]`` with the columns ``COLL_*`` of :mod:`ringsim.kernels.layout`.
 """
 
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
-from ringsim.kernels.boundary import image_shift, minimal_image
-from ringsim.kernels.heap import heap_build, heap_update
-from ringsim.kernels.hill import acceleration_bound, kick_reference_shift_trig, propagate_trig
+from ringsim.kernels.boundary import image_shift, image_y_drift, minimal_image, shear_velocity
+from ringsim.kernels.heap import queue_build, queue_update
+from ringsim.kernels.hill import (
+    acceleration_bound,
+    kick_reference_shift_trig,
+    propagate_trig,
+    relative_acceleration_bound_sq,
+)
 from ringsim.kernels.impact import resolve_impact
+from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's old home)
+    COLL_ELOSS,
+    COLL_EPS,
+    COLL_IMPACTS,
+    COLL_PNL,
+    COLL_QNL,
+    DIAG_EXTENSIONS,
+    DIAG_IMPACTS,
+    DIAG_MAX_IMPACT_DEPTH,
+    DIAG_MAX_OVERLAP,
+    DIAG_OVERLAP_PAIRS,
+    DIAG_PREDICTIONS,
+    DIAG_RECHECK,
+    DIAG_ROOT_ITER,
+    DIAG_SPLITS,
+    DIAG_STALE,
+    N_COLL,
+    N_DIAG,
+)
 from ringsim.kernels.neighbours import (
     STATUS_FRAME_TOO_LONG,
     STATUS_OK,
@@ -32,43 +64,47 @@ from ringsim.kernels.neighbours import (
     frame_allowance,
     search_neighbours,
 )
-from ringsim.kernels.predict import CONTACT_TOLERANCE, predict_contact_time
+from ringsim.kernels.predict import CONTACT_TOLERANCE, contact_time, no_contact_within
 from ringsim.kernels.restitution import restitution_coefficient
-
-# columns of the collisional zone accumulator
-COLL_IMPACTS = 0
-COLL_PNL = 1  # 9 columns: sum R_a dv2_b (a, b in x, y, z; row-major)
-COLL_ELOSS = 10  # sum of the energy lost per unit mean mass
-COLL_QNL = 11  # 3 columns: sum R_a dE^s_2 (transported energy)
-COLL_EPS = 14  # sum of eps_n (mean restitution coefficient)
-N_COLL = 15
-
-# diagnostics counters
-DIAG_OVERLAP_PAIRS = 0
-DIAG_MAX_OVERLAP = 1
-DIAG_IMPACTS = 2
-DIAG_STALE = 3
-DIAG_ROOT_ITER = 4
-DIAG_RECHECK = 5
-DIAG_EXTENSIONS = 6
-DIAG_PREDICTIONS = 7
-DIAG_MAX_IMPACT_DEPTH = 8
-DIAG_SPLITS = 9
-N_DIAG = 10
 
 #: accepted contact at an event: gap below this (a few times the predictor tolerance)
 ACCEPT_GAP = 4.0 * CONTACT_TOLERANCE
 #: allowance growth factor when an impact exceeds a particle's allowance
 ALLOWANCE_GROWTH = 1.5
 
+#: geometry of a frame: box sides [r], shear offset at frame start [r], Omega_z/Omega
+Box = namedtuple("Box", ["lx", "ly", "offset0", "omegaz"])
+#: a frame time s with cos s, sin s, cos(Omega_z s), sin(Omega_z s)
+Clock = namedtuple("Clock", ["s", "c", "sn", "cz", "sz"])
+#: neighbour lists: partner ids (N, cap), their radial images (N, cap), lengths (N,)
+Lists = namedtuple("Lists", ["nb", "nbimg", "nbcount"])
+#: per particle: predicted event time, partner, partner's image, partner's impact
+#: count at prediction time, and the particle's own impact count in this frame
+Events = namedtuple("Events", ["time", "partner", "img", "pcount", "count"])
+#: the cell grid of the frame-start positions (see neighbours.build_cells)
+Grid = namedtuple("Grid", ["start", "order", "ncx", "ncy"])
+#: the event queue (heap.queue_build): keys and ids in the slots, slot of each id
+Queue = namedtuple("Queue", ["time", "id", "where"])
+#: what start_frame sets up: frame-start positions, allowances and their bounds, grid,
+#: first predictions and the queue
+Frame = namedtuple(
+    "Frame", ["r0", "allowance", "radius_max", "max_allowance", "grid", "events", "queue"]
+)
+
 
 @njit(cache=True, inline="always")
-def _relative_reference(ref, i, j, n, lx, ly, offset0):
+def clock_at(s, omegaz):
+    """The :class:`Clock` of frame time s."""
+    return Clock(s, math.cos(s), math.sin(s), math.cos(omegaz * s), math.sin(omegaz * s))
+
+
+@njit(cache=True, inline="always")
+def _relative_reference(ref, i, j, n, box):
     """Reference state of (image n of j) minus i, minimal image in y."""
-    dxs, dys, dvs = image_shift(n, lx, offset0)
+    dxs, dys, dvs = image_shift(n, box.lx, box.offset0)
     return (
         ref[j, 0] + dxs - ref[i, 0],
-        minimal_image(ref[j, 1] + dys - ref[i, 1], ly),
+        minimal_image(ref[j, 1] + dys - ref[i, 1], box.ly),
         ref[j, 2] - ref[i, 2],
         ref[j, 3] - ref[i, 3],
         ref[j, 4] + dvs - ref[i, 4],
@@ -77,94 +113,76 @@ def _relative_reference(ref, i, j, n, lx, ly, offset0):
 
 
 @njit(cache=True)
-def predict_particle(
-    i,
-    s,
-    c0,
-    sn0,
-    cz0,
-    sz0,
-    h,
-    ref,
-    radius,
-    nb,
-    nbimg,
-    nbcount,
-    lx,
-    ly,
-    offset0,
-    omegaz,
-    ev_time,
-    ev_partner,
-    ev_img,
-    ev_pcount,
-    count,
-    diag,
-):
-    """Predict particle i's earliest contact in [s, h) over its neighbour list.
+def predict_particle(i, clk, h, ref, radius, lists, box, ev):
+    """Predict particle i's earliest contact in [clk.s, h) over its neighbour list.
 
-    (c0, sn0, cz0, sz0) are cos s, sin s, cos(Omega_z s), sin(Omega_z s).
+    Writes the event into ``ev`` and returns the root-finder steps taken.
     """
     best = h
     partner = -1
     img = 0
-    diag[DIAG_PREDICTIONS] += 1.0
+    steps = 0
+    nb, nbimg, nbcount = lists
     for k in range(nbcount[i]):
         j = nb[i, k]
         n = nbimg[i, k]
-        x, y, z, u, v, w = _relative_reference(ref, i, j, n, lx, ly, offset0)
-        t = predict_contact_time(
-            x, y, z, u, v, w, radius[i] + radius[j], s, best, c0, sn0, cz0, sz0, omegaz, diag
+        x0, y0, z0, u0, v0, w0 = _relative_reference(ref, i, j, n, box)
+        x, y, z, u, v, w = propagate_trig(
+            x0, y0, z0, u0, v0, w0, clk.s, clk.c, clk.sn, clk.cz, clk.sz, box.omegaz
         )
+        sigma = radius[i] + radius[j]
+        amax2 = relative_acceleration_bound_sq(x0, u0, v0, z0, w0, box.omegaz)
+        if no_contact_within(x, y, z, u, v, w, amax2, sigma, best - clk.s):
+            steps += 1  # most pairs: rejected here, without a call
+            continue
+        t, it = contact_time(
+            x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, clk.s, best, box.omegaz
+        )
+        steps += it
         if t < best:
             best = t
             partner = j
             img = n
     if partner >= 0:
-        ev_time[i] = best
-        ev_partner[i] = partner
-        ev_img[i] = img
-        ev_pcount[i] = count[partner]
+        ev.time[i] = best
+        ev.partner[i] = partner
+        ev.img[i] = img
+        ev.pcount[i] = ev.count[partner]
     else:
-        ev_time[i] = math.inf
-        ev_partner[i] = -1
+        ev.time[i] = math.inf
+        ev.partner[i] = -1
+    return steps
 
 
 @njit(cache=True)
-def predict_all_pairs(
-    h, ref, radius, nb, nbimg, nbcount, lx, ly, offset0, omegaz, ev_time, ev_partner, ev_img, diag
-):
+def predict_all_pairs(h, ref, radius, lists, box, ev):
     """First events of all particles at frame start, every listed pair examined once.
 
-    ``ev_time`` must hold h (no event) on entry; a pair's search window ends at the
+    ``ev.time`` must hold h (no event) on entry; a pair's search window ends at the
     later of its two partners' current best times, beyond which it can help neither.
+    At frame time 0 the relative state is the relative reference state itself.
+    Returns the root-finder steps taken.
     """
-    n_part = ref.shape[0]
-    for i in range(n_part):
+    nb, nbimg, nbcount = lists
+    ev_time = ev.time
+    ev_partner = ev.partner
+    ev_img = ev.img
+    steps = 0
+    for i in range(ref.shape[0]):
         for k in range(nbcount[i]):
             j = nb[i, k]
             if j < i:
                 continue
             n = nbimg[i, k]
-            x, y, z, u, v, w = _relative_reference(ref, i, j, n, lx, ly, offset0)
+            x, y, z, u, v, w = _relative_reference(ref, i, j, n, box)
             limit = max(ev_time[i], ev_time[j])
-            t = predict_contact_time(
-                x,
-                y,
-                z,
-                u,
-                v,
-                w,
-                radius[i] + radius[j],
-                0.0,
-                limit,
-                1.0,
-                0.0,
-                1.0,
-                0.0,
-                omegaz,
-                diag,
-            )
+            sigma = radius[i] + radius[j]
+            amax2 = relative_acceleration_bound_sq(x, u, v, z, w, box.omegaz)
+            if no_contact_within(x, y, z, u, v, w, amax2, sigma, limit):
+                steps += 1
+                continue
+            t, it = contact_time(x, y, z, u, v, w, x, y, z, u, v, w, sigma, 0.0, limit, box.omegaz)
+            steps += it
             if t < ev_time[i]:
                 ev_time[i] = t
                 ev_partner[i] = j
@@ -173,21 +191,25 @@ def predict_all_pairs(
                 ev_time[j] = t
                 ev_partner[j] = i
                 ev_img[j] = -n
-    for i in range(n_part):
+    for i in range(ref.shape[0]):
         if ev_partner[i] < 0:
             ev_time[i] = math.inf
+    return steps
 
 
 @njit(cache=True, inline="always")
-def _state_at(ref, i, s, c, sn, cz, sz, omegaz):
+def _state_at(ref, i, clk, omegaz):
     return propagate_trig(
-        ref[i, 0], ref[i, 1], ref[i, 2], ref[i, 3], ref[i, 4], ref[i, 5], s, c, sn, cz, sz, omegaz
-    )
+        ref[i, 0], ref[i, 1], ref[i, 2], ref[i, 3], ref[i, 4], ref[i, 5],
+        clk.s, clk.c, clk.sn, clk.cz, clk.sz, omegaz,
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
-def _apply_kick(ref, i, du, dv, dw, s, c, sn, cz, sz, omegaz):
-    a0, a1, a2, a3, a4, a5 = kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz)
+def _apply_kick(ref, i, du, dv, dw, clk, omegaz):
+    a0, a1, a2, a3, a4, a5 = kick_reference_shift_trig(
+        du, dv, dw, clk.s, clk.c, clk.sn, clk.cz, clk.sz, omegaz
+    )
     ref[i, 0] += a0
     ref[i, 1] += a1
     ref[i, 2] += a2
@@ -197,10 +219,11 @@ def _apply_kick(ref, i, du, dv, dw, s, c, sn, cz, sz, omegaz):
 
 
 @njit(cache=True)
-def _displacement_bound(ref, r0, i, s, h, c, sn, cz, sz, omegaz):
+def _displacement_bound(ref, r0, i, clk, h, omegaz):
     """Bound of particle i's displacement (relative to its starting shear flow) by time h."""
-    x, y, z, u, v, w = _state_at(ref, i, s, c, sn, cz, sz, omegaz)
-    shear0 = -1.5 * r0[i, 0]
+    x, y, z, u, v, w = _state_at(ref, i, clk, omegaz)
+    shear0 = shear_velocity(r0[i, 0])
+    s = clk.s
     dx = x - r0[i, 0]
     dy = y - r0[i, 1] - s * shear0
     dz = z - r0[i, 2]
@@ -213,40 +236,22 @@ def _displacement_bound(ref, r0, i, s, h, c, sn, cz, sz, omegaz):
 
 @njit(cache=True)
 def _impact_if_touching(
-    i,
-    j,
-    s,
-    c,
-    sn,
-    cz,
-    sz,
-    ref,
-    radius,
-    mass,
-    lx,
-    ly,
-    omegaz,
-    offset0,
-    law_id,
-    law_params,
-    coll,
-    mean_mass,
-    diag,
-    count,
-    ev_img,
+    i, j, clk, ref, radius, mass, box, law_id, law_params, coll, mean_mass, diag, ev
 ):
-    """Resolve the impact of i with (the image ev_img[i] of) j at time s, if they touch.
+    """Resolve the impact of i with (the image ev.img[i] of) j at time clk.s, if they touch.
 
     Updates both reference states, the impact counters and the collisional zone sums.
     Returns False (and counts a re-check) when the root finder stopped short of contact.
     """
-    n = ev_img[i]
-    xi, yi, zi, ui, vi, wi = _state_at(ref, i, s, c, sn, cz, sz, omegaz)
-    xj, yj, zj, uj, vj, wj = _state_at(ref, j, s, c, sn, cz, sz, omegaz)
-    dxs, dys, dvs = image_shift(n, lx, offset0)
+    lx = box.lx
+    omegaz = box.omegaz
+    n = ev.img[i]
+    xi, yi, zi, ui, vi, wi = _state_at(ref, i, clk, omegaz)
+    xj, yj, zj, uj, vj, wj = _state_at(ref, j, clk, omegaz)
+    dxs, dys, dvs = image_shift(n, lx, box.offset0)
     # image of j at time s: x + n Lx, y - n offset(s), v - 1.5 n Lx
     rx = xj + dxs - xi
-    ry = minimal_image(yj + dys - 1.5 * n * lx * s - yi, ly)
+    ry = minimal_image(yj + dys + image_y_drift(n, lx, clk.s) - yi, box.ly)
     rz = zj - zi
     gx = uj - ui
     gy = vj + dvs - vi
@@ -271,10 +276,10 @@ def _impact_if_touching(
     mi = mass[i]
     mj = mass[j]
     d1x, d1y, d1z, d2x, d2y, d2z, eloss_mu = resolve_impact(nx, ny, nz, gn, eps, mi, mj)
-    _apply_kick(ref, i, d1x, d1y, d1z, s, c, sn, cz, sz, omegaz)
-    _apply_kick(ref, j, d2x, d2y, d2z, s, c, sn, cz, sz, omegaz)
-    count[i] += 1
-    count[j] += 1
+    _apply_kick(ref, i, d1x, d1y, d1z, clk, omegaz)
+    _apply_kick(ref, j, d2x, d2y, d2z, clk, omegaz)
+    ev.count[i] += 1
+    ev.count[j] += 1
     diag[DIAG_IMPACTS] += 1.0
 
     # collisional fluxes, partner 2 = j (its image): R points from i to j
@@ -283,8 +288,9 @@ def _impact_if_touching(
     zone = min(max(zone, 0), n_zones - 1)
     w2 = mj / mean_mass
     mt = mi + mj
+    # velocity of the centre of mass relative to the shear flow at the contact point
     ccx = (mi * ui + mj * gx + mj * ui) / mt
-    ccy = (mi * vi + mj * (gy + vi)) / mt + 1.5 * xmu
+    ccy = (mi * vi + mj * (gy + vi)) / mt - shear_velocity(xmu)
     ccz = (mi * wi + mj * (gz + wi)) / mt
     de2 = w2 * (ccx * d2x + ccy * d2y + ccz * d2z)
     row = coll[zone]
@@ -307,35 +313,7 @@ def _impact_if_touching(
 
 
 @njit(cache=True)
-def _keep_lists_complete(
-    i,
-    j,
-    s,
-    c,
-    sn,
-    cz,
-    sz,
-    h,
-    ref,
-    r0,
-    radius,
-    radius_max,
-    allowance,
-    allowance_max,
-    max_allowance,
-    lx,
-    ly,
-    offset0,
-    omegaz,
-    start,
-    order,
-    ncx,
-    ncy,
-    nb,
-    nbimg,
-    nbcount,
-    diag,
-):
+def _keep_lists_complete(i, j, clk, h, ref, radius, box, lists, fr, allowance_max, diag):
     """Enlarge the allowances of impact partners whose new orbits can go further.
 
     Returns
@@ -344,59 +322,82 @@ def _keep_lists_complete(
         STATUS_OK, STATUS_FRAME_TOO_LONG or STATUS_LIST_FULL, and the updated largest
         allowance of the frame.
     """
+    allowance = fr.allowance
+    grid = fr.grid
     for p in (i, j):
-        bound = _displacement_bound(ref, r0, p, s, h, c, sn, cz, sz, omegaz)
+        bound = _displacement_bound(ref, fr.r0, p, clk, h, box.omegaz)
         if bound > allowance[p]:
             diag[DIAG_EXTENSIONS] += 1.0
             allowance[p] = ALLOWANCE_GROWTH * bound
-            if allowance[p] > max_allowance:
+            if allowance[p] > fr.max_allowance:
                 return STATUS_FRAME_TOO_LONG, allowance_max
             if allowance[p] > allowance_max:
                 allowance_max = allowance[p]
             st = search_neighbours(
-                p,
-                r0,
-                radius,
-                radius_max,
-                allowance,
-                allowance_max,
-                lx,
-                ly,
-                offset0,
-                h,
-                start,
-                order,
-                ncx,
-                ncy,
-                nb,
-                nbimg,
-                nbcount,
-                True,
-                diag,
-            )
+                p, fr.r0, radius, fr.radius_max, allowance, allowance_max, box.lx, box.ly,
+                box.offset0, h, grid.start, grid.order, grid.ncx, grid.ncy, lists.nb,
+                lists.nbimg, lists.nbcount, True, diag,
+            )  # fmt: skip
             if st != STATUS_OK:
                 return st, allowance_max
     return STATUS_OK, allowance_max
 
 
 @njit(cache=True)
+def start_frame(ref, radius, box, h, lists, diag):
+    """Set up a frame from the states at its start: the whole cost of a frame restart.
+
+    Allowances, cell grid and neighbour lists (which also count overlapping pairs),
+    the first prediction of every listed pair, and the event queue.  This is all
+    that depends on the velocities at frame start, so it is what any change of the
+    velocities between frames (an external kick) costs on top of the events.
+
+    Returns
+    -------
+    (status, Frame)
+        STATUS_OK, or STATUS_FRAME_TOO_LONG / STATUS_LIST_FULL (then the frame is
+        unusable; see :func:`advance_frame`).
+    """
+    n_part = ref.shape[0]
+    r0 = ref[:, 0:3].copy()
+    allowance = frame_allowance(ref, h, box.omegaz, ALLOWANCE_GROWTH)
+    radius_max = radius.max()
+    max_allowance = allowance_limit(box.lx, box.ly, h, radius_max)
+    ev = Events(
+        np.full(n_part, h),
+        np.full(n_part, -1, dtype=np.int64),
+        np.zeros(n_part, dtype=np.int64),
+        np.zeros(n_part, dtype=np.int64),
+        np.zeros(n_part, dtype=np.int64),
+    )
+    queue = Queue(
+        np.empty(n_part), np.empty(n_part, dtype=np.int64), np.empty(n_part, dtype=np.int64)
+    )
+    status = STATUS_OK
+    start = np.zeros(2, dtype=np.int64)
+    order = np.arange(n_part)
+    ncx = 1
+    ncy = 1
+    if allowance.max() > max_allowance:
+        status = STATUS_FRAME_TOO_LONG
+    else:
+        status, start, order, ncx, ncy = build_neighbour_lists(
+            r0, radius, allowance, box.lx, box.ly, box.offset0, h, lists.nb, lists.nbimg,
+            lists.nbcount, diag,
+        )  # fmt: skip
+    fr = Frame(r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue)
+    if status != STATUS_OK:
+        return status, fr
+    diag[DIAG_ROOT_ITER] += predict_all_pairs(h, ref, radius, lists, box, ev)
+    queue_build(queue.time, queue.id, queue.where, ev.time)
+    return STATUS_OK, fr
+
+
+@njit(cache=True)
 def advance_frame(
-    ref,
-    radius,
-    mass,
-    lx,
-    ly,
-    omegaz,
-    offset0,
-    h,
-    law_id,
-    law_params,
-    nb,
-    nbimg,
-    nbcount,
-    coll,
-    diag,
-):
+    ref, radius, mass, lx, ly, omegaz, offset0, h, law_id, law_params, nb, nbimg, nbcount,
+    coll, diag,
+):  # fmt: skip
     """Advance all particles by one frame of length ``h`` with every impact in time order.
 
     Parameters
@@ -432,152 +433,18 @@ def advance_frame(
         ``diag`` are undefined and the caller must redo the frame from a saved copy
         (with larger lists, or as two half frames).
     """
-    n_part = ref.shape[0]
-    mean_mass = mass.mean()
-    r0 = ref[:, 0:3].copy()
-    allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
-    allowance_max = allowance.max()
-    radius_max = radius.max()
-    max_allowance = allowance_limit(lx, ly, h, radius_max)
-    if allowance_max > max_allowance:
-        return STATUS_FRAME_TOO_LONG
-    status, start, order, ncx, ncy = build_neighbour_lists(
-        r0, radius, allowance, lx, ly, offset0, h, nb, nbimg, nbcount, diag
-    )
+    box = Box(lx, ly, offset0, omegaz)
+    lists = Lists(nb, nbimg, nbcount)
+    status, fr = start_frame(ref, radius, box, h, lists, diag)
     if status != STATUS_OK:
         return status
-
-    ev_time = np.full(n_part, h)
-    ev_partner = np.full(n_part, -1, dtype=np.int64)
-    ev_img = np.zeros(n_part, dtype=np.int64)
-    ev_pcount = np.zeros(n_part, dtype=np.int64)
-    count = np.zeros(n_part, dtype=np.int64)
-    predict_all_pairs(
-        h,
-        ref,
-        radius,
-        nb,
-        nbimg,
-        nbcount,
-        lx,
-        ly,
-        offset0,
-        omegaz,
-        ev_time,
-        ev_partner,
-        ev_img,
-        diag,
-    )
-    heap = np.empty(n_part, dtype=np.int64)
-    where = np.empty(n_part, dtype=np.int64)
-    heap_build(heap, where, ev_time)
-
-    while True:
-        i = heap[0]
-        s = ev_time[i]
-        if not s < h:
-            break
-        j = ev_partner[i]
-        c = math.cos(s)
-        sn = math.sin(s)
-        cz = math.cos(omegaz * s)
-        sz = math.sin(omegaz * s)
-        collided = False
-        if count[j] != ev_pcount[i]:
-            # the partner's orbit changed since the prediction: predict again from now
-            diag[DIAG_STALE] += 1.0
-        else:
-            collided = _impact_if_touching(
-                i,
-                j,
-                s,
-                c,
-                sn,
-                cz,
-                sz,
-                ref,
-                radius,
-                mass,
-                lx,
-                ly,
-                omegaz,
-                offset0,
-                law_id,
-                law_params,
-                coll,
-                mean_mass,
-                diag,
-                count,
-                ev_img,
-            )
-        if collided:
-            status, allowance_max = _keep_lists_complete(
-                i,
-                j,
-                s,
-                c,
-                sn,
-                cz,
-                sz,
-                h,
-                ref,
-                r0,
-                radius,
-                radius_max,
-                allowance,
-                allowance_max,
-                max_allowance,
-                lx,
-                ly,
-                offset0,
-                omegaz,
-                start,
-                order,
-                ncx,
-                ncy,
-                nb,
-                nbimg,
-                nbcount,
-                diag,
-            )
-            if status != STATUS_OK:
-                return status
-        # re-predict the particle of the event, and its partner after an impact
-        for p in (i, j if collided else -1):
-            if p >= 0:
-                predict_particle(
-                    p,
-                    s,
-                    c,
-                    sn,
-                    cz,
-                    sz,
-                    h,
-                    ref,
-                    radius,
-                    nb,
-                    nbimg,
-                    nbcount,
-                    lx,
-                    ly,
-                    offset0,
-                    omegaz,
-                    ev_time,
-                    ev_partner,
-                    ev_img,
-                    ev_pcount,
-                    count,
-                    diag,
-                )
-                heap_update(heap, where, ev_time, p)
-
+    status = _run_events(ref, radius, mass, box, h, law_id, law_params, lists, fr, coll, diag)
+    if status != STATUS_OK:
+        return status
     # bring everybody to the frame end
-    c = math.cos(h)
-    sn = math.sin(h)
-    cz = math.cos(omegaz * h)
-    sz = math.sin(omegaz * h)
-    for i in range(n_part):
-        x, y, z, u, v, w = _state_at(ref, i, h, c, sn, cz, sz, omegaz)
+    clk = clock_at(h, omegaz)
+    for i in range(ref.shape[0]):
+        x, y, z, u, v, w = _state_at(ref, i, clk, omegaz)
         ref[i, 0] = x
         ref[i, 1] = y
         ref[i, 2] = z
@@ -585,3 +452,53 @@ def advance_frame(
         ref[i, 4] = v
         ref[i, 5] = w
     return STATUS_OK
+
+
+@njit(cache=True)
+def _run_events(ref, radius, mass, box, h, law_id, law_params, lists, fr, coll, diag):
+    """Pop and process the events of a started frame up to frame time h.
+
+    The busy counters (root-finder steps, re-predictions, stale events) are kept in
+    locals and added to ``diag`` once at the end.
+    """
+    mean_mass = mass.mean()
+    ev = fr.events
+    queue = fr.queue
+    allowance_max = fr.allowance.max()
+    steps = 0
+    predictions = 0
+    stale = 0
+    status = STATUS_OK
+    while True:
+        i = queue.id[0]
+        s = queue.time[0]
+        if not s < h:
+            break
+        j = ev.partner[i]
+        clk = clock_at(s, box.omegaz)
+        collided = False
+        if ev.count[j] != ev.pcount[i]:
+            # the partner's orbit changed since the prediction: predict again from now
+            stale += 1
+        else:
+            collided = _impact_if_touching(
+                i, j, clk, ref, radius, mass, box, law_id, law_params, coll, mean_mass, diag, ev
+            )
+        if collided:
+            status, allowance_max = _keep_lists_complete(
+                i, j, clk, h, ref, radius, box, lists, fr, allowance_max, diag
+            )
+            if status != STATUS_OK:
+                break
+        # re-predict the particle of the event, and its partner after an impact
+        steps += predict_particle(i, clk, h, ref, radius, lists, box, ev)
+        queue_update(queue.time, queue.id, queue.where, i, ev.time[i])
+        predictions += 1
+        if collided:
+            steps += predict_particle(j, clk, h, ref, radius, lists, box, ev)
+            queue_update(queue.time, queue.id, queue.where, j, ev.time[j])
+            predictions += 1
+    diag[DIAG_ROOT_ITER] += steps
+    diag[DIAG_PREDICTIONS] += predictions
+    diag[DIAG_STALE] += stale
+    return status

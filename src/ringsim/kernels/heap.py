@@ -1,4 +1,4 @@
-"""Indexed binary min-heap of per-particle next-event times.
+"""Min-heaps of per-particle next-event times: an indexed binary heap and the event queue.
 
 ``heap[k]`` is a particle id, ``where[i]`` the heap slot of particle i, and the key
 of particle i is ``key[i]``.  Every particle has exactly one slot (its earliest
@@ -65,3 +65,75 @@ def heap_update(heap, where, key, i):
     k = where[i]
     _sift_up(heap, where, key, k)
     _sift_down(heap, where, key, where[i])
+
+
+# ---- the event queue of the frame loop ------------------------------------------------
+# A 4-ary heap whose slots hold the key itself (qtime[k]) beside the particle id
+# (qid[k]): a sift compares keys stored next to each other instead of chasing
+# key[heap[k]] through memory, and is half as deep as a binary heap.  Ties are
+# broken by particle id, so the order of events is fully determined by their times.
+
+
+@njit(cache=True, inline="always")
+def _earlier(t1, i1, t2, i2):
+    return t1 < t2 or (t1 == t2 and i1 < i2)
+
+
+@njit(cache=True)
+def _queue_sift_up(qtime, qid, where, k, t, i):
+    while k > 0:
+        parent = (k - 1) >> 2
+        if not _earlier(t, i, qtime[parent], qid[parent]):
+            break
+        qtime[k] = qtime[parent]
+        qid[k] = qid[parent]
+        where[qid[k]] = k
+        k = parent
+    qtime[k] = t
+    qid[k] = i
+    where[i] = k
+
+
+@njit(cache=True)
+def _queue_sift_down(qtime, qid, where, k, t, i):
+    n = qtime.shape[0]
+    while True:
+        first = 4 * k + 1
+        if first >= n:
+            break
+        best = first
+        last = min(first + 4, n)
+        for c in range(first + 1, last):
+            if _earlier(qtime[c], qid[c], qtime[best], qid[best]):
+                best = c
+        if not _earlier(qtime[best], qid[best], t, i):
+            break
+        qtime[k] = qtime[best]
+        qid[k] = qid[best]
+        where[qid[k]] = k
+        k = best
+    qtime[k] = t
+    qid[k] = i
+    where[i] = k
+
+
+@njit(cache=True)
+def queue_build(qtime, qid, where, key):
+    """Arrange all particles into the event queue ordered by (``key``, id)."""
+    n = qtime.shape[0]
+    for i in range(n):
+        qtime[i] = key[i]
+        qid[i] = i
+        where[i] = i
+    for k in range((n - 2) // 4, -1, -1):
+        _queue_sift_down(qtime, qid, where, k, qtime[k], qid[k])
+
+
+@njit(cache=True)
+def queue_update(qtime, qid, where, i, t):
+    """Give particle i the new key t and restore the queue."""
+    k = where[i]
+    if _earlier(t, i, qtime[k], i):
+        _queue_sift_up(qtime, qid, where, k, t, i)
+    else:
+        _queue_sift_down(qtime, qid, where, k, t, i)

@@ -12,6 +12,16 @@ the allowance is enlarged and the particle's list extended (symmetrically), so n
 contact can be missed.  The grid is binned on the frame-start positions; radial
 images are searched by shifting the query point by one box length and the shear
 offset (:func:`ringsim.kernels.boundary.image_shift`).
+
+The frame build (:func:`build_neighbour_lists`) works in two passes:
+
+1. a *half stencil* over a cell-sorted structure-of-arrays copy of the positions:
+   cells are as wide as the largest reach of an ordinary pair, so each pair of
+   ordinary particles sits in the same or in adjacent cells and is met exactly once
+   by visiting, for every cell, itself and four of its eight neighbours;
+2. the few *outliers* (allowance above ``OUTLIER_FACTOR`` times the mean: hot
+   particles) are searched on their own with their full reach, so that one hot
+   particle does not widen everybody's cells.
 """
 
 from __future__ import annotations
@@ -21,10 +31,13 @@ import math
 import numpy as np
 from numba import njit
 
-from ringsim.kernels.boundary import image_shift
+from ringsim.kernels.boundary import image_shift, pair_shrink, shear_velocity
+from ringsim.kernels.layout import DIAG_MAX_OVERLAP, DIAG_OVERLAP_PAIRS
 
 #: pairs closer than sigma - OVERLAP_TOLERANCE [r] count as overlapping
 OVERLAP_TOLERANCE = 1e-9
+#: particles whose allowance exceeds this multiple of the mean are searched alone
+OUTLIER_FACTOR = 2.0
 
 STATUS_OK = 0
 STATUS_LIST_FULL = 1
@@ -39,7 +52,7 @@ def allowance_limit(lx, ly, h, radius_max):
     keeping that below half the shorter box side makes the periodic image of each
     candidate pair unique.  Particles needing more call for a shorter frame.
     """
-    return 0.45 * (0.5 * min(lx, ly) * (1.0 - 1.5 * h) - 2.0 * radius_max)
+    return 0.45 * (0.5 * min(lx, ly) * pair_shrink(h) - 2.0 * radius_max)
 
 
 @njit(cache=True)
@@ -86,6 +99,24 @@ def _has_entry(nb, nbimg, nbcount, i, j, n):
     return False
 
 
+@njit(cache=True, inline="always")
+def _list_pair(nb, nbimg, nbcount, i, j, n):
+    """Append the pair (i, image n of j) to both lists; False if one of them is full.
+
+    The pair (i, j, n) is the pair (j, i, -n): j's list gets the opposite image.
+    """
+    cap = nb.shape[1]
+    if nbcount[i] >= cap or nbcount[j] >= cap:
+        return False
+    nb[i, nbcount[i]] = j
+    nbimg[i, nbcount[i]] = n
+    nbcount[i] += 1
+    nb[j, nbcount[j]] = i
+    nbimg[j, nbcount[j]] = -n
+    nbcount[j] += 1
+    return True
+
+
 @njit(cache=True)
 def search_neighbours(
     i,
@@ -107,21 +138,25 @@ def search_neighbours(
     nbcount,
     extend,
     diag,
+    ordinary_max=-1.0,
 ):
     """Find every partner (j, image n) that particle i could touch during the frame.
 
-    With ``extend`` False (the frame build) only partners j > i are considered and
-    each pair is appended to both lists, so every pair is examined once.  With
-    ``extend`` True all partners are considered and missing entries are appended to
-    both i's and j's lists.
-    diag[0] counts overlapping pairs and diag[1] keeps the deepest overlap (build only).
+    With ``extend`` False (the frame build) a partner j is taken if it is an
+    *ordinary* particle (allowance <= ``ordinary_max``, listed by the half stencil
+    with everybody but the outliers) or if j > i, and each pair is appended to both
+    lists, so every pair is examined once.  With the default ``ordinary_max`` every
+    particle counts as an outlier: only j > i.  With ``extend`` True all partners are
+    considered and missing entries are appended to both i's and j's lists.
+    diag[DIAG_OVERLAP_PAIRS] counts overlapping pairs and diag[DIAG_MAX_OVERLAP]
+    keeps the deepest overlap (build only).
 
     Returns
     -------
     int
         STATUS_OK, or STATUS_LIST_FULL if a list ran out of capacity.
     """
-    inv_shrink = 1.0 / (1.0 - 1.5 * h)
+    inv_shrink = 1.0 / pair_shrink(h)
     reach = (radius[i] + radius_max + allowance[i] + allowance_max) * inv_shrink
     base = radius[i] + allowance[i]
     cwx = lx / ncx
@@ -130,7 +165,6 @@ def search_neighbours(
     xi = r0[i, 0]
     yi = r0[i, 1]
     zi = r0[i, 2]
-    cap = nb.shape[1]
     for n in range(-1, 2):
         dxs, dys, _ = image_shift(n, lx, offset)
         qx = xi - dxs
@@ -151,7 +185,7 @@ def search_neighbours(
                 c = ix * ncy + (iyy - (iyy // ncy) * ncy)
                 for k in range(start[c], start[c + 1]):
                     j = order[k]
-                    if not extend and j <= i:
+                    if not extend and j <= i and allowance[j] > ordinary_max:
                         continue
                     if j == i and n == 0:
                         continue
@@ -172,31 +206,22 @@ def search_neighbours(
                         continue
                     sigma = radius[i] + radius[j]
                     if not extend:
-                        # the pair (i, j, n) is the pair (j, i, -n): list it once
-                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                        if not _list_pair(nb, nbimg, nbcount, i, j, n):
                             return STATUS_LIST_FULL
-                        nb[i, nbcount[i]] = j
-                        nbimg[i, nbcount[i]] = n
-                        nbcount[i] += 1
-                        nb[j, nbcount[j]] = i
-                        nbimg[j, nbcount[j]] = -n
-                        nbcount[j] += 1
                         if d2 < sigma * sigma:
-                            depth = sigma - math.sqrt(d2)
-                            if depth > OVERLAP_TOLERANCE:
-                                diag[0] += 1.0
-                            if depth > diag[1]:
-                                diag[1] = depth
+                            _record_overlap(sigma - math.sqrt(d2), diag)
                     elif not _has_entry(nb, nbimg, nbcount, i, j, n):
-                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                        if not _list_pair(nb, nbimg, nbcount, i, j, n):
                             return STATUS_LIST_FULL
-                        nb[i, nbcount[i]] = j
-                        nbimg[i, nbcount[i]] = n
-                        nbcount[i] += 1
-                        nb[j, nbcount[j]] = i
-                        nbimg[j, nbcount[j]] = -n
-                        nbcount[j] += 1
     return STATUS_OK
+
+
+@njit(cache=True, inline="always")
+def _record_overlap(depth, diag):
+    if depth > OVERLAP_TOLERANCE:
+        diag[DIAG_OVERLAP_PAIRS] += 1.0
+    if depth > diag[DIAG_MAX_OVERLAP]:
+        diag[DIAG_MAX_OVERLAP] = depth
 
 
 @njit(cache=True)
@@ -214,7 +239,7 @@ def frame_allowance(state, h, omegaz, growth):
     for i in range(n):
         x = state[i, 0]
         u = state[i, 3]
-        cy = state[i, 4] + 1.5 * x
+        cy = state[i, 4] - shear_velocity(x)
         w = state[i, 5]
         speed = math.sqrt(u * u + cy * cy + w * w)
         a = math.sqrt(
@@ -227,6 +252,94 @@ def frame_allowance(state, h, omegaz, growth):
     for i in range(n):
         out[i] = max(growth * out[i], mean)
     return out
+
+
+@njit(cache=True, inline="always")
+def _scan_cell(k0, k1, i, xi, yi, zi, bi, dxs, dys, n, cells, radius, inv_shrink, lists, diag):
+    """List the pairs of particle i with the cell-sorted entries k0 <= k < k1.
+
+    (dxs, dys) shift the entries to the image n in which they neighbour i.  Returns
+    False when a list is full.
+    """
+    xs, ys, zs, bs, ids = cells
+    nb, nbimg, nbcount = lists
+    for k in range(k0, k1):
+        # an outlier's b is -inf: lim = -inf rejects it here
+        lim = (bi + bs[k]) * inv_shrink
+        dx = xs[k] + dxs - xi
+        if dx > lim or dx < -lim:
+            continue
+        dy = ys[k] + dys - yi
+        if dy > lim or dy < -lim:
+            continue
+        dz = zs[k] - zi
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 > lim * lim:
+            continue
+        j = ids[k]
+        if not _list_pair(nb, nbimg, nbcount, i, j, n):
+            return False
+        sigma = radius[i] + radius[j]
+        if d2 < sigma * sigma:
+            _record_overlap(sigma - math.sqrt(d2), diag)
+    return True
+
+
+@njit(cache=True)
+def _half_stencil(cells, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, lists, diag):
+    """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
+
+    For cell (ix, iy) the partners are the later entries of the same cell, cell
+    (ix, iy + 1) and the three cells (ix + 1, iy - 1 .. iy + 1).  Past the radial
+    edge column ix + 1 is column 0 seen as its image n = +1, shifted azimuthally by
+    the shear offset, so it is not cell-aligned: four cells cover the window there.
+    Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
+    """
+    xs, ys, zs, bs, ids = cells
+    cwy = ly / ncy
+    shift_cells = int(math.floor(offset / cwy))
+    for ix in range(ncx):
+        for iy in range(ncy):
+            c = ix * ncy + iy
+            for k in range(start[c], start[c + 1]):
+                bi = bs[k]
+                if bi < 0.0:
+                    continue  # outlier: pass 2
+                i = ids[k]
+                xi = xs[k]
+                yi = ys[k]
+                zi = zs[k]
+                ok = _scan_cell(
+                    k + 1, start[c + 1], i, xi, yi, zi, bi, 0.0, 0.0, 0, cells, radius,
+                    inv_shrink, lists, diag,
+                )  # fmt: skip
+                jy = iy + 1
+                wrap = ly if jy == ncy else 0.0
+                cj = ix * ncy + (jy - ncy if jy == ncy else jy)
+                ok = ok and _scan_cell(
+                    start[cj], start[cj + 1], i, xi, yi, zi, bi, 0.0, wrap, 0, cells, radius,
+                    inv_shrink, lists, diag,
+                )  # fmt: skip
+                if ix + 1 < ncx:
+                    for jyy in range(iy - 1, iy + 2):
+                        m = jyy // ncy
+                        cj = (ix + 1) * ncy + (jyy - m * ncy)
+                        ok = ok and _scan_cell(
+                            start[cj], start[cj + 1], i, xi, yi, zi, bi, 0.0, m * ly, 0,
+                            cells, radius, inv_shrink, lists, diag,
+                        )  # fmt: skip
+                else:
+                    dxs, dys, _ = image_shift(1, lx, offset)
+                    for jyy in range(iy - 1 + shift_cells, iy + 3 + shift_cells):
+                        m = jyy // ncy
+                        cj = jyy - m * ncy
+                        ok = ok and _scan_cell(
+                            start[cj], start[cj + 1], i, xi, yi, zi, bi, dxs, dys + m * ly, 1,
+                            cells, radius, inv_shrink, lists, diag,
+                        )  # fmt: skip
+                if not ok:
+                    return STATUS_LIST_FULL
+    return STATUS_OK
 
 
 @njit(cache=True)
@@ -243,35 +356,50 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
     Returns
     -------
     (status, start, order, ncx, ncy)
+        The grid (:func:`build_cells`) stays valid for list extensions in the frame.
     """
-    shrink = 1.0 - 1.5 * h
+    n_part = r0.shape[0]
+    shrink = pair_shrink(h)
+    inv_shrink = 1.0 / shrink
     amax = allowance.max()
     rmax = radius.max()
-    cell = (2.0 * rmax + 2.0 * amax) / shrink
+    ordinary_max = min(amax, OUTLIER_FACTOR * allowance.mean())
+    cell = (2.0 * rmax + 2.0 * ordinary_max) / shrink
     start, order, ncx, ncy = build_cells(r0, lx, ly, cell)
     nbcount[:] = 0
-    for i in range(r0.shape[0]):
-        st = search_neighbours(
-            i,
-            r0,
-            radius,
-            rmax,
-            allowance,
-            amax,
-            lx,
-            ly,
-            offset,
-            h,
-            start,
-            order,
-            ncx,
-            ncy,
-            nb,
-            nbimg,
-            nbcount,
-            False,
-            diag,
-        )
-        if st != STATUS_OK:
-            return st, start, order, ncx, ncy
+    if ncx < 3 or ncy < 3:
+        # tiny box: no distinct neighbour cells, every particle searches on its own
+        for i in range(n_part):
+            st = search_neighbours(
+                i, r0, radius, rmax, allowance, amax, lx, ly, offset, h, start, order,
+                ncx, ncy, nb, nbimg, nbcount, False, diag,
+            )  # fmt: skip
+            if st != STATUS_OK:
+                return st, start, order, ncx, ncy
+        return STATUS_OK, start, order, ncx, ncy
+    # cell-sorted copy: positions and b = r + l (-inf marks an outlier)
+    xs = np.empty(n_part)
+    ys = np.empty(n_part)
+    zs = np.empty(n_part)
+    bs = np.empty(n_part)
+    for k in range(n_part):
+        i = order[k]
+        xs[k] = r0[i, 0]
+        ys[k] = r0[i, 1]
+        zs[k] = r0[i, 2]
+        bs[k] = radius[i] + allowance[i] if allowance[i] <= ordinary_max else -math.inf
+    st = _half_stencil(
+        (xs, ys, zs, bs, order), start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
+        (nb, nbimg, nbcount), diag,
+    )  # fmt: skip
+    if st != STATUS_OK:
+        return st, start, order, ncx, ncy
+    for i in range(n_part):
+        if allowance[i] > ordinary_max:
+            st = search_neighbours(
+                i, r0, radius, rmax, allowance, amax, lx, ly, offset, h, start, order,
+                ncx, ncy, nb, nbimg, nbcount, False, diag, ordinary_max,
+            )  # fmt: skip
+            if st != STATUS_OK:
+                return st, start, order, ncx, ncy
     return STATUS_OK, start, order, ncx, ncy

@@ -20,6 +20,7 @@ import math
 from numba import njit
 
 from ringsim.kernels.hill import propagate_trig, relative_acceleration_bound_sq
+from ringsim.kernels.layout import DIAG_ROOT_ITER
 
 #: a pair closer than this to contact [r] counts as touching
 CONTACT_TOLERANCE = 1e-10
@@ -43,6 +44,90 @@ def _advance_step(gap, ddot, amax):
     return (ddot + disc) / amax
 
 
+@njit(cache=True, inline="always")
+def no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
+    """True if a pair at (x, y, z, u, v, w) cannot touch within ``window``.
+
+    The cheap rejection: the parabolic lower bound d + d' t - a_max t^2 / 2 of the
+    distance stays above sigma up to the window's end, i.e. the gap is open and
+
+        gap + d' W > a_max W^2 / 2,
+
+    tested multiplied by d and squared, with one square root and no division
+    (``amax2`` = a_max^2 from :func:`relative_acceleration_bound_sq`).
+    """
+    d2 = x * x + y * y + z * z
+    d = math.sqrt(d2)
+    gap = d - sigma
+    if gap <= CONTACT_TOLERANCE:
+        return False
+    p = gap * d + (x * u + y * v + z * w) * window  # (gap + d' W) d
+    if p <= 0.0:
+        return False
+    w2 = window * window
+    return p * p > 0.25 * amax2 * w2 * w2 * d2
+
+
+@njit(cache=True)
+def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_limit, omegaz):
+    """Earliest time in [s_start, s_limit) at which a pair comes into contact.
+
+    The kernel of :func:`predict_contact_time` for callers that already hold the
+    relative state at ``s_start`` (at frame start it is the reference state itself).
+
+    Parameters
+    ----------
+    x0, y0, z0, u0, v0, w0 : float
+        Relative state R, R' referred to frame time 0 [r, r Omega].
+    x, y, z, u, v, w : float
+        The same relative state at frame time ``s_start``.
+    sigma, s_start, s_limit, omegaz
+        As in :func:`predict_contact_time`.
+
+    Returns
+    -------
+    (t, iterations) : (float, int)
+        The contact time (``math.inf`` if none before ``s_limit``, or rarely a time
+        before contact at which to re-check) and the root-finder steps taken.
+    """
+    window = s_limit - s_start
+    if window <= 0.0:
+        return math.inf, 0
+    amax2 = relative_acceleration_bound_sq(x0, u0, v0, z0, w0, omegaz)
+    if no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
+        return math.inf, 1
+    amax = math.sqrt(amax2)
+    d = math.sqrt(x * x + y * y + z * z)
+    ddot = (x * u + y * v + z * w) / d
+    gap = d - sigma
+    s = s_start
+    for it in range(MAX_ITERATIONS):
+        if it > 0:
+            c = math.cos(s)
+            sn = math.sin(s)
+            cz = math.cos(omegaz * s)
+            sz = math.sin(omegaz * s)
+            x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
+            d = math.sqrt(x * x + y * y + z * z)
+            ddot = (x * u + y * v + z * w) / d
+            gap = d - sigma
+        if gap <= CONTACT_TOLERANCE:
+            if ddot < 0.0:
+                return s, it + 1
+            # touching and separating (just collided): step to where it could return
+            if amax <= 0.0:
+                return math.inf, it + 1
+            step = 2.0 * ddot / amax
+            if step <= 0.0:
+                step = 1e-12
+        else:
+            step = _advance_step(gap, ddot, amax)
+        s += step
+        if s >= s_limit:
+            return math.inf, it + 1
+    return s, MAX_ITERATIONS
+
+
 @njit(cache=True)
 def predict_contact_time(
     x0, y0, z0, u0, v0, w0, sigma, s_start, s_limit, c0, sn0, cz0, sz0, omegaz, diag
@@ -62,7 +147,7 @@ def predict_contact_time(
     omegaz : float
         Omega_z / Omega.
     diag : ndarray, shape (>= 8,)
-        Counters; diag[4] accumulates root-finder iterations.
+        Counters; diag[DIAG_ROOT_ITER] accumulates root-finder iterations.
 
     Returns
     -------
@@ -70,47 +155,9 @@ def predict_contact_time(
         The contact time, ``math.inf`` if none before ``s_limit``, or (rarely, after
         MAX_ITERATIONS) a time before contact at which the pair must be re-checked.
     """
-    amax2 = relative_acceleration_bound_sq(x0, u0, v0, z0, w0, omegaz)
-    # cheap rejection without square roots of a_max or the step: if the parabolic
-    # lower bound stays positive up to s_limit there is no contact in the window
     x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s_start, c0, sn0, cz0, sz0, omegaz)
-    d = math.sqrt(x * x + y * y + z * z)
-    ddot = (x * u + y * v + z * w) / d
-    gap = d - sigma
-    window = s_limit - s_start
-    if window <= 0.0:
-        return math.inf
-    reach = gap + ddot * window
-    if gap > CONTACT_TOLERANCE and reach > 0.0:
-        q = 2.0 * reach / (window * window)
-        if q * q > amax2:
-            diag[4] += 1.0
-            return math.inf
-    amax = math.sqrt(amax2)
-    s = s_start
-    for it in range(MAX_ITERATIONS):
-        if it > 0:
-            c = math.cos(s)
-            sn = math.sin(s)
-            cz = math.cos(omegaz * s)
-            sz = math.sin(omegaz * s)
-            x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
-            d = math.sqrt(x * x + y * y + z * z)
-            ddot = (x * u + y * v + z * w) / d
-            gap = d - sigma
-        diag[4] += 1.0
-        if gap <= CONTACT_TOLERANCE:
-            if ddot < 0.0:
-                return s
-            # touching and separating (just collided): step to where it could return
-            if amax <= 0.0:
-                return math.inf
-            step = 2.0 * ddot / amax
-            if step <= 0.0:
-                step = 1e-12
-        else:
-            step = _advance_step(gap, ddot, amax)
-        s += step
-        if s >= s_limit:
-            return math.inf
-    return s
+    t, iterations = contact_time(
+        x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_limit, omegaz
+    )
+    diag[DIAG_ROOT_ITER] += iterations
+    return t

@@ -2,7 +2,8 @@
 
 At each frame end (all particles synchronised and inside the box) the random
 velocity c = v - (0, -1.5 Omega x, 0) of every particle is binned by radial zone.
-Column layout of ``loc[zone, :]`` (sums over particles and samples):
+Column layout of ``loc[zone, :]`` (sums over particles and samples): ``LOC_*`` of
+:mod:`ringsim.kernels.layout`.
 """
 
 from __future__ import annotations
@@ -11,17 +12,20 @@ import math
 
 from numba import njit
 
-LOC_COUNT = 0  # number of particle samples
-LOC_AREA = 1  # sum of pi r_i^2 (for the zone optical depth)
-LOC_C = 2  # 3 columns: sum c_x, c_y, c_z
-LOC_CC = 5  # 6 columns: sum c_x c_x, c_y c_y, c_z c_z, c_x c_y, c_x c_z, c_y c_z
-LOC_C2C = 11  # 3 columns: sum |c|^2 c_x, |c|^2 c_y, |c|^2 c_z
-LOC_Z = 14  # sum z
-LOC_Z2 = 15  # sum z^2
-LOC_MASS = 16  # sum m_i / mean mass (mass-weighted counts)
-LOC_ZCZ = 17  # sum z c_z (exchange of kinetic and vertical potential energy)
-LOC_Z2CX = 18  # sum z^2 c_x (radial transport of vertical potential energy)
-N_LOC = 19
+from ringsim.kernels.boundary import shear_velocity
+from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's old home)
+    LOC_AREA,
+    LOC_C,
+    LOC_C2C,
+    LOC_CC,
+    LOC_COUNT,
+    LOC_MASS,
+    LOC_Z,
+    LOC_Z2,
+    LOC_Z2CX,
+    LOC_ZCZ,
+    N_LOC,
+)
 
 
 @njit(cache=True)
@@ -34,7 +38,7 @@ def sample_local(state, radius, mass, lx, loc):
         zone = int((x + 0.5 * lx) / lx * n_zones)
         zone = min(max(zone, 0), n_zones - 1)
         cx = state[i, 3]
-        cy = state[i, 4] + 1.5 * x
+        cy = state[i, 4] - shear_velocity(x)
         cz = state[i, 5]
         c2 = cx * cx + cy * cy + cz * cz
         row = loc[zone]
