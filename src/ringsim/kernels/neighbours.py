@@ -254,91 +254,149 @@ def frame_allowance(state, h, omegaz, growth):
     return out
 
 
-@njit(cache=True, inline="always")
-def _scan_cell(k0, k1, i, xi, yi, zi, bi, dxs, dys, n, cells, radius, inv_shrink, lists, diag):
-    """List the pairs of particle i with the cell-sorted entries k0 <= k < k1.
-
-    (dxs, dys) shift the entries to the image n in which they neighbour i.  Returns
-    False when a list is full.
-    """
-    xs, ys, zs, bs, ids = cells
-    nb, nbimg, nbcount = lists
-    for k in range(k0, k1):
-        # an outlier's b is -inf: lim = -inf rejects it here
-        lim = (bi + bs[k]) * inv_shrink
-        dx = xs[k] + dxs - xi
-        if dx > lim or dx < -lim:
-            continue
-        dy = ys[k] + dys - yi
-        if dy > lim or dy < -lim:
-            continue
-        dz = zs[k] - zi
-        d2 = dx * dx + dy * dy + dz * dz
-        if d2 > lim * lim:
-            continue
-        j = ids[k]
-        if not _list_pair(nb, nbimg, nbcount, i, j, n):
-            return False
-        sigma = radius[i] + radius[j]
-        if d2 < sigma * sigma:
-            _record_overlap(sigma - math.sqrt(d2), diag)
-    return True
-
-
 @njit(cache=True)
-def _half_stencil(cells, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, lists, diag):
+def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
+                  nb, nbimg, nbcount, diag):  # fmt: skip
     """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
 
-    For cell (ix, iy) the partners are the later entries of the same cell, cell
-    (ix, iy + 1) and the three cells (ix + 1, iy - 1 .. iy + 1).  Past the radial
-    edge column ix + 1 is column 0 seen as its image n = +1, shifted azimuthally by
-    the shear offset, so it is not cell-aligned: four cells cover the window there.
-    Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
+    ``xs, ys, zs, bs, ids`` is the cell-sorted copy: positions, b = r + l (NaN for an
+    outlier) and particle id.  For cell (ix, iy) the partners are the later entries
+    of the same cell, cell (ix, iy + 1) and the three cells (ix + 1, iy - 1 .. iy + 1).
+    Past the radial edge column ix + 1 is column 0 seen as its image n = +1, shifted
+    azimuthally by the shear offset, so it is not cell-aligned: four cells cover the
+    window there.  Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
+    Plain array arguments only: the loop runs without reference counting.
     """
-    xs, ys, zs, bs, ids = cells
+    cap = nb.shape[1]
     cwy = ly / ncy
     shift_cells = int(math.floor(offset / cwy))
+    edge_dx, edge_dy, _ = image_shift(1, lx, offset)
     for ix in range(ncx):
+        at_edge = ix + 1 == ncx
         for iy in range(ncy):
             c = ix * ncy + iy
             for k in range(start[c], start[c + 1]):
                 bi = bs[k]
-                if bi < 0.0:
+                if math.isnan(bi):
                     continue  # outlier: pass 2
                 i = ids[k]
                 xi = xs[k]
                 yi = ys[k]
                 zi = zs[k]
-                ok = _scan_cell(
-                    k + 1, start[c + 1], i, xi, yi, zi, bi, 0.0, 0.0, 0, cells, radius,
-                    inv_shrink, lists, diag,
-                )  # fmt: skip
-                jy = iy + 1
-                wrap = ly if jy == ncy else 0.0
-                cj = ix * ncy + (jy - ncy if jy == ncy else jy)
-                ok = ok and _scan_cell(
-                    start[cj], start[cj + 1], i, xi, yi, zi, bi, 0.0, wrap, 0, cells, radius,
-                    inv_shrink, lists, diag,
-                )  # fmt: skip
-                if ix + 1 < ncx:
-                    for jyy in range(iy - 1, iy + 2):
+                for q in range(6):
+                    # the q-th partner cell of the half stencil, its shift and image n
+                    n = 0
+                    dxs = 0.0
+                    if q == 0:  # the same cell, later entries
+                        k0 = k + 1
+                        k1 = start[c + 1]
+                        dys = 0.0
+                    else:
+                        if q == 1:  # (ix, iy + 1)
+                            jyy = iy + 1
+                            cx = ix
+                        elif not at_edge:  # (ix + 1, iy - 1 .. iy + 1)
+                            if q == 5:
+                                continue
+                            jyy = iy + q - 3
+                            cx = ix + 1
+                        else:  # column 0 as image n = +1, four cells
+                            jyy = iy + q - 3 + shift_cells
+                            cx = 0
+                            n = 1
+                            dxs = edge_dx
                         m = jyy // ncy
-                        cj = (ix + 1) * ncy + (jyy - m * ncy)
-                        ok = ok and _scan_cell(
-                            start[cj], start[cj + 1], i, xi, yi, zi, bi, 0.0, m * ly, 0,
-                            cells, radius, inv_shrink, lists, diag,
-                        )  # fmt: skip
-                else:
-                    dxs, dys, _ = image_shift(1, lx, offset)
-                    for jyy in range(iy - 1 + shift_cells, iy + 3 + shift_cells):
-                        m = jyy // ncy
-                        cj = jyy - m * ncy
-                        ok = ok and _scan_cell(
-                            start[cj], start[cj + 1], i, xi, yi, zi, bi, dxs, dys + m * ly, 1,
-                            cells, radius, inv_shrink, lists, diag,
-                        )  # fmt: skip
-                if not ok:
-                    return STATUS_LIST_FULL
+                        cj = cx * ncy + (jyy - m * ncy)
+                        k0 = start[cj]
+                        k1 = start[cj + 1]
+                        dys = m * ly + (edge_dy if n == 1 else 0.0)
+                    for kk in range(k0, k1):
+                        lim = (bi + bs[kk]) * inv_shrink
+                        dx = xs[kk] + dxs - xi
+                        dy = ys[kk] + dys - yi
+                        dz = zs[kk] - zi
+                        d2 = dx * dx + dy * dy + dz * dz
+                        # one rarely taken branch per candidate; NaN b (outlier): never
+                        if not d2 <= lim * lim:
+                            continue
+                        j = ids[kk]
+                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                            return STATUS_LIST_FULL
+                        nb[i, nbcount[i]] = j
+                        nbimg[i, nbcount[i]] = n
+                        nbcount[i] += 1
+                        nb[j, nbcount[j]] = i
+                        nbimg[j, nbcount[j]] = -n
+                        nbcount[j] += 1
+                        sigma = radius[i] + radius[j]
+                        if d2 < sigma * sigma:
+                            _record_overlap(sigma - math.sqrt(d2), diag)
+    return STATUS_OK
+
+
+@njit(cache=True)
+def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset, inv_shrink,
+                   b_max, radius, nb, nbimg, nbcount, diag):  # fmt: skip
+    """Pass 2 of the build: every pair with an outlier, searched from the outlier.
+
+    Each outlier (NaN in ``bs``) is searched with its own reach against the whole
+    cell-sorted copy (``full_b`` = r + l of everybody, ``b_max`` its maximum), in all
+    three radial images.  A pair of two outliers is listed from the one with the
+    smaller id.
+    """
+    n_part = xs.shape[0]
+    cap = nb.shape[1]
+    cwx = lx / ncx
+    cwy = ly / ncy
+    half_ly = 0.5 * ly
+    for k in range(n_part):
+        if not math.isnan(bs[k]):
+            continue
+        i = ids[k]
+        xi = xs[k]
+        yi = ys[k]
+        zi = zs[k]
+        bi = full_b[k]
+        reach = (bi + b_max) * inv_shrink
+        for n in range(-1, 2):
+            dxs, dys, _ = image_shift(n, lx, offset)
+            qx = xi - dxs
+            qy = yi - dys
+            if qx + reach < -0.5 * lx or qx - reach >= 0.5 * lx:
+                continue
+            ix0 = max(0, int(math.floor((qx - reach + 0.5 * lx) / cwx)))
+            ix1 = min(ncx - 1, int(math.floor((qx + reach + 0.5 * lx) / cwx)))
+            iy0 = int(math.floor((qy - reach + 0.5 * ly) / cwy))
+            iy1 = min(int(math.floor((qy + reach + 0.5 * ly) / cwy)), iy0 + ncy - 1)
+            for ix in range(ix0, ix1 + 1):
+                for iyy in range(iy0, iy1 + 1):
+                    m = iyy // ncy
+                    c = ix * ncy + (iyy - m * ncy)
+                    for kk in range(start[c], start[c + 1]):
+                        j = ids[kk]
+                        if math.isnan(bs[kk]) and j <= i:
+                            continue  # outlier pairs from the smaller id; not itself
+                        lim = (bi + full_b[kk]) * inv_shrink
+                        dx = xs[kk] + dxs - xi
+                        dy = ys[kk] + m * ly + dys - yi
+                        if dy > half_ly or dy < -half_ly:
+                            # window wider than the box: the nearest periodic copy
+                            dy -= ly * math.floor(dy / ly + 0.5)
+                        dz = zs[kk] - zi
+                        d2 = dx * dx + dy * dy + dz * dz
+                        if not d2 <= lim * lim:
+                            continue
+                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                            return STATUS_LIST_FULL
+                        nb[i, nbcount[i]] = j
+                        nbimg[i, nbcount[i]] = n
+                        nbcount[i] += 1
+                        nb[j, nbcount[j]] = i
+                        nbimg[j, nbcount[j]] = -n
+                        nbcount[j] += 1
+                        sigma = radius[i] + radius[j]
+                        if d2 < sigma * sigma:
+                            _record_overlap(sigma - math.sqrt(d2), diag)
     return STATUS_OK
 
 
@@ -377,29 +435,31 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
             if st != STATUS_OK:
                 return st, start, order, ncx, ncy
         return STATUS_OK, start, order, ncx, ncy
-    # cell-sorted copy: positions and b = r + l (-inf marks an outlier)
+    # cell-sorted copy: positions and b = r + l (NaN marks an outlier in bs)
     xs = np.empty(n_part)
     ys = np.empty(n_part)
     zs = np.empty(n_part)
     bs = np.empty(n_part)
+    full_b = np.empty(n_part)
+    n_out = 0
     for k in range(n_part):
         i = order[k]
         xs[k] = r0[i, 0]
         ys[k] = r0[i, 1]
         zs[k] = r0[i, 2]
-        bs[k] = radius[i] + allowance[i] if allowance[i] <= ordinary_max else -math.inf
+        full_b[k] = radius[i] + allowance[i]
+        if allowance[i] <= ordinary_max:
+            bs[k] = full_b[k]
+        else:
+            bs[k] = math.nan
+            n_out += 1
     st = _half_stencil(
-        (xs, ys, zs, bs, order), start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
-        (nb, nbimg, nbcount), diag,
+        xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, nb, nbimg,
+        nbcount, diag,
     )  # fmt: skip
-    if st != STATUS_OK:
-        return st, start, order, ncx, ncy
-    for i in range(n_part):
-        if allowance[i] > ordinary_max:
-            st = search_neighbours(
-                i, r0, radius, rmax, allowance, amax, lx, ly, offset, h, start, order,
-                ncx, ncy, nb, nbimg, nbcount, False, diag, ordinary_max,
-            )  # fmt: skip
-            if st != STATUS_OK:
-                return st, start, order, ncx, ncy
-    return STATUS_OK, start, order, ncx, ncy
+    if st == STATUS_OK and n_out > 0:
+        st = _outlier_pairs(
+            xs, ys, zs, bs, full_b, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
+            full_b.max(), radius, nb, nbimg, nbcount, diag,
+        )  # fmt: skip
+    return st, start, order, ncx, ncy
