@@ -15,6 +15,9 @@ For each code and tau, after --relax orbits, a window of --orbits orbits is meas
   speed ratio REBOUND s/orbit / ringsim s/orbit  (> 1: ringsim is faster)
 
 A scaling run (ringsim only) measures s/orbit and s/orbit/N for N = 1e3 ... 1e5 at tau = 1.
+A frame profile (ringsim only) splits a frame into neighbour build, first predictions
+and events, and times a frame restart after a global velocity change per particle
+(N = 1e3, 1e4, 1e5 by default).
 
 Results are printed as tables and written to JSON (default benchmarks/out/); --compare
 OLD.json prints this run beside an earlier one.  Both codes run single-threaded
@@ -59,6 +62,7 @@ sys.path.insert(0, str(HERE))
 
 TWO_PI = 2.0 * math.pi
 DEFAULT_SCALING_N = "1000,3000,10000,30000,100000"
+DEFAULT_PROFILE_N = "1000,10000,100000"
 JSON_SCHEMA = "ringsim-benchmark/1"
 
 
@@ -263,6 +267,124 @@ def warm_up(run_steady, omegaz, log) -> None:
         log(f"  warm-up run failed ({type(exc).__name__}: {exc}); continuing")
         return
     log(f"  warm-up (JIT compile) {time.perf_counter() - t0:.1f} s")
+
+
+def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
+    """Per-frame cost split of ringsim on a relaxed layer, and the frame restart.
+
+    After ``relax`` orbits, a few frames are timed phase by phase, each on a copy of
+    the same state (best of ``repeat``): the neighbour build, the frame start
+    (allowances, build, first prediction of every listed pair, event queue: what a
+    frame restart after a global velocity change costs, since that invalidates all
+    predictions and allowances) and the whole frame.  The restart is timed after
+    every particle's velocity was changed (``Simulation.perturb_velocities``), as a
+    self-gravity kick does.  Events = whole frame - frame start.
+    """
+    import numpy as np
+
+    from ringsim.config import BoxConfig, RunConfig
+    from ringsim.engine import Simulation
+    from ringsim.kernels.frame import ALLOWANCE_GROWTH, Box, Lists, advance_frame, start_frame
+    from ringsim.kernels.layout import DIAG_IMPACTS, N_COLL, N_DIAG
+    from ringsim.kernels.neighbours import build_neighbour_lists, frame_allowance
+
+    cfg = RunConfig(box=BoxConfig(omegaz=omegaz, tau=tau, n=n), seed=seed, frames_per_orbit=100)
+    sim = Simulation(cfg)
+    sim.run_intervals(max(1, round(relax * cfg.intervals_per_orbit)))
+    h = cfg.frame_length
+    best = {"build": math.inf, "restart": math.inf, "frame": math.inf}
+    impacts = 0.0
+    rng = np.random.default_rng(seed)
+    for _ in range(frames):
+        # a global velocity change: every prediction and allowance is invalid
+        kick = 1e-3 * rng.normal(size=(n, 3))
+        sim.perturb_velocities(lambda s, kick=kick: s[:, 3:] + kick)
+        box = Box(sim.lx, sim.ly, sim.offset, omegaz)
+        lists = Lists(sim._nb, sim._nbimg, sim._nbcount)
+        for _ in range(max(1, repeat)):
+            ref = sim.state.copy()
+            diag = np.zeros(N_DIAG)
+            t0 = time.perf_counter()
+            allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
+            build_neighbour_lists(
+                ref[:, :3].copy(), sim.radius, allowance, sim.lx, sim.ly, sim.offset, h,
+                sim._nb, sim._nbimg, sim._nbcount, diag,
+            )  # fmt: skip
+            t1 = time.perf_counter()
+            status, _ = start_frame(ref, sim.radius, box, h, lists, diag)
+            t2 = time.perf_counter()
+            ref = sim.state.copy()
+            diag = np.zeros(N_DIAG)
+            coll = np.zeros((cfg.n_zones, N_COLL))
+            t3 = time.perf_counter()
+            status = advance_frame(
+                ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
+                sim.law_params, sim._nb, sim._nbimg, sim._nbcount, coll, diag,
+            )  # fmt: skip
+            t4 = time.perf_counter()
+            if status != 0:
+                raise RuntimeError(f"frame status {status}; lists too short or frame too long")
+            best["build"] = min(best["build"], t1 - t0)
+            best["restart"] = min(best["restart"], t2 - t1)
+            best["frame"] = min(best["frame"], t4 - t3)
+            impacts = diag[DIAG_IMPACTS]
+        sim.step_frame()
+    events = best["frame"] - best["restart"]
+    return {
+        "code": "ringsim",
+        "n": n,
+        "tau": tau,
+        "omegaz": omegaz,
+        "relax": relax,
+        "seed": seed,
+        "frames_per_orbit": cfg.frames_per_orbit,
+        "build_us": 1e6 * best["build"],
+        "first_predictions_us": 1e6 * (best["restart"] - best["build"]),
+        "restart_us": 1e6 * best["restart"],
+        "restart_us_per_particle": 1e6 * best["restart"] / n,
+        "events_us": 1e6 * events,
+        "impacts_per_frame": impacts,
+        "events_us_per_impact": 1e6 * events / max(impacts, 1.0),
+        "frame_us": 1e6 * best["frame"],
+        "mean_list_length": float(sim._nbcount.mean()),
+    }
+
+
+def profile_rows(results):
+    rows = []
+    for r in results:
+        if "error" in r:
+            rows.append([str(r["n"]), _fmt(r["tau"], "g")] + ["-"] * 7 + [r["error"][:40]])
+            continue
+        rows.append(
+            [
+                str(r["n"]),
+                _fmt(r["tau"], "g"),
+                _fmt(r["build_us"], ".0f"),
+                _fmt(r["first_predictions_us"], ".0f"),
+                _fmt(r["restart_us_per_particle"], ".3f"),
+                _fmt(r["impacts_per_frame"], ".0f"),
+                _fmt(r["events_us_per_impact"], ".3f"),
+                _fmt(r["frame_us"], ".0f"),
+                _fmt(r["mean_list_length"], ".2f"),
+                "",
+            ]
+        )
+    return rows
+
+
+PROFILE_HEADERS = [
+    "N",
+    "tau",
+    "build us",
+    "first pred us",
+    "restart us/N",
+    "impacts/frame",
+    "events us/impact",
+    "frame us",
+    "list length",
+    "note",
+]
 
 
 # --------------------------------------------------------------------------------------
@@ -513,6 +635,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--scaling-relax", type=float, default=2.0, help="relax orbits (default 2)")
     g.add_argument("--scaling-orbits", type=float, default=1.0, help="window orbits (default 1)")
+    g = ap.add_argument_group("frame profile and frame restart (ringsim only)")
+    g.add_argument("--no-profile", action="store_true", help="skip the frame profile")
+    g.add_argument(
+        "--profile-n",
+        default=DEFAULT_PROFILE_N,
+        help=f"particle numbers of the frame profile (default {DEFAULT_PROFILE_N})",
+    )
+    g.add_argument(
+        "--profile-tau", default="1", help="optical depths of the frame profile (default 1)"
+    )
+    g.add_argument(
+        "--profile-relax", type=float, default=2.0, help="relax orbits before it (default 2)"
+    )
     g = ap.add_argument_group("ringsim")
     g.add_argument(
         "--ringsim-mock",
@@ -718,6 +853,32 @@ def main(argv=None) -> int:
                 }
             report["scaling"].append(res)
 
+    # ---- per-frame profile and frame restart (ringsim only)
+    report["profile"] = []
+    if "ringsim" in codes and not args.no_profile and not args.ringsim_mock and run_steady:
+        for tau in _floats(args.profile_tau):
+            for n in _ints(args.profile_n):
+                log(f"[profile] N={n} tau={tau:g} ...")
+                try:
+                    res = frame_profile(
+                        n=n,
+                        tau=tau,
+                        omegaz=args.omegaz,
+                        relax=args.profile_relax,
+                        seed=args.seed,
+                        repeat=max(3, args.repeat),
+                    )
+                    log(
+                        f"    build {res['build_us']:.0f} us, first predictions "
+                        f"{res['first_predictions_us']:.0f} us, restart "
+                        f"{res['restart_us_per_particle']:.3f} us/particle, events "
+                        f"{res['events_us_per_impact']:.3f} us/impact"
+                    )
+                except Exception as exc:
+                    traceback.print_exc()
+                    res = {"code": "ringsim", "n": n, "tau": tau, "error": f"{exc}"}
+                report["profile"].append(res)
+
     # ---- report
     print()
     print(
@@ -736,6 +897,13 @@ def main(argv=None) -> int:
             f"window {args.scaling_orbits:g} orbits"
         )
         print_table(SCALING_HEADERS, scaling_rows(report["scaling"]))
+    if report["profile"]:
+        print()
+        print(
+            f"Frame profile (ringsim, 100 frames/orbit, after {args.profile_relax:g} orbits; "
+            "restart = allowances + lists + first predictions + queue, after a velocity kick)"
+        )
+        print_table(PROFILE_HEADERS, profile_rows(report["profile"]))
     try:
         report["machine"]["load_average_at_end"] = os.getloadavg()
     except OSError:
@@ -748,7 +916,9 @@ def main(argv=None) -> int:
     if args.compare:
         print_compare(Path(args.compare), report)
     failed = [
-        r for r in report["comparison"] + report["scaling"] if "error" in r and not r.get("skipped")
+        r
+        for r in report["comparison"] + report["scaling"] + report["profile"]
+        if "error" in r and not r.get("skipped")
     ]
     return 1 if failed else 0
 
