@@ -144,6 +144,25 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return state, radius, mass
 
 
+def _spread_bits(v: np.ndarray) -> np.ndarray:
+    """Insert a zero bit above each of the low 32 bits of ``v`` (uint64)."""
+    v = v & np.uint64(0xFFFFFFFF)
+    for shift, mask in (
+        (16, 0x0000FFFF0000FFFF),
+        (8, 0x00FF00FF00FF00FF),
+        (4, 0x0F0F0F0F0F0F0F0F),
+        (2, 0x3333333333333333),
+        (1, 0x5555555555555555),
+    ):
+        v = (v | (v << np.uint64(shift))) & np.uint64(mask)
+    return v
+
+
+def _morton_key(ix: np.ndarray, iy: np.ndarray) -> np.ndarray:
+    """Z-order key of cell (ix, iy): the bits of ix and iy interleaved."""
+    return (_spread_bits(ix) << np.uint64(1)) | _spread_bits(iy)
+
+
 class Simulation:
     """A running shearing-box simulation (see module docstring).
 
@@ -205,19 +224,21 @@ class Simulation:
         self._nbcount = np.zeros(n, dtype=np.int64)
 
     #: cell side [r] of the spatial ordering of particles in memory
-    SORT_CELL = 4.0
+    SORT_CELL = 2.0
 
     def _sort_spatially(self) -> None:
-        """Reorder particles by radial-azimuthal cell so neighbours sit close in memory.
+        """Reorder particles along a Morton (Z-order) curve over radial-azimuthal cells.
 
-        Pure bookkeeping (``ids`` keeps the identities): it makes the neighbour search
-        cache-friendly, which is what keeps the cost per particle flat in N.
+        Pure bookkeeping (``ids`` keeps the identities): particles close in space sit
+        close in memory at every scale, so an event, which touches a particle and its
+        neighbours, touches few cache lines; that is what keeps the cost per particle
+        flat in N.  Called at every interval end.
         """
         nx = max(1, int(self.lx / self.SORT_CELL))
         ny = max(1, int(self.ly / self.SORT_CELL))
-        ix = np.clip(((self.state[:, 0] / self.lx + 0.5) * nx).astype(np.int64), 0, nx - 1)
-        iy = np.clip(((self.state[:, 1] / self.ly + 0.5) * ny).astype(np.int64), 0, ny - 1)
-        order = np.argsort(ix * ny + iy, kind="stable")
+        ix = np.clip(((self.state[:, 0] / self.lx + 0.5) * nx).astype(np.uint64), 0, nx - 1)
+        iy = np.clip(((self.state[:, 1] / self.ly + 0.5) * ny).astype(np.uint64), 0, ny - 1)
+        order = np.argsort(_morton_key(ix, iy), kind="stable")
         self.state = np.ascontiguousarray(self.state[order])
         self.radius = np.ascontiguousarray(self.radius[order])
         self.mass = np.ascontiguousarray(self.mass[order])
