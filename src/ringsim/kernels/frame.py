@@ -218,7 +218,7 @@ def _apply_kick(ref, i, du, dv, dw, clk, omegaz):
     ref[i, 5] += a5
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _displacement_bound(ref, r0, i, clk, h, omegaz):
     """Bound of particle i's displacement (relative to its starting shear flow) by time h."""
     x, y, z, u, v, w = _state_at(ref, i, clk, omegaz)
@@ -234,7 +234,7 @@ def _displacement_bound(ref, r0, i, clk, h, omegaz):
     return done + speed * rem + 0.5 * acceleration_bound(x, u, v, z, w, omegaz) * rem * rem
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _impact_if_touching(
     i, j, clk, ref, radius, mass, box, law_id, law_params, coll, mean_mass, diag, ev
 ):
@@ -312,7 +312,7 @@ def _impact_if_touching(
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _keep_lists_complete(i, j, clk, h, ref, radius, box, lists, fr, allowance_max, diag):
     """Enlarge the allowances of impact partners whose new orbits can go further.
 

@@ -70,13 +70,38 @@ def heap_update(heap, where, key, i):
 # ---- the event queue of the frame loop ------------------------------------------------
 # A 4-ary heap whose slots hold the key itself (qtime[k]) beside the particle id
 # (qid[k]): a sift compares keys stored next to each other instead of chasing
-# key[heap[k]] through memory, and is half as deep as a binary heap.  Ties are
-# broken by particle id, so the order of events is fully determined by their times.
+# key[heap[k]] through memory, is half as deep as a binary heap, and picks the
+# earliest of four children with selects rather than branches.  Events are ordered
+# by (time, particle id), a strict total order: the sequence of events popped does
+# not depend on how the heap is arranged.
 
 
 @njit(cache=True, inline="always")
 def _earlier(t1, i1, t2, i2):
-    return t1 < t2 or (t1 == t2 and i1 < i2)
+    """(t1, i1) before (t2, i2); bitwise on the comparisons: no branch."""
+    return (t1 < t2) | ((t1 == t2) & (i1 < i2))
+
+
+@njit(cache=True, inline="always")
+def _earliest_child(qtime, qid, first, n):
+    """Slot of the earliest of the children first .. first + 3 (those < n)."""
+    if first + 3 < n:
+        k1 = (
+            first + 1
+            if _earlier(qtime[first + 1], qid[first + 1], qtime[first], qid[first])
+            else first
+        )
+        k2 = (
+            first + 3
+            if _earlier(qtime[first + 3], qid[first + 3], qtime[first + 2], qid[first + 2])
+            else first + 2
+        )
+        return k2 if _earlier(qtime[k2], qid[k2], qtime[k1], qid[k1]) else k1
+    best = first
+    for c in range(first + 1, n):
+        if _earlier(qtime[c], qid[c], qtime[best], qid[best]):
+            best = c
+    return best
 
 
 @njit(cache=True)
@@ -101,11 +126,7 @@ def _queue_sift_down(qtime, qid, where, k, t, i):
         first = 4 * k + 1
         if first >= n:
             break
-        best = first
-        last = min(first + 4, n)
-        for c in range(first + 1, last):
-            if _earlier(qtime[c], qid[c], qtime[best], qid[best]):
-                best = c
+        best = _earliest_child(qtime, qid, first, n)
         if not _earlier(qtime[best], qid[best], t, i):
             break
         qtime[k] = qtime[best]
@@ -133,7 +154,7 @@ def queue_build(qtime, qid, where, key):
 def queue_update(qtime, qid, where, i, t):
     """Give particle i the new key t and restore the queue."""
     k = where[i]
-    if _earlier(t, i, qtime[k], i):
+    if t < qtime[k]:
         _queue_sift_up(qtime, qid, where, k, t, i)
     else:
         _queue_sift_down(qtime, qid, where, k, t, i)
