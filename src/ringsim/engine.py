@@ -144,23 +144,30 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return state, radius, mass
 
 
-def _spread_bits(v: np.ndarray) -> np.ndarray:
+@njit(cache=True)
+def _spread_bits(v):
     """Insert a zero bit above each of the low 32 bits of ``v`` (uint64)."""
-    v = v & np.uint64(0xFFFFFFFF)
-    for shift, mask in (
-        (16, 0x0000FFFF0000FFFF),
-        (8, 0x00FF00FF00FF00FF),
-        (4, 0x0F0F0F0F0F0F0F0F),
-        (2, 0x3333333333333333),
-        (1, 0x5555555555555555),
-    ):
-        v = (v | (v << np.uint64(shift))) & np.uint64(mask)
+    v &= np.uint64(0xFFFFFFFF)
+    v = (v | (v << np.uint64(16))) & np.uint64(0x0000FFFF0000FFFF)
+    v = (v | (v << np.uint64(8))) & np.uint64(0x00FF00FF00FF00FF)
+    v = (v | (v << np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
+    v = (v | (v << np.uint64(2))) & np.uint64(0x3333333333333333)
+    v = (v | (v << np.uint64(1))) & np.uint64(0x5555555555555555)
     return v
 
 
-def _morton_key(ix: np.ndarray, iy: np.ndarray) -> np.ndarray:
-    """Z-order key of cell (ix, iy): the bits of ix and iy interleaved."""
-    return (_spread_bits(ix) << np.uint64(1)) | _spread_bits(iy)
+@njit(cache=True)
+def _morton_order(state, lx, ly, cell):
+    """Permutation sorting particles along a Z-order curve over cells of side ``cell``."""
+    nx = max(1, int(lx / cell))
+    ny = max(1, int(ly / cell))
+    key = np.empty(state.shape[0], dtype=np.uint64)
+    for i in range(state.shape[0]):
+        ix = min(max(int((state[i, 0] / lx + 0.5) * nx), 0), nx - 1)
+        iy = min(max(int((state[i, 1] / ly + 0.5) * ny), 0), ny - 1)
+        # the bits of ix and iy interleaved
+        key[i] = (_spread_bits(np.uint64(ix)) << np.uint64(1)) | _spread_bits(np.uint64(iy))
+    return np.argsort(key, kind="mergesort")
 
 
 class Simulation:
@@ -234,11 +241,7 @@ class Simulation:
         neighbours, touches few cache lines; that is what keeps the cost per particle
         flat in N.  Called at every interval end.
         """
-        nx = max(1, int(self.lx / self.SORT_CELL))
-        ny = max(1, int(self.ly / self.SORT_CELL))
-        ix = np.clip(((self.state[:, 0] / self.lx + 0.5) * nx).astype(np.uint64), 0, nx - 1)
-        iy = np.clip(((self.state[:, 1] / self.ly + 0.5) * ny).astype(np.uint64), 0, ny - 1)
-        order = np.argsort(_morton_key(ix, iy), kind="stable")
+        order = _morton_order(self.state, self.lx, self.ly, self.SORT_CELL)
         self.state = np.ascontiguousarray(self.state[order])
         self.radius = np.ascontiguousarray(self.radius[order])
         self.mass = np.ascontiguousarray(self.mass[order])

@@ -112,7 +112,7 @@ def _relative_reference(ref, i, j, n, box):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def predict_particle(i, clk, h, ref, radius, lists, box, ev):
     """Predict particle i's earliest contact in [clk.s, h) over its neighbour list.
 
