@@ -278,7 +278,9 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
     frame restart after a global velocity change costs, since that invalidates all
     predictions and allowances) and the whole frame.  The restart is timed after
     every particle's velocity was changed (``Simulation.perturb_velocities``), as a
-    self-gravity kick does.  Events = whole frame - frame start.
+    self-gravity kick does.  Events = whole frame - frame start.  Timed in CPU time of
+    this process (``time.process_time``): on a shared machine the wall clock also
+    counts the time spent waiting for a core.
     """
     import numpy as np
 
@@ -304,24 +306,24 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
         for _ in range(max(1, repeat)):
             ref = sim.state.copy()
             diag = np.zeros(N_DIAG)
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
             build_neighbour_lists(
                 ref[:, :3].copy(), sim.radius, allowance, sim.lx, sim.ly, sim.offset, h,
                 sim._nb, sim._nbimg, sim._nbcount, diag,
             )  # fmt: skip
-            t1 = time.perf_counter()
+            t1 = time.process_time()
             status, _ = start_frame(ref, sim.radius, box, h, lists, diag)
-            t2 = time.perf_counter()
+            t2 = time.process_time()
             ref = sim.state.copy()
             diag = np.zeros(N_DIAG)
             coll = np.zeros((cfg.n_zones, N_COLL))
-            t3 = time.perf_counter()
+            t3 = time.process_time()
             status = advance_frame(
                 ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
                 sim.law_params, sim._nb, sim._nbimg, sim._nbcount, coll, diag,
             )  # fmt: skip
-            t4 = time.perf_counter()
+            t4 = time.process_time()
             if status != 0:
                 raise RuntimeError(f"frame status {status}; lists too short or frame too long")
             best["build"] = min(best["build"], t1 - t0)
@@ -900,8 +902,9 @@ def main(argv=None) -> int:
     if report["profile"]:
         print()
         print(
-            f"Frame profile (ringsim, 100 frames/orbit, after {args.profile_relax:g} orbits; "
-            "restart = allowances + lists + first predictions + queue, after a velocity kick)"
+            f"Frame profile (ringsim, CPU time, 100 frames/orbit, after {args.profile_relax:g} "
+            "orbits; restart = allowances + lists + first predictions + queue, after a "
+            "velocity kick)"
         )
         print_table(PROFILE_HEADERS, profile_rows(report["profile"]))
     try:
