@@ -3,12 +3,13 @@
 One physical concern per module:
 
 - :mod:`hill`         closed-form Hill free flight (and velocity kicks in reference form)
-- :mod:`boundary`     sheared-periodic geometry: images, shear offset, wrapping
+- :mod:`boundary`     sheared-periodic geometry: the shear rate, images, shear offset, wrapping
+- :mod:`layout`       column indices and names of the raw sums and diagnostics
 - :mod:`restitution`  normal coefficient of restitution laws, picked by name
 - :mod:`impact`       resolution of one frictionless hard-sphere impact
 - :mod:`predict`      contact-time prediction on the exact relative Hill motion
 - :mod:`neighbours`   cell grid and per-frame neighbour lists with displacement allowances
-- :mod:`heap`         indexed binary min-heap of per-particle next events
-- :mod:`frame`        the event loop over one frame
+- :mod:`heap`         the event queue (4-ary heap, (time, id) slots) and an indexed heap
+- :mod:`frame`        frame start (lists, first predictions, queue) and the event loop
 - :mod:`sampling`     zone-resolved instantaneous (local) sums at frame ends
 """

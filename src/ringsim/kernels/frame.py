@@ -116,7 +116,26 @@ def _relative_reference(ref, i, j, n, box):
 def predict_particle(i, clk, h, ref, radius, lists, box, ev):
     """Predict particle i's earliest contact in [clk.s, h) over its neighbour list.
 
-    Writes the event into ``ev`` and returns the root-finder steps taken.
+    Parameters
+    ----------
+    i : int
+        The particle.
+    clk : Clock
+        The current frame time and its trigonometric factors.
+    h : float
+        Frame length [1/Omega]: the end of every search window.
+    ref, radius : ndarrays
+        Reference states (N, 6) and radii (N,).
+    lists : Lists
+    box : Box
+    ev : Events
+        Receives i's event: time (``inf`` if none), partner, image, and the
+        partner's impact count now.
+
+    Returns
+    -------
+    int
+        Root-finder steps taken (rejections count one).
     """
     best = h
     partner = -1
@@ -161,7 +180,22 @@ def predict_all_pairs(h, ref, radius, lists, box, ev):
     ``ev.time`` must hold h (no event) on entry; a pair's search window ends at the
     later of its two partners' current best times, beyond which it can help neither.
     At frame time 0 the relative state is the relative reference state itself.
-    Returns the root-finder steps taken.
+
+    Parameters
+    ----------
+    h : float
+        Frame length [1/Omega].
+    ref, radius : ndarrays
+        Frame-start states (N, 6) and radii (N,).
+    lists : Lists
+    box : Box
+    ev : Events
+        Receives every particle's first event (time ``inf``, partner -1 if none).
+
+    Returns
+    -------
+    int
+        Root-finder steps taken (rejections count one).
     """
     nb, nbimg, nbcount = lists
     ev_time = ev.time
@@ -351,6 +385,20 @@ def start_frame(ref, radius, box, h, lists, diag):
     the first prediction of every listed pair, and the event queue.  This is all
     that depends on the velocities at frame start, so it is what any change of the
     velocities between frames (an external kick) costs on top of the events.
+
+    Parameters
+    ----------
+    ref : ndarray, shape (N, 6)
+        States at frame start, positions inside the box [r, r Omega].
+    radius : ndarray, shape (N,)
+        Radii [r].
+    box : Box
+    h : float
+        Frame length [1/Omega].
+    lists : Lists
+        Work arrays, filled with the frame's neighbour lists.
+    diag : ndarray, shape (N_DIAG,)
+        Diagnostics: overlaps found and root-finder steps are added.
 
     Returns
     -------
