@@ -21,11 +21,22 @@ import numpy as np
 from numba import njit
 
 from ringsim.config import TWO_PI, RunConfig
-from ringsim.kernels.boundary import advance_offset, minimal_image, wrap_state
-from ringsim.kernels.frame import DIAG_MAX_OVERLAP, DIAG_SPLITS, N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.boundary import advance_offset, minimal_image, shear_velocity, wrap_state
+from ringsim.kernels.frame import advance_frame
+from ringsim.kernels.layout import (
+    DIAG_IMPACTS,
+    DIAG_MAX_IMPACT_DEPTH,
+    DIAG_MAX_OVERLAP,
+    DIAG_NAMES,
+    DIAG_OVERLAP_PAIRS,
+    DIAG_SPLITS,
+    N_COLL,
+    N_DIAG,
+    N_LOC,
+)
 from ringsim.kernels.neighbours import STATUS_FRAME_TOO_LONG, STATUS_OK
 from ringsim.kernels.restitution import law_parameters
-from ringsim.kernels.sampling import N_LOC, sample_local
+from ringsim.kernels.sampling import sample_local
 
 Acceleration = Callable[[float, np.ndarray], np.ndarray]
 
@@ -129,8 +140,34 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     weight = mass / mass.sum()
     state[:, 2] -= weight @ state[:, 2]
     state[:, 3:] -= weight @ state[:, 3:]
-    state[:, 4] += -1.5 * state[:, 0]
+    state[:, 4] += shear_velocity(state[:, 0])
     return state, radius, mass
+
+
+@njit(cache=True)
+def _spread_bits(v):
+    """Insert a zero bit above each of the low 32 bits of ``v`` (uint64)."""
+    v &= np.uint64(0xFFFFFFFF)
+    v = (v | (v << np.uint64(16))) & np.uint64(0x0000FFFF0000FFFF)
+    v = (v | (v << np.uint64(8))) & np.uint64(0x00FF00FF00FF00FF)
+    v = (v | (v << np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
+    v = (v | (v << np.uint64(2))) & np.uint64(0x3333333333333333)
+    v = (v | (v << np.uint64(1))) & np.uint64(0x5555555555555555)
+    return v
+
+
+@njit(cache=True)
+def _morton_order(state, lx, ly, cell):
+    """Permutation sorting particles along a Z-order curve over cells of side ``cell``."""
+    nx = max(1, int(lx / cell))
+    ny = max(1, int(ly / cell))
+    key = np.empty(state.shape[0], dtype=np.uint64)
+    for i in range(state.shape[0]):
+        ix = min(max(int((state[i, 0] / lx + 0.5) * nx), 0), nx - 1)
+        iy = min(max(int((state[i, 1] / ly + 0.5) * ny), 0), ny - 1)
+        # the bits of ix and iy interleaved
+        key[i] = (_spread_bits(np.uint64(ix)) << np.uint64(1)) | _spread_bits(np.uint64(iy))
+    return np.argsort(key, kind="mergesort")
 
 
 class Simulation:
@@ -194,19 +231,17 @@ class Simulation:
         self._nbcount = np.zeros(n, dtype=np.int64)
 
     #: cell side [r] of the spatial ordering of particles in memory
-    SORT_CELL = 4.0
+    SORT_CELL = 2.0
 
     def _sort_spatially(self) -> None:
-        """Reorder particles by radial-azimuthal cell so neighbours sit close in memory.
+        """Reorder particles along a Morton (Z-order) curve over radial-azimuthal cells.
 
-        Pure bookkeeping (``ids`` keeps the identities): it makes the neighbour search
-        cache-friendly, which is what keeps the cost per particle flat in N.
+        Pure bookkeeping (``ids`` keeps the identities): particles close in space sit
+        close in memory at every scale, so an event, which touches a particle and its
+        neighbours, touches few cache lines; that is what keeps the cost per particle
+        flat in N.  Called at every interval end.
         """
-        nx = max(1, int(self.lx / self.SORT_CELL))
-        ny = max(1, int(self.ly / self.SORT_CELL))
-        ix = np.clip(((self.state[:, 0] / self.lx + 0.5) * nx).astype(np.int64), 0, nx - 1)
-        iy = np.clip(((self.state[:, 1] / self.ly + 0.5) * ny).astype(np.int64), 0, ny - 1)
-        order = np.argsort(ix * ny + iy, kind="stable")
+        order = _morton_order(self.state, self.lx, self.ly, self.SORT_CELL)
         self.state = np.ascontiguousarray(self.state[order])
         self.radius = np.ascontiguousarray(self.radius[order])
         self.mass = np.ascontiguousarray(self.mass[order])
@@ -331,26 +366,14 @@ class Simulation:
     # ---- diagnostics -------------------------------------------------------------
     @property
     def n_impacts(self) -> int:
-        return int(self.diag[2])
+        return int(self.diag[DIAG_IMPACTS])
 
     @property
     def max_overlap_depth(self) -> float:
-        return float(max(self.diag[DIAG_MAX_OVERLAP], self.diag[8]))
+        return float(max(self.diag[DIAG_MAX_OVERLAP], self.diag[DIAG_MAX_IMPACT_DEPTH]))
 
     def diagnostics(self) -> dict[str, float]:
-        names = [
-            "overlap_pairs",
-            "max_overlap_depth_frames",
-            "n_impacts",
-            "stale_events",
-            "root_iterations",
-            "rechecks",
-            "list_extensions",
-            "predictions",
-            "max_impact_depth",
-            "frame_splits",
-        ]
-        return {k: float(v) for k, v in zip(names, self.diag, strict=True)}
+        return {k: float(v) for k, v in zip(DIAG_NAMES, self.diag, strict=True)}
 
     # ---- checkpointing -----------------------------------------------------------
     def snapshot(self) -> dict[str, np.ndarray]:
@@ -418,7 +441,7 @@ def print_progress_every(seconds: float = 10.0, stream=sys.stderr) -> Callable[[
             rate = sim.n_impacts / max(sim.wall_time, 1e-9)
             print(
                 f"[ringsim] t = {sim.orbits:8.2f} orbits  impacts = {sim.n_impacts:,}  "
-                f"({rate:,.0f}/s)  overlaps = {int(sim.diag[0])}",
+                f"({rate:,.0f}/s)  overlaps = {int(sim.diag[DIAG_OVERLAP_PAIRS])}",
                 file=stream,
                 flush=True,
             )
