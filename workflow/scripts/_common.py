@@ -280,6 +280,35 @@ def finish(fig, prov: Provenance, outputs: Sequence[str], rect=(0, 0.05, 1, 1)) 
     save(fig, outputs, prov)
 
 
+def figure_main(
+    doc: str, load, build, argv: list[str] | None = None, rect=(0, 0.05, 1, 1), n_inputs=None
+) -> int:
+    """The whole ``main`` of a figure script: parse the standard options, ``load(paths)``
+    the datasets, ``build(datasets)`` the figure, stamp provenance and save it.
+
+    ``n_inputs`` (optional) is the exact number of input files the figure takes.
+    """
+    parser = base_parser(doc.splitlines()[0])
+    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    args = parser.parse_args(argv)
+    if n_inputs is not None and len(args.inputs) != n_inputs:
+        parser.error(f"give exactly {n_inputs} input file(s), got {len(args.inputs)}")
+    data = load(args.inputs)
+    prov = Provenance(args, data)
+    finish(build(data), prov, args.out, rect=rect)
+    print(f"wrote {', '.join(args.out)}")
+    return 0
+
+
+def load_datasets(paths: Sequence[str | os.PathLike]) -> list[xr.Dataset]:
+    """Each file fully loaded (and closed), in the given order."""
+    out = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            out.append(ds.load())
+    return out
+
+
 def log_axis_if_wide(ax, axis: str, values) -> None:
     """Logarithmic axis when the positive values span more than a factor 8.
 

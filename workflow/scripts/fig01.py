@@ -18,15 +18,11 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _common import figure_main, load_datasets, setup_matplotlib  # noqa: E402
 
 
 def load_runs(paths) -> list[xr.Dataset]:
-    runs = []
-    for p in paths:
-        with xr.open_dataset(p) as ds:
-            runs.append(ds.load())
-    return sorted(runs, key=lambda d: float(d["rho"]))
+    return sorted(load_datasets(paths), key=lambda d: float(d["rho"]))
 
 
 def figure(runs: list[xr.Dataset]):
@@ -77,15 +73,7 @@ def figure(runs: list[xr.Dataset]):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser(__doc__.splitlines()[0])
-    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
-    args = parser.parse_args(argv)
-    runs = load_runs(args.inputs)
-    prov = Provenance(args, runs)
-    fig = figure(runs)
-    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.95))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return figure_main(__doc__, load_runs, figure, argv, rect=(0, 0.06, 1, 0.95))
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _common import figure_main, load_datasets, setup_matplotlib  # noqa: E402
 from fig02c import PANELS  # noqa: E402
 
 #: unit of each panel: "length" (r -> m), "velocity" (r Omega -> mm/s) or None
@@ -66,21 +66,14 @@ def figure(runs: list[xr.Dataset]):
     return fig
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = base_parser(__doc__.splitlines()[0])
-    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
-    args = parser.parse_args(argv)
-    runs = []
-    for p in args.inputs:
-        with xr.open_dataset(p) as ds:
-            runs.append(ds.load())
+def load_runs(paths) -> list[xr.Dataset]:
+    """The runs, full gravity first."""
     order = {"full": 0, "vertical": 1, "cut": 2}
-    runs.sort(key=lambda d: order.get(d.attrs.get("gravity", ""), 3))
-    prov = Provenance(args, runs)
-    fig = figure(runs)
-    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return sorted(load_datasets(paths), key=lambda d: order.get(d.attrs.get("gravity", ""), 3))
+
+
+def main(argv: list[str] | None = None) -> int:
+    return figure_main(__doc__, load_runs, figure, argv)
 
 
 if __name__ == "__main__":

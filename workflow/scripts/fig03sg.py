@@ -21,7 +21,7 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _common import figure_main, load_datasets, setup_matplotlib  # noqa: E402
 
 from ringsim import stability  # noqa: E402
 
@@ -82,18 +82,7 @@ def figure(d: xr.Dataset):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser(__doc__.splitlines()[0])
-    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
-    args = parser.parse_args(argv)
-    if len(args.inputs) != 1:
-        parser.error("give exactly one onset analysis of a self-gravitating run")
-    with xr.open_dataset(args.inputs[0]) as ds:
-        d = ds.load()
-    prov = Provenance(args, [d])
-    fig = figure(d)
-    finish(fig, prov, args.out, rect=(0, 0.05, 1, 1))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return figure_main(__doc__, load_datasets, lambda ds: figure(ds[0]), argv, n_inputs=1)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _common import figure_main, setup_matplotlib  # noqa: E402
 from _overstability import load_analyses, plain_log_ticks  # noqa: E402
 
 
@@ -58,15 +58,7 @@ def figure(runs):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser(__doc__.splitlines()[0])
-    parser.add_argument("--out", action="append", required=True, help="figure file(s)")
-    args = parser.parse_args(argv)
-    runs = load_analyses(args.inputs)
-    prov = Provenance(args, runs)
-    fig = figure(runs)
-    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.94))
-    print(f"wrote {', '.join(args.out)}")
-    return 0
+    return figure_main(__doc__, load_analyses, figure, argv, rect=(0, 0.06, 1, 0.94))
 
 
 if __name__ == "__main__":
