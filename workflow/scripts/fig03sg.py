@@ -22,6 +22,7 @@ import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import figure_main, load_datasets, setup_matplotlib  # noqa: E402
+from _overstability import plain_log_axis  # noqa: E402
 
 from ringsim import stability  # noqa: E402
 
@@ -54,13 +55,15 @@ def figure(d: xr.Dataset):
         lam[~significant], freq[~significant], "o", mfc="white", mec="k", ms=4,
         label="run: Lomb peak (not significant)",
     )  # fmt: skip
-    grid = np.geomspace(lam.min() * 0.8, lam.max() * 1.5, 300)
+    # the theory from the shortest resolved mode on (shorter waves are overdamped and
+    # change branch)
+    grid = np.geomspace(lam.min(), lam.max() * 1.5, 300)
     ax.plot(grid, theory_frequency(d, grid, True), "-", color="#2ca02c", lw=1.2,
             label=r"theory (iii) with $2\pi G\sigma|k|$")  # fmt: skip
     ax.plot(grid, theory_frequency(d, grid, False), "--", color="#2ca02c", lw=1.0,
             label="theory (iii) without self-gravity")  # fmt: skip
     ax.axhline(1.0, color="0.6", lw=0.6, ls=":")
-    ax.set_xscale("log")
+    plain_log_axis(ax, grid)
     ax.set_xlabel(r"wavelength $\lambda = L_x/k$ [m]")
     ax.set_ylabel(r"oscillation frequency [$\Omega$]")
     ax.set_title(
