@@ -15,6 +15,14 @@ per 0.05-orbit collection interval:
 * the whole-box rms <v_x^2>^(1/2) about the box mean;
 * the Fourier amplitudes A_k(t), k = 1..kmax, of the mean-v_x zone profile.
 
+Snapshots (``--snapshots EVERY``, off by default): every EVERY orbits from the seed on,
+the particles' x, y and v_x (float32) are stored as ``snap_x``, ``snap_y``, ``snap_vx``
+(dims ``snapshot``, ``particle``; coordinate ``snap_t`` in orbits since the seed), e.g.
+for an animation of the waves. They do not change the run (the same intervals, bit for
+bit) and survive an interruption: they are written beside the checkpoint
+(``CHECKPOINT.snapshots.npz``) whenever it is written, and a resumed run keeps those
+taken up to the checkpoint.
+
 Box size and N: the box is given by ``--lx`` and ``--ly``, and by default N is computed
 from them and ``--tau`` as N = round(tau L_x L_y / pi) (the realised tau = N pi/(L_x L_y)
 is stored as ``tau``). An explicit ``--n`` is accepted only if it gives the requested
@@ -146,6 +154,7 @@ def run_overstability_full(
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
+    snapshot_every: float | None = None,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -167,6 +176,8 @@ def run_overstability_full(
         Particle number (default ``round(tau lx ly / pi)``); must match tau within 1 %.
     keep_raw : bool, optional
         Include the raw interval/zone sums; ``None`` = only if under 64 MiB.
+    snapshot_every : float, optional
+        Store x, y, v_x of every particle every this many orbits after the seed.
 
     Returns
     -------
@@ -209,8 +220,15 @@ def run_overstability_full(
         "seed_amplitude": seed_amplitude,
         "kmax": kmax,
     }
+    snap_step = None
+    if snapshot_every is not None:
+        snap_step = orbits_to_intervals(cfg, snapshot_every, "--snapshots")
+        if snap_step < 1:
+            raise ValueError(f"--snapshots {snapshot_every} is shorter than one interval")
+        settings["snapshot_every"] = snapshot_every
     runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run)
     sim = runner.sim
+    snaps = None if snap_step is None else _Snapshots(runner, n_relax)
     phases = seed_phases(seed, kmax)
     runner.run_to(n_relax)
     if sim.n_intervals == n_relax:
@@ -226,9 +244,88 @@ def run_overstability_full(
         instant = (pre, instant_modes(sim.state, sim.lx, cfg.n_zones, kmax))
     else:
         instant = (np.full(kmax, np.nan + 0j), np.full(kmax, np.nan + 0j))
+    if snaps is not None:
+        for target in range(n_relax, n_relax + n_run + 1, snap_step):
+            if target >= sim.n_intervals:  # earlier ones came with the checkpoint
+                runner.run_to(target)
+                snaps.take(sim)
     runner.run_to(n_relax + n_run)
     ds = _dataset(sim, cfg, relax, orbits, seed_amplitude, kmax, phases, keep_raw, instant)
+    if snaps is not None:
+        ds = snaps.add_to(ds)
     return ds, runner
+
+
+class _Snapshots:
+    """x, y, v_x of every particle at chosen intervals, kept across checkpoints.
+
+    The list is written to ``CHECKPOINT.snapshots.npz`` just before each checkpoint (the
+    runner's ``save`` is wrapped) and removed with it; on resume the snapshots taken
+    after the checkpoint's interval are dropped (they will be taken again).
+    """
+
+    def __init__(self, runner: Runner, n_relax: int) -> None:
+        self.n_relax = n_relax
+        self.per_orbit = runner.cfg.intervals_per_orbit
+        self.path = (
+            None
+            if runner.path is None
+            else runner.path.with_name(runner.path.name + ".snapshots.npz")
+        )
+        self.interval: list[int] = []
+        self.data: list[np.ndarray] = []
+        if runner.resumed and self.path is not None and self.path.exists():
+            with np.load(self.path) as f:
+                keep = f["interval"] <= runner.sim.n_intervals
+                self.interval = [int(i) for i in f["interval"][keep]]
+                self.data = list(f["data"][keep])
+        save, finish = runner.save, runner.finish
+
+        def save_with_snapshots() -> None:
+            self.write()
+            save()
+
+        def finish_with_snapshots() -> None:
+            finish()
+            if self.path is not None and self.path.exists():
+                self.path.unlink()
+
+        runner.save = save_with_snapshots
+        runner.finish = finish_with_snapshots
+
+    def take(self, sim) -> None:
+        if sim.n_intervals in self.interval:
+            return  # taken before the checkpoint this run resumed from
+        state = sim.state
+        self.interval.append(int(sim.n_intervals))
+        self.data.append(np.stack([state[:, 0], state[:, 1], state[:, 3]]).astype(np.float32))
+
+    def write(self) -> None:
+        if self.path is None or not self.data:
+            return
+        tmp = self.path.with_name(self.path.name + ".tmp.npz")
+        np.savez(tmp, interval=np.array(self.interval), data=np.stack(self.data))
+        tmp.replace(self.path)
+
+    def add_to(self, ds: xr.Dataset) -> xr.Dataset:
+        data = np.stack(self.data) if self.data else np.zeros((0, 3, int(ds["n"])), np.float32)
+        t = (np.array(self.interval, dtype=float) - self.n_relax) / self.per_orbit
+        ds = ds.assign_coords(
+            snap_t=("snapshot", t, {"units": "orbit", "long_name": "snapshot time since the seed"})
+        )
+        for i, (name, units, long_name) in enumerate(
+            [
+                ("snap_x", "r", "radial position x of every particle at snap_t"),
+                ("snap_y", "r", "azimuthal position y of every particle at snap_t"),
+                ("snap_vx", "r Omega", "radial velocity v_x of every particle at snap_t"),
+            ]
+        ):
+            ds[name] = (
+                ("snapshot", "particle"),
+                data[:, i, :],
+                {"units": units, "long_name": long_name},
+            )
+        return ds
 
 
 def _dataset(
@@ -383,6 +480,7 @@ def _main(args: argparse.Namespace) -> int:
         epsilon=args.epsilon,
         frames_per_orbit=args.frames_per_orbit,
         keep_raw=keep,
+        snapshot_every=args.snapshots,
         **runner_options(args),
     )
     after = ds["t"].values > 0
@@ -432,4 +530,12 @@ def register(sub) -> None:
         choices=["auto", "yes", "no"],
         default="auto",
         help="keep the raw interval/zone sums (auto: if under 64 MiB)",
+    )
+    g.add_argument(
+        "--snapshots",
+        type=float,
+        default=None,
+        metavar="EVERY_ORBITS",
+        help="store x, y, v_x of every particle every EVERY_ORBITS orbits after the seed "
+        "(float32; e.g. for an animation; default: none)",
     )
