@@ -70,10 +70,13 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
+# runtime "auto": per job from the cost model (benchmarks/workflow_cost.py) x 3, at least
+# 10 min; every runtime and mem_mb doubles in a retry, and a simulation that reaches its
+# time limit writes a checkpoint on SIGTERM and resumes in the retry.
 resources:
-  simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume
+  simulate: {threads: 1, mem_mb: 1000, runtime: auto}
   measure: {threads: 1, mem_mb: 4000, runtime: 30}
   combine: {threads: 1, mem_mb: 4000, runtime: 15}
-  transport: {threads: 1, mem_mb: 2000, runtime: 720}
-  overstability: {threads: 1, mem_mb: 4000, runtime: 1440}
+  transport: {threads: 1, mem_mb: 1000, runtime: auto}
+  overstability: {threads: 1, mem_mb: 2000, runtime: auto}
   paper: {threads: 1, mem_mb: 4000, runtime: 15}

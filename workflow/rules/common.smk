@@ -2,6 +2,8 @@
 # constraints, target lists and helper functions. No rules are defined in this file.
 
 import json
+import math
+import os
 import shlex
 import sys
 from pathlib import Path
@@ -452,17 +454,88 @@ def all_targets():
 
 # --------------------------------------------------------------------------- rule helpers
 _RESOURCE_DEFAULTS = {"threads": 1, "mem_mb": 2000, "runtime": 30}
+#: ``runtime: auto``: the cost model's estimate of the job times this factor (the model
+#: was fitted on a quiet 2-core VM; cluster cores differ, and a job that still runs out
+#: of time writes its checkpoint on SIGTERM and resumes in its retry) ...
+RUNTIME_SAFETY = 3.0
+#: ... and at least this many minutes (start-up, Numba compilation, file system lag)
+RUNTIME_FLOOR_MIN = 10
 
 
-def res(kind, key):
-    """Configured resource ``key`` (threads, mem_mb, runtime) for rule group ``kind``."""
+def _configured(kind, key):
     return config.get("resources", {}).get(kind, {}).get(key, _RESOURCE_DEFAULTS[key])
 
 
-def runtime(kind):
-    """Runtime in minutes, growing with the attempt number (for --retries)."""
-    base = res(kind, "runtime")
-    return lambda wildcards, attempt: base * attempt
+def res(kind, key):
+    """Configured resource ``key`` (threads, mem_mb, runtime) for rule group ``kind``.
+
+    ``mem_mb`` grows with the attempt number like the runtime (a job killed for its
+    memory gets twice as much in its retry); threads are as configured.
+    """
+    base = _configured(kind, key)
+    if key == "mem_mb":
+        return lambda wildcards, attempt: base * attempt
+    return base
+
+
+def _cost_model():
+    """benchmarks/workflow_cost.py (the measured cost model), imported once."""
+    global _COST_MODEL
+    if _COST_MODEL is None:
+        import importlib.util
+
+        spec = importlib.util.spec_from_file_location(
+            "ringsim_workflow_cost", REPO / "benchmarks" / "workflow_cost.py"
+        )
+        _COST_MODEL = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(_COST_MODEL)
+    return _COST_MODEL
+
+
+_COST_MODEL = None
+
+
+def job_cost_seconds(kind, experiment, wildcards):
+    """CPU seconds of one simulation job by the cost model (benchmarks/workflow_cost.py)."""
+    model = _cost_model()
+    oz, tau = float(wildcards.oz), float(wildcards.tau)
+    if kind == "simulate":  # steady runs (main grid and Table II's v_c/v_B)
+        orbits = STEADY["orbits"] + STEADY["relax"]
+        return model.orbit_cost(tau, STEADY["n"], oz) * orbits
+    if kind == "transport":
+        t = TRANSPORT[experiment]
+        if experiment == "tderiv":
+            orbits = t["relax"] + t["steady_orbits"] + model.TDERIV_HOT * len(
+                t["factors"]
+            ) * t["perturbations"] * t["cycle_orbits"]
+        else:
+            orbits = t["relax"] + t["orbits"]
+        return model.orbit_cost(tau, TRANSPORT["n"], oz) * orbits
+    if kind == "overstability":
+        lx = int(wildcards.lx)
+        n = round(tau * lx * OVERSTABILITY["ly"] / math.pi)
+        orbits = os_orbits(wildcards) + OVERSTABILITY["relax"]
+        return model.orbit_cost(tau, n, oz) * orbits
+    raise WorkflowError(f"runtime 'auto' is not available for resources.{kind}")
+
+
+def runtime(kind, experiment=None):
+    """Runtime in minutes, growing with the attempt number (for --retries).
+
+    A number in the config's ``resources.<kind>.runtime`` is taken as it is; ``auto``
+    (simulation rules: simulate, transport, overstability) is the cost model's estimate
+    of this job (benchmarks/workflow_cost.py) times RUNTIME_SAFETY, at least
+    RUNTIME_FLOOR_MIN minutes.
+    """
+    base = _configured(kind, "runtime")
+    if base != "auto":
+        return lambda wildcards, attempt: base * attempt
+
+    def auto(wildcards, attempt):
+        minutes = RUNTIME_SAFETY * job_cost_seconds(kind, experiment, wildcards) / 60.0
+        return max(RUNTIME_FLOOR_MIN, math.ceil(minutes)) * attempt
+
+    return auto
 
 
 def script(name):
@@ -492,3 +565,75 @@ def simulate_options():
 PROVENANCE_CONFIG = ",".join(_config_files())
 PROVENANCE_LABEL = str(config["run_label"])
 PROVENANCE_QUALITY = "--paper-quality" if config["paper_quality"] else "--not-paper-quality"
+
+
+# --------------------------------------------------------------------------- SLURM
+#: where the SLURM account and partition come from (workflow/profiles/slurm)
+SLURM_ENV = {"slurm_account": "RINGSIM_SLURM_ACCOUNT", "slurm_partition": "RINGSIM_SLURM_PARTITION"}
+
+
+def _slurm_requested():
+    """True when this invocation submits to SLURM (--executor slurm or the slurm profile)."""
+    argv = sys.argv[1:]
+    for i, arg in enumerate(argv):
+        if arg in ("--executor", "-e") and i + 1 < len(argv) and argv[i + 1] == "slurm":
+            return True
+        if arg == "--executor=slurm":
+            return True
+    defaults = workflow.resource_settings.default_resources or {}
+    return any(name in defaults for name in SLURM_ENV)
+
+
+def _check_slurm_settings():
+    """Account and partition must be set before anything is submitted (dry runs too)."""
+    if not workflow.is_main_process or not _slurm_requested():
+        return
+    defaults = workflow.resource_settings.default_resources or {}
+    lines = []
+    for name, env in SLURM_ENV.items():
+        raw = getattr(defaults.get(name), "raw", None) if name in defaults else None
+        value = os.path.expandvars(str(raw)) if raw is not None else ""
+        if not value.strip() or "$" in value:
+            lines.append(
+                f"{name} is not set: export {env}=<your {name.split('_')[1]}> (the profile "
+                f"workflow/profiles/slurm reads it), or pass --default-resources "
+                f"{name}=<value> (which replaces the profile's default-resources)"
+            )
+    if lines:
+        raise WorkflowError(
+            "SLURM execution needs an account and a partition:\n  " + _NL.join(lines)
+        )
+
+
+_check_slurm_settings()
+
+
+# --------------------------------------------------------------------------- report
+#: categories of `snakemake --report`, by the paper's sections (Snakemake sorts them by
+#: name: the numbers keep the paper's order); captions in workflow/report/NAME.rst
+REPORT_SECTIONS = {
+    "overstability": "1 Overstability in large boxes (Figs. 2c, 3, 4b; docs 6.1)",
+    "steady": "2 Steady state (Table I; Figs. 6, 11, 12; docs 5.1)",
+    "transport": "3 Transport coefficients (Figs. 7-10, 13-17; Table II; docs 5.2-5.5)",
+    "stability": "4 Onset of overstability: beta_cr (docs 7)",
+}
+REPORT_SECTION_OF = {
+    **dict.fromkeys(["fig02c", "fig03", "fig04b", "waves"], "overstability"),
+    **dict.fromkeys(["table1", "table1_comparison", "fig06", "fig11", "fig12"], "steady"),
+    **dict.fromkeys(
+        ["fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16", "fig17"],
+        "transport",
+    ),
+    "table2": "transport",
+    **dict.fromkeys(["onset", "betacr"], "stability"),
+}
+
+
+def report_figure(name):
+    """``PRODUCTS/NAME.png`` marked for the report, with its caption and paper section."""
+    return report(
+        f"{PRODUCTS}/{name}.png",
+        caption=f"../report/{name}.rst",
+        category=REPORT_SECTIONS[REPORT_SECTION_OF[name]],
+        subcategory="Figures",
+    )

@@ -37,7 +37,7 @@ rule bulk_simulate:
     threads: res("transport", "threads")
     resources:
         mem_mb=res("transport", "mem_mb"),
-        runtime=runtime("transport"),
+        runtime=runtime("transport", "bulk"),
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim bulk --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
@@ -64,7 +64,7 @@ rule heat_simulate:
     threads: res("transport", "threads")
     resources:
         mem_mb=res("transport", "mem_mb"),
-        runtime=runtime("transport"),
+        runtime=runtime("transport", "heat"),
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim heat --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "
@@ -93,7 +93,7 @@ rule tderiv_simulate:
     threads: res("transport", "threads")
     resources:
         mem_mb=res("transport", "mem_mb"),
-        runtime=runtime("transport"),
+        runtime=runtime("transport", "tderiv"),
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim tderiv --omegaz {wildcards.oz} "
         "--tau {wildcards.tau} --n {params.n} --vc-ratio {wildcards.vc} "

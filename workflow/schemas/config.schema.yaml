@@ -78,10 +78,14 @@ $defs:
         maximum: 1000000
         description: memory per job in MB
       runtime:
-        type: integer
-        minimum: 1
-        maximum: 20160
-        description: wall-clock limit per job in minutes
+        description: >
+          wall-clock limit per job in minutes, or "auto" (simulation rules only: the
+          cost model of benchmarks/workflow_cost.py for each job, times a safety factor)
+        oneOf:
+          - type: integer
+            minimum: 1
+            maximum: 20160
+          - const: auto
 
 properties:
   run_label:

@@ -1,0 +1,69 @@
+# ringsim workflow configuration: SLURM TEST -- NOT PAPER QUALITY.
+#
+# The smallest run of Table I that exercises the SLURM profile in scripts/slurm-local.sh
+# (a one-node SLURM on localhost): two steady runs (N = 300, Omega_z/Omega = 3.6, tau =
+# 0.5 and 1.0) and one bulk, heat and tderiv run each at tau = 1.0. The heat run is long
+# on purpose (2400 orbits, about 2 min) and the transport rules get a 1-minute time
+# limit, so SLURM stops it with SIGTERM: it writes its checkpoint, and its retry (2 min)
+# resumes and finishes. Only Table I is made:
+#   snakemake --profile workflow/profiles/slurm --configfile config/slurm-test.yaml \
+#       results/figures/table1.csv
+# Every key the schema requires is set (the table2/examples/overstability entries are
+# valid but not run).
+
+run_label: "slurm-test (N=300, 2 steady + 3 transport runs) -- NOT paper quality"
+paper_quality: false
+
+steady:
+  omegaz: [3.6]
+  tau: [0.5, 1.0]
+  n: 300
+  orbits: 8
+  relax: 2
+  block_orbits: 2
+  seeds: [1]
+  law: bridges
+  vc_ratio: 1.0
+
+table1:
+  omegaz: [3.6]
+  tau: [0.5, 1.0]
+
+transport:
+  omegaz: [3.6]
+  tau: [1.0]
+  n: 300
+  seeds: [1]
+  bulk: {relax: 2, orbits: 6, amplitude: 2.0, kick_every: 2}
+  heat: {relax: 2, orbits: 2400, amplitude: 0.2, block_orbits: 100}
+  tderiv: {relax: 2, steady_orbits: 2, perturbations: 2, cycle_orbits: 1, factors: [0.7, 1.3]}
+
+table2:
+  tau: 1.0
+  omegaz: [3.6]
+  vc_ratio: [1.0]
+  steady_tau: [1.0]
+
+examples:
+  bulk: {omegaz: 3.6, tau: 1.0}
+  heat: {omegaz: 3.6, tau: 1.0}
+  tderiv: {omegaz: 3.6, tau: 1.0}
+
+overstability:
+  ly: 12
+  relax: 1
+  seed: 1
+  kmax: 7
+  surveys:
+    - {omegaz: 3.6, tau: [1.0], lx: 60, orbits: 4}
+  fig02c: {omegaz: 3.6, tau: 1.0, lx: 60, orbits: 4}
+  fig03: {omegaz: 3.6, tau: 1.0, lx: 60, orbits: 4}
+  fig04b: {omegaz: [3.6], tau: 1.0, lx: 60, orbits: 4}
+
+resources:
+  simulate: {threads: 1, mem_mb: 1000, runtime: 10}
+  measure: {threads: 1, mem_mb: 1000, runtime: 10}
+  combine: {threads: 1, mem_mb: 1000, runtime: 10}
+  transport: {threads: 1, mem_mb: 1000, runtime: 1}    # the heat run reaches this limit
+  overstability: {threads: 1, mem_mb: 2000, runtime: 10}
+  paper: {threads: 1, mem_mb: 1000, runtime: 10}
