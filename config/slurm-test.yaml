@@ -3,9 +3,10 @@
 # The smallest run of Table I that exercises the SLURM profile in scripts/slurm-local.sh
 # (a one-node SLURM on localhost): two steady runs (N = 300, Omega_z/Omega = 3.6, tau =
 # 0.5 and 1.0) and one bulk, heat and tderiv run each at tau = 1.0. The heat run is long
-# on purpose (2400 orbits, about 2 min) and the transport rules get a 1-minute time
-# limit, so SLURM stops it with SIGTERM: it writes its checkpoint, and its retry (2 min)
-# resumes and finishes. Only Table I is made:
+# on purpose (2400 orbits, about 2 min on 2 quiet cores) and the transport rules get a
+# 1-minute time limit in their first attempt, so SLURM stops it with SIGTERM (60-90 s:
+# slurmctld checks the limits every 30 s): it writes its checkpoint, and its retry
+# (10 min) resumes and finishes. Only Table I is made:
 #   snakemake --profile workflow/profiles/slurm --configfile config/slurm-test.yaml \
 #       results/figures/table1.csv
 # Every key the schema requires is set (the table2/examples/overstability entries are
@@ -64,6 +65,6 @@ resources:
   simulate: {threads: 1, mem_mb: 1000, runtime: 10}
   measure: {threads: 1, mem_mb: 1000, runtime: 10}
   combine: {threads: 1, mem_mb: 1000, runtime: 10}
-  transport: {threads: 1, mem_mb: 1000, runtime: 1}    # the heat run reaches this limit
+  transport: {threads: 1, mem_mb: 1000, runtime: [1, 10]}   # the heat run hits 1 min once
   overstability: {threads: 1, mem_mb: 2000, runtime: 10}
   paper: {threads: 1, mem_mb: 1000, runtime: 10}

@@ -522,12 +522,16 @@ def job_cost_seconds(kind, experiment, wildcards):
 def runtime(kind, experiment=None):
     """Runtime in minutes, growing with the attempt number (for --retries).
 
-    A number in the config's ``resources.<kind>.runtime`` is taken as it is; ``auto``
+    A number in the config's ``resources.<kind>.runtime`` is taken as it is (times the
+    attempt), a list as the minutes of attempt 1, 2, ... (its last entry for any later
+    attempt); ``auto``
     (simulation rules: simulate, transport, overstability) is the cost model's estimate
     of this job (benchmarks/workflow_cost.py) times RUNTIME_SAFETY, at least
     RUNTIME_FLOOR_MIN minutes.
     """
     base = _configured(kind, "runtime")
+    if isinstance(base, list):  # minutes per attempt, the last for every later one
+        return lambda wildcards, attempt: base[min(attempt, len(base)) - 1]
     if base != "auto":
         return lambda wildcards, attempt: base * attempt
 

@@ -79,12 +79,17 @@ $defs:
         description: memory per job in MB
       runtime:
         description: >
-          wall-clock limit per job in minutes, or "auto" (simulation rules only: the
-          cost model of benchmarks/workflow_cost.py for each job, times a safety factor)
+          wall-clock limit per job in minutes (times the attempt number), a list of
+          minutes per attempt (the last entry for every later attempt), or "auto"
+          (simulation rules only: the cost model of benchmarks/workflow_cost.py for each
+          job, times a safety factor, times the attempt number)
         oneOf:
           - type: integer
             minimum: 1
             maximum: 20160
+          - type: array
+            minItems: 1
+            items: {type: integer, minimum: 1, maximum: 20160}
           - const: auto
 
 properties:
