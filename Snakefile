@@ -3,6 +3,7 @@
 #   snakemake --cores 2 --configfile config/ci.yaml     # reduced CI run (not paper quality)
 #   snakemake --profile workflow/profiles/slurm         # full paper statistics on SLURM
 #   snakemake figures/fig11.pdf                         # one product (and what it needs)
+#   snakemake --configfile config/ci.yaml --report report.html   # after a run: the report
 #
 # The config is validated against workflow/schemas/config.schema.yaml before any job.
 # Without --configfile the workflow runs config/config.yaml; with one it runs that file
@@ -16,9 +17,11 @@ include: "workflow/rules/overstability.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/transport_products.smk"
 include: "workflow/rules/overstability_products.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
     default_target: True
     input:
         all_targets(),
+        report_targets(),

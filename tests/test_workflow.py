@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 import xarray as xr
 import yaml
+from _report import build_report
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEFILE = REPO / "Snakefile"
@@ -207,8 +208,10 @@ def test_lint(tmp_path):
         assert res.returncode == 0, out
 
 
-def test_slurm_profile_parses(tmp_path):
+def test_slurm_profile_parses(tmp_path, monkeypatch):
     """The profile's keys are valid options (executor swapped: the plugin is optional)."""
+    monkeypatch.setenv("RINGSIM_SLURM_ACCOUNT", "test")  # required by the profile
+    monkeypatch.setenv("RINGSIM_SLURM_PARTITION", "test")
     text = (REPO / "workflow" / "profiles" / "slurm" / "config.yaml").read_text()
     profile = yaml.safe_load(text)
     assert profile["executor"] == "slurm"
@@ -436,3 +439,6 @@ def test_readme_main_command_in_a_fresh_clone(tmp_path):
     )
     counts = job_counts(res.stdout + res.stderr)
     assert counts == {"fig11": 1, "total": 1}, res.stdout + res.stderr
+
+    # the report of this run (HTML and zip), opened in Chromium by test_workflow_report.py
+    build_report(snake[:-1], clone, tmp_path / "report", env=env)

@@ -4,6 +4,7 @@
 import json
 import math
 import os
+import re
 import shlex
 import sys
 from pathlib import Path
@@ -595,6 +596,8 @@ def _check_slurm_settings():
     defaults = workflow.resource_settings.default_resources or {}
     lines = []
     for name, env in SLURM_ENV.items():
+        if name == "slurm_account" and "--slurm-no-account" in sys.argv:
+            continue  # the plugin's option for clusters without accounts
         raw = getattr(defaults.get(name), "raw", None) if name in defaults else None
         value = os.path.expandvars(str(raw)) if raw is not None else ""
         if not value.strip() or "$" in value:
@@ -605,7 +608,7 @@ def _check_slurm_settings():
             )
     if lines:
         raise WorkflowError(
-            "SLURM execution needs an account and a partition:\n  " + _NL.join(lines)
+            f"SLURM execution needs an account and a partition:{_NL}{_NL.join(lines)}"
         )
 
 
@@ -633,11 +636,80 @@ REPORT_SECTION_OF = {
 }
 
 
-def report_figure(name):
-    """``PRODUCTS/NAME.png`` marked for the report, with its caption and paper section."""
+def report_figure(path):
+    """Figure ``path`` (PRODUCTS/NAME.png) marked for the report: caption NAME.rst, section."""
+    name = Path(path).stem
     return report(
-        f"{PRODUCTS}/{name}.png",
+        path,
         caption=f"../report/{name}.rst",
         category=REPORT_SECTIONS[REPORT_SECTION_OF[name]],
         subcategory="Figures",
     )
+
+
+#: tables in the report: name -> section (the CSV product of the same name)
+REPORT_TABLES = {
+    "table1_comparison": "steady",
+    "table1": "steady",
+    "table2": "transport",
+    "betacr": "stability",
+}
+OS_SNAPSHOT_RUN = "results/overstability/snapshots/omegaz{oz}_tau{tau}_lx{lx}.nc"
+#: about this many frames over the animated run
+WAVES_FRAMES = 100
+
+
+def waves_run():
+    """The animation's run: the Fig. 2c run, repeated with snapshots."""
+    run = OVERSTABILITY["fig02c"]
+    return OS_SNAPSHOT_RUN.format(oz=fmt(run["omegaz"]), tau=fmt(run["tau"]), lx=int(run["lx"]))
+
+
+def snapshot_every(wildcards):
+    """Snapshot spacing in orbits: a whole number of 0.05-orbit intervals, ~WAVES_FRAMES."""
+    orbits = os_orbits(wildcards)
+    return round(max(1, round(orbits / WAVES_FRAMES / 0.05)) * 0.05, 2)
+
+
+def report_targets():
+    return [
+        *[f"results/report/{name}.html" for name in REPORT_TABLES],
+        f"{PRODUCTS}/waves.gif",
+        "results/report/waves.html",
+    ]
+
+
+# provenance in captions
+def _product_provenance(path):
+    """'made by ringsim V, git commit C, DATE' of a product (CSV header or PNG text)."""
+    p = Path(path)
+    text = ""
+    try:
+        if p.suffix == ".png":
+            from PIL import Image
+
+            with Image.open(p) as im:
+                text = im.text.get("Description", "")
+        elif p.suffix in (".csv", ".html"):
+            text = p.read_text(errors="replace")[:4000]
+    except (OSError, ValueError):
+        return ""
+    m = re.search(r"made by ringsim \S+, git commit [0-9a-f]+\S*", text)
+    return m.group(0).rstrip(",") if m else ""
+
+
+if "--report" in sys.argv:
+    # captions read this (config key "_report", set only while a report is built):
+    # the commit recorded in each product by the script that made it
+    _prov = {}
+    for _rule, _paths in {
+        **PAPER_PRODUCTS,
+        "waves": ["results/report/waves.html"],
+    }.items():
+        for _path in _paths:
+            if _path.endswith((".png", ".csv", ".html")) and Path(_path).exists():
+                _prov[_rule] = _product_provenance(_path)
+                break
+    for _name in REPORT_TABLES:
+        _prov[f"report_{_name}"] = _product_provenance(f"{PRODUCTS}/{_name}.csv")
+    config["_report"] = {"provenance": _prov, "configfiles": PROVENANCE_CONFIG}

@@ -49,7 +49,7 @@ rule fig02c:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/fig02c.pdf",
-        png=f"{PRODUCTS}/fig02c.png",
+        png=report_figure(f"{PRODUCTS}/fig02c.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -77,7 +77,7 @@ rule fig03:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/fig03.pdf",
-        png=f"{PRODUCTS}/fig03.png",
+        png=report_figure(f"{PRODUCTS}/fig03.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -104,7 +104,7 @@ rule fig04b:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/fig04b.pdf",
-        png=f"{PRODUCTS}/fig04b.png",
+        png=report_figure(f"{PRODUCTS}/fig04b.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -130,7 +130,7 @@ rule onset:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/onset.pdf",
-        png=f"{PRODUCTS}/onset.png",
+        png=report_figure(f"{PRODUCTS}/onset.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -162,7 +162,7 @@ rule betacr:
         md=f"{PRODUCTS}/betacr.md",
         tex=f"{PRODUCTS}/betacr.tex",
         pdf=f"{PRODUCTS}/betacr.pdf",
-        png=f"{PRODUCTS}/betacr.png",
+        png=report_figure(f"{PRODUCTS}/betacr.png"),
     conda:
         "../envs/ringsim.yaml"
     log:

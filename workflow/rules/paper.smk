@@ -56,7 +56,7 @@ rule fig06:
         helpers=script("_common.py"),
     output:
         pdf=f"{PRODUCTS}/fig06.pdf",
-        png=f"{PRODUCTS}/fig06.png",
+        png=report_figure(f"{PRODUCTS}/fig06.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -81,7 +81,7 @@ rule fig11:
         helpers=script("_common.py"),
     output:
         pdf=f"{PRODUCTS}/fig11.pdf",
-        png=f"{PRODUCTS}/fig11.png",
+        png=report_figure(f"{PRODUCTS}/fig11.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -106,7 +106,7 @@ rule fig12:
         helpers=script("_common.py"),
     output:
         pdf=f"{PRODUCTS}/fig12.pdf",
-        png=f"{PRODUCTS}/fig12.png",
+        png=report_figure(f"{PRODUCTS}/fig12.png"),
     conda:
         "../envs/ringsim.yaml"
     log:

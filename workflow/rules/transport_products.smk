@@ -24,7 +24,7 @@ rule fig07:
         examples=script("_examples.py"),
     output:
         pdf=f'{PRODUCTS}/fig07.pdf',
-        png=f'{PRODUCTS}/fig07.png',
+        png=report_figure(f"{PRODUCTS}/fig07.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -50,7 +50,7 @@ rule fig08:
         examples=script("_examples.py"),
     output:
         pdf=f'{PRODUCTS}/fig08.pdf',
-        png=f'{PRODUCTS}/fig08.png',
+        png=report_figure(f"{PRODUCTS}/fig08.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -76,7 +76,7 @@ rule fig09:
         examples=script("_examples.py"),
     output:
         pdf=f'{PRODUCTS}/fig09.pdf',
-        png=f'{PRODUCTS}/fig09.png',
+        png=report_figure(f"{PRODUCTS}/fig09.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -102,7 +102,7 @@ rule fig10:
         examples=script("_examples.py"),
     output:
         pdf=f'{PRODUCTS}/fig10.pdf',
-        png=f'{PRODUCTS}/fig10.png',
+        png=report_figure(f"{PRODUCTS}/fig10.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -129,7 +129,7 @@ rule fig13:
         helpers=script("_common.py"),
     output:
         pdf=f'{PRODUCTS}/fig13.pdf',
-        png=f'{PRODUCTS}/fig13.png',
+        png=report_figure(f"{PRODUCTS}/fig13.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -157,7 +157,7 @@ rule fig14:
         helpers=script("_common.py"),
     output:
         pdf=f'{PRODUCTS}/fig14.pdf',
-        png=f'{PRODUCTS}/fig14.png',
+        png=report_figure(f"{PRODUCTS}/fig14.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -184,7 +184,7 @@ rule fig15:
         helpers=script("_common.py"),
     output:
         pdf=f'{PRODUCTS}/fig15.pdf',
-        png=f'{PRODUCTS}/fig15.png',
+        png=report_figure(f"{PRODUCTS}/fig15.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -212,7 +212,7 @@ rule fig16:
         helpers=script("_common.py"),
     output:
         pdf=f'{PRODUCTS}/fig16.pdf',
-        png=f'{PRODUCTS}/fig16.png',
+        png=report_figure(f"{PRODUCTS}/fig16.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -240,7 +240,7 @@ rule fig17:
         helpers=script("_common.py"),
     output:
         pdf=f'{PRODUCTS}/fig17.pdf',
-        png=f'{PRODUCTS}/fig17.png',
+        png=report_figure(f"{PRODUCTS}/fig17.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
