@@ -35,7 +35,7 @@ def _snakemake_cmd() -> list[str]:
 def _local_profile(tmp_path: Path) -> Path:
     """The SLURM profile with the local executor (the plugin is an optional extra)."""
     local = tmp_path / "profile"
-    local.mkdir()
+    local.mkdir(exist_ok=True)
     text = PROFILE.read_text().replace("executor: slurm", "executor: local")
     (local / "config.yaml").write_text(text)
     return local
