@@ -2,8 +2,9 @@
 
 The report comes from the end-to-end run of tests/test_workflow.py (it builds the
 report of its fresh clone, see tests/_report.py); run alone, this test uses the finished
-run of config/ci.yaml in $RINGSIM_REPORT_WORKDIR, or makes its own first (minutes). Chromium is Debian's ``chromium``: installed here with
-apt-get when missing and allowed (root), else the test is skipped, saying so.
+run of config/ci.yaml in $RINGSIM_REPORT_WORKDIR, or makes its own first (minutes).
+Chromium is Debian's ``chromium``: installed here with apt-get when missing and allowed
+(root), else the Chromium test is skipped, saying so.
 """
 
 from __future__ import annotations
