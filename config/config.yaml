@@ -70,6 +70,22 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
+# Self-gravity (docs §6.2): the paper's box (10 x 4 lambda_cr), 200 orbits after the seed.
+selfgravity:
+  tau: 1.4
+  r_rho: 450
+  lx_lambda: 10
+  ly_lambda: 4
+  relax: 5
+  orbits: 200
+  seed: 1
+  frames_per_orbit: 100
+  fig01: {rho: [225, 300, 360, 450]}
+  fig04a: {rho: [225, 300, 450]}
+  fig02ab: {rho: 300}
+  fig03: {rho: 225, lx_lambda: 20, orbits: 20}
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 10, orbits: 200}
+
 # runtime "auto": per job from the cost model (benchmarks/workflow_cost.py) x 3, at least
 # 10 min; every runtime and mem_mb doubles in a retry, and a simulation that reaches its
 # time limit writes a checkpoint on SIGTERM and resumes in the retry.

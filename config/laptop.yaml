@@ -68,6 +68,24 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
+# Self-gravity (docs §6.2): a quarter of the paper's box (5 x 2 lambda_cr = 293 m x 117 m;
+# the paper's 10 x 4 lambda_cr is in config/config.yaml), 50 orbits after the seed (the
+# paper's Fig. 1 time); N = 3,813 (rho = 225) to 15,168 (rho = 450).
+selfgravity:
+  tau: 1.4
+  r_rho: 450
+  lx_lambda: 5
+  ly_lambda: 2
+  relax: 5
+  orbits: 50
+  seed: 1
+  frames_per_orbit: 100
+  fig01: {rho: [225, 300, 360, 450]}
+  fig04a: {rho: [225, 300, 450]}
+  fig02ab: {rho: 300}
+  fig03: {rho: 225, lx_lambda: 20, orbits: 20}
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50}
+
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 120}
   measure: {threads: 1, mem_mb: 2000, runtime: 10}

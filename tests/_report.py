@@ -18,6 +18,11 @@ BUILT: list[dict] = []
 #: what the report of a full run must hold: the figures (PNG) and the pages of the
 #: tables and the animation (HTML), by file name
 REPORT_FIGURES = [
+    "fig01.png",
+    "fig02ab.png",
+    "fig03sg.png",
+    "fig04a.png",
+    "fig05.png",
     "fig02c.png",
     "fig03.png",
     "fig04b.png",
@@ -36,7 +41,14 @@ REPORT_FIGURES = [
     "onset.png",
     "betacr.png",
 ]
-REPORT_PAGES = ["table1_comparison.html", "table1.html", "table2.html", "betacr.html", "waves.html"]
+REPORT_PAGES = [
+    "selfgravity_summary.html",
+    "table1_comparison.html",
+    "table1.html",
+    "table2.html",
+    "betacr.html",
+    "waves.html",
+]
 #: the paper's sections (report categories, workflow/rules/common.smk REPORT_SECTIONS)
 REPORT_SECTIONS = ["1 Overstability", "2 Steady state", "3 Transport coefficients", "4 Onset"]
 

@@ -40,6 +40,8 @@ NEW_FIGURES = (
     "onset",
     "betacr",
 )
+#: figures of the self-gravity experiment (docs §6.2)
+SELFGRAVITY_FIGURES = ("fig01", "fig02ab", "fig03sg", "fig04a", "fig05")
 #: tables and figures of a full workflow run, relative to its products directory
 PRODUCTS = [
     "table1.csv",
@@ -60,6 +62,8 @@ PRODUCTS = [
     "betacr.csv",
     "betacr.md",
     "betacr.tex",
+    *(f"{name}.{ext}" for name in SELFGRAVITY_FIGURES for ext in ("pdf", "png")),
+    "selfgravity_summary.csv",
 ]
 #: where a reduced (not paper-quality) configuration puts them: never the committed figures/
 REDUCED_PRODUCTS = "results/figures"
@@ -168,6 +172,15 @@ def test_full_config_is_the_paper_grid():
     assert ci["paper_quality"] is False and "NOT paper quality" in ci["run_label"]
     assert "NOT PAPER QUALITY" in CONFIGS["ci"].read_text()
     assert set(ci["table1"]["tau"]) <= set(ci["steady"]["tau"])
+
+
+def test_reduced_config_labels_say_what_it_runs():
+    ci = load_config("ci")
+    n_tau = len(ci["steady"]["tau"])
+    assert f"{n_tau} tau" in ci["run_label"], ci["run_label"]
+    assert f"N={ci['steady']['n']}" in ci["run_label"]
+    header = CONFIGS["ci"].read_text().split("run_label:")[0]
+    assert "every rule" in header.lower() and "only the steady" not in header.lower()
 
 
 def test_single_product_target(tmp_path):
@@ -397,6 +410,16 @@ def check_ci_products(work: Path) -> None:
     assert "zeta" in coeffs and "NOT paper quality" in coeffs
     for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
         assert (work / log).is_dir(), log
+
+    # one summary row per self-gravity run, with the columns the docs name
+    lines = (work / REDUCED_PRODUCTS / "selfgravity_summary.csv").read_text().splitlines()
+    rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
+    sg = cfg["selfgravity"]
+    assert {r["gravity"] for r in rows} == {"full", "vertical"}
+    assert {float(r["rho"]) for r in rows} >= set(sg["fig01"]["rho"])
+    for r in rows:
+        assert r["growing"] in ("true", "false") and float(r["lambda_cr"]) > 0
+        assert float(r["Q_T"]) > 0 and int(r["dominant_k"]) >= 1
 
 
 #: the PATH of a new user's shell: the system's, without this test run's venv

@@ -18,9 +18,11 @@ SUBCOMMAND_MODULES = (
     "ringsim.experiments.heat",
     "ringsim.experiments.tderiv",
     "ringsim.experiments.overstability",
+    "ringsim.experiments.selfgravity",
     "ringsim.overstability_analysis",
     "ringsim.combine",
     "ringsim.stability",
+    "ringsim.gravity.cli",
     "ringsim.workflow_config",
 )
 

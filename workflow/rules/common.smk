@@ -238,6 +238,9 @@ _check_config(config)
 
 
 wildcard_constraints:
+    rho=r"\d+\.\d+",
+    lxl=r"\d+\.\d+",
+    gravity=r"full|vertical|cut",
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
     vc=r"\d+\.\d+",
@@ -290,6 +293,77 @@ OS_SURVEYS = [
     (fmt(s["omegaz"]), [fmt(t) for t in s["tau"]], int(s["lx"])) for s in OVERSTABILITY["surveys"]
 ]
 
+SELFGRAVITY = config["selfgravity"]
+SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
+SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
+
+
+def _sg_specs(cfg):
+    """((rho, tau, vc, gravity, lx_lambda), orbits) of every self-gravity run asked for."""
+    sg = cfg["selfgravity"]
+    base = (fmt(sg["tau"]), "1.0")
+    lx = fmt(sg["lx_lambda"])
+    specs = []
+    for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
+        specs.append(((fmt(rho), *base, "full", lx), sg["orbits"]))
+    for gravity in ("full", "vertical"):
+        specs.append(((fmt(sg["fig02ab"]["rho"]), *base, gravity, lx), sg["orbits"]))
+    f3 = sg["fig03"]
+    specs.append(((fmt(f3["rho"]), *base, "full", fmt(f3["lx_lambda"])), f3["orbits"]))
+    f5 = sg["fig05"]
+    for tau in f5["tau"]:
+        for vc in f5["vc_ratio"]:
+            key = (fmt(f5["rho"]), fmt(tau), fmt(vc), "full", fmt(f5["lx_lambda"]))
+            specs.append((key, f5["orbits"]))
+    return specs
+
+
+#: orbits of each self-gravity run: the longest any product asks for
+SG_ORBITS = {}
+for _key, _orbits in _sg_specs(config):
+    SG_ORBITS[_key] = max(_orbits, SG_ORBITS.get(_key, 0))
+
+
+def sg_file(pattern, rho, tau=None, vc=1.0, gravity="full", lx_lambda=None):
+    return pattern.format(
+        rho=fmt(rho),
+        tau=fmt(SELFGRAVITY["tau"] if tau is None else tau),
+        vc=fmt(vc),
+        gravity=gravity,
+        lxl=fmt(SELFGRAVITY["lx_lambda"] if lx_lambda is None else lx_lambda),
+    )
+
+
+def sg_orbits(wildcards):
+    key = (wildcards.rho, wildcards.tau, wildcards.vc, wildcards.gravity, wildcards.lxl)
+    if key not in SG_ORBITS:
+        raise WorkflowError(
+            f"no self-gravity run rho={key[0]}, tau={key[1]}, vc={key[2]}, gravity={key[3]}, "
+            f"lx={key[4]} lambda_cr in the config (selfgravity.fig01 ... fig05)"
+        )
+    return SG_ORBITS[key]
+
+
+def sg_all_analyses(pattern=SG_ANALYSIS):
+    """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
+    keys = sorted(SG_ORBITS)
+    return [pattern.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys]
+
+
+def sg_all_runs():
+    """Every self-gravity run the config asks for (in the order of sg_all_analyses)."""
+    return sg_all_analyses(SG_RUN)
+
+
+def fig05_analyses():
+    f5 = SELFGRAVITY["fig05"]
+    return [
+        sg_file(SG_ANALYSIS, f5["rho"], tau, vc, "full", f5["lx_lambda"])
+        for vc in f5["vc_ratio"]
+        for tau in f5["tau"]
+    ]
+
+
 PAPER_PRODUCTS = {
     "table1": [
         f"{PRODUCTS}/table1.csv",
@@ -311,6 +385,12 @@ PAPER_PRODUCTS = {
     "fig03": [f"{PRODUCTS}/fig03.pdf", f"{PRODUCTS}/fig03.png"],
     "fig04b": [f"{PRODUCTS}/fig04b.pdf", f"{PRODUCTS}/fig04b.png"],
     "onset": [f"{PRODUCTS}/onset.pdf", f"{PRODUCTS}/onset.png"],
+    "fig01": [f"{PRODUCTS}/fig01.pdf", f"{PRODUCTS}/fig01.png"],
+    "fig04a": [f"{PRODUCTS}/fig04a.pdf", f"{PRODUCTS}/fig04a.png"],
+    "fig02ab": [f"{PRODUCTS}/fig02ab.pdf", f"{PRODUCTS}/fig02ab.png"],
+    "fig03sg": [f"{PRODUCTS}/fig03sg.pdf", f"{PRODUCTS}/fig03sg.png"],
+    "fig05": [f"{PRODUCTS}/fig05.pdf", f"{PRODUCTS}/fig05.png"],
+    "selfgravity_summary": [f"{PRODUCTS}/selfgravity_summary.csv"],
     "betacr": [
         f"{PRODUCTS}/betacr.csv",
         f"{PRODUCTS}/betacr.md",
@@ -619,13 +699,16 @@ _check_slurm_settings()
 #: categories of `snakemake --report`, by the paper's sections (Snakemake sorts them by
 #: name: the numbers keep the paper's order); captions in workflow/report/NAME.rst
 REPORT_SECTIONS = {
-    "overstability": "1 Overstability in large boxes (Figs. 2c, 3, 4b; docs 6.1)",
+    "overstability": "1 Overstability in large boxes (Figs. 1-5; docs 6.1, 6.2)",
     "steady": "2 Steady state (Table I; Figs. 6, 11, 12; docs 5.1)",
     "transport": "3 Transport coefficients (Figs. 7-10, 13-17; Table II; docs 5.2-5.5)",
     "stability": "4 Onset of overstability: beta_cr (docs 7)",
 }
 REPORT_SECTION_OF = {
     **dict.fromkeys(["fig02c", "fig03", "fig04b", "waves"], "overstability"),
+    **dict.fromkeys(
+        ["fig01", "fig02ab", "fig03sg", "fig04a", "fig05", "selfgravity_summary"], "overstability"
+    ),
     **dict.fromkeys(["table1", "table1_comparison", "fig06", "fig11", "fig12"], "steady"),
     **dict.fromkeys(
         ["fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16", "fig17"],
@@ -649,6 +732,7 @@ def report_figure(path):
 
 #: tables in the report: name -> section (the CSV product of the same name)
 REPORT_TABLES = {
+    "selfgravity_summary": "overstability",
     "table1_comparison": "steady",
     "table1": "steady",
     "table2": "transport",

@@ -42,11 +42,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 
 import numpy as np
 import xarray as xr
 
 from ringsim.config import BoxConfig, RunConfig
+from ringsim.engine import Acceleration, Simulation
 from ringsim.experiments.common import (
     Runner,
     add_simulation_parser,
@@ -154,6 +156,8 @@ def run_overstability_full(
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
+    acceleration: Callable[[Simulation], Acceleration] | None = None,
+    settings: dict | None = None,
     snapshot_every: float | None = None,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
@@ -176,6 +180,12 @@ def run_overstability_full(
         Particle number (default ``round(tau lx ly / pi)``); must match tau within 1 %.
     keep_raw : bool, optional
         Include the raw interval/zone sums; ``None`` = only if under 64 MiB.
+    acceleration : callable, optional
+        ``acceleration(sim)`` returns the external acceleration callback of the engine
+        (e.g. self-gravity, :mod:`ringsim.experiments.selfgravity`), applied as kicks
+        at frame boundaries from the start of the relaxation.
+    settings : dict, optional
+        Further settings that key the checkpoint (those of the acceleration).
     snapshot_every : float, optional
         Store x, y, v_x of every particle every this many orbits after the seed.
 
@@ -219,6 +229,7 @@ def run_overstability_full(
         "relax": relax,
         "seed_amplitude": seed_amplitude,
         "kmax": kmax,
+        **(settings or {}),
     }
     snap_step = None
     if snapshot_every is not None:
@@ -228,6 +239,8 @@ def run_overstability_full(
         settings["snapshot_every"] = snapshot_every
     runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run)
     sim = runner.sim
+    if acceleration is not None:
+        sim.acceleration = acceleration(sim)
     snaps = None if snap_step is None else _Snapshots(runner, n_relax)
     phases = seed_phases(seed, kmax)
     runner.run_to(n_relax)
