@@ -9,8 +9,8 @@
 # (10 min) resumes and finishes. Only Table I is made:
 #   snakemake --profile workflow/profiles/slurm --configfile config/slurm-test.yaml \
 #       results/figures/table1.csv
-# Every key the schema requires is set (the table2/examples/overstability entries are
-# valid but not run).
+# Every key the schema requires is set (the table2/examples/overstability/selfgravity
+# entries are valid but not run).
 
 run_label: "slurm-test (N=300, 2 steady + 3 transport runs) -- NOT paper quality"
 paper_quality: false
@@ -60,6 +60,21 @@ overstability:
   fig02c: {omegaz: 3.6, tau: 1.0, lx: 60, orbits: 4}
   fig03: {omegaz: 3.6, tau: 1.0, lx: 60, orbits: 4}
   fig04b: {omegaz: [3.6], tau: 1.0, lx: 60, orbits: 4}
+
+selfgravity:                 # valid, not run (as in config/ci.yaml)
+  tau: 1.4
+  r_rho: 450
+  lx_lambda: 2
+  ly_lambda: 1
+  relax: 0.5
+  orbits: 1
+  seed: 1
+  frames_per_orbit: 100
+  fig01: {rho: [225, 450]}
+  fig04a: {rho: [225, 450]}
+  fig02ab: {rho: 225}
+  fig03: {rho: 225, lx_lambda: 4, orbits: 1}
+  fig05: {rho: 225, tau: [1.0, 1.4], vc_ratio: [1.0, 5.0], lx_lambda: 2, orbits: 1}
 
 resources:
   simulate: {threads: 1, mem_mb: 1000, runtime: 10}

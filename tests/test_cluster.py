@@ -156,3 +156,16 @@ def test_workflow_on_a_local_slurm():
     assert not Path("/etc/slurm/slurm.conf").exists()
     left = subprocess.run(["pgrep", "-x", "slurmctld"], capture_output=True, text=True)
     assert left.stdout.strip() == "", left.stdout
+
+
+def test_slurm_test_config_is_valid(tmp_path):
+    """config/slurm-test.yaml (what scripts/slurm-local.sh runs) passes validation, and
+    its heat run gets the 1-minute limit in the first attempt (the SIGTERM test)."""
+    cfg = REPO / "config" / "slurm-test.yaml"
+    res = _dry_run(
+        tmp_path, {}, "results/figures/table1.csv", "--cores", "1", "--configfile", str(cfg)
+    )
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-3000:]
+    heat = re.search(r"rule heat_simulate:\n(?:.*\n)*?\s+resources: .*?runtime=(\d+)", out)
+    assert heat and heat.group(1) == "1", out[-3000:]
