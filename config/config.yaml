@@ -86,10 +86,13 @@ selfgravity:
   fig03: {rho: 225, lx_lambda: 20, orbits: 20}
   fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 10, orbits: 200}
 
+# runtime "auto": per job from the cost model (benchmarks/workflow_cost.py) x 3, at least
+# 10 min; every runtime and mem_mb doubles in a retry, and a simulation that reaches its
+# time limit writes a checkpoint on SIGTERM and resumes in the retry.
 resources:
-  simulate: {threads: 1, mem_mb: 4000, runtime: 720}   # checkpointed; retries resume
+  simulate: {threads: 1, mem_mb: 1000, runtime: auto}
   measure: {threads: 1, mem_mb: 4000, runtime: 30}
   combine: {threads: 1, mem_mb: 4000, runtime: 15}
-  transport: {threads: 1, mem_mb: 2000, runtime: 720}
-  overstability: {threads: 1, mem_mb: 4000, runtime: 1440}
+  transport: {threads: 1, mem_mb: 1000, runtime: auto}
+  overstability: {threads: 1, mem_mb: 2000, runtime: auto}
   paper: {threads: 1, mem_mb: 4000, runtime: 15}

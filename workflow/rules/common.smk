@@ -2,6 +2,9 @@
 # constraints, target lists and helper functions. No rules are defined in this file.
 
 import json
+import math
+import os
+import re
 import shlex
 import sys
 from pathlib import Path
@@ -532,17 +535,92 @@ def all_targets():
 
 # --------------------------------------------------------------------------- rule helpers
 _RESOURCE_DEFAULTS = {"threads": 1, "mem_mb": 2000, "runtime": 30}
+#: ``runtime: auto``: the cost model's estimate of the job times this factor (the model
+#: was fitted on a quiet 2-core VM; cluster cores differ, and a job that still runs out
+#: of time writes its checkpoint on SIGTERM and resumes in its retry) ...
+RUNTIME_SAFETY = 3.0
+#: ... and at least this many minutes (start-up, Numba compilation, file system lag)
+RUNTIME_FLOOR_MIN = 10
 
 
-def res(kind, key):
-    """Configured resource ``key`` (threads, mem_mb, runtime) for rule group ``kind``."""
+def _configured(kind, key):
     return config.get("resources", {}).get(kind, {}).get(key, _RESOURCE_DEFAULTS[key])
 
 
-def runtime(kind):
-    """Runtime in minutes, growing with the attempt number (for --retries)."""
-    base = res(kind, "runtime")
-    return lambda wildcards, attempt: base * attempt
+def res(kind, key):
+    """Configured resource ``key`` (threads, mem_mb, runtime) for rule group ``kind``.
+
+    ``mem_mb`` grows with the attempt number like the runtime (a job killed for its
+    memory gets twice as much in its retry); threads are as configured.
+    """
+    base = _configured(kind, key)
+    if key == "mem_mb":
+        return lambda wildcards, attempt: base * attempt
+    return base
+
+
+def _cost_model():
+    """benchmarks/workflow_cost.py (the measured cost model), imported once."""
+    global _COST_MODEL
+    if _COST_MODEL is None:
+        import importlib.util
+
+        spec = importlib.util.spec_from_file_location(
+            "ringsim_workflow_cost", REPO / "benchmarks" / "workflow_cost.py"
+        )
+        _COST_MODEL = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(_COST_MODEL)
+    return _COST_MODEL
+
+
+_COST_MODEL = None
+
+
+def job_cost_seconds(kind, experiment, wildcards):
+    """CPU seconds of one simulation job by the cost model (benchmarks/workflow_cost.py)."""
+    model = _cost_model()
+    oz, tau = float(wildcards.oz), float(wildcards.tau)
+    if kind == "simulate":  # steady runs (main grid and Table II's v_c/v_B)
+        orbits = STEADY["orbits"] + STEADY["relax"]
+        return model.orbit_cost(tau, STEADY["n"], oz) * orbits
+    if kind == "transport":
+        t = TRANSPORT[experiment]
+        if experiment == "tderiv":
+            orbits = t["relax"] + t["steady_orbits"] + model.TDERIV_HOT * len(
+                t["factors"]
+            ) * t["perturbations"] * t["cycle_orbits"]
+        else:
+            orbits = t["relax"] + t["orbits"]
+        return model.orbit_cost(tau, TRANSPORT["n"], oz) * orbits
+    if kind == "overstability":
+        lx = int(wildcards.lx)
+        n = round(tau * lx * OVERSTABILITY["ly"] / math.pi)
+        orbits = os_orbits(wildcards) + OVERSTABILITY["relax"]
+        return model.orbit_cost(tau, n, oz) * orbits
+    raise WorkflowError(f"runtime 'auto' is not available for resources.{kind}")
+
+
+def runtime(kind, experiment=None):
+    """Runtime in minutes, growing with the attempt number (for --retries).
+
+    A number in the config's ``resources.<kind>.runtime`` is taken as it is (times the
+    attempt), a list as the minutes of attempt 1, 2, ... (its last entry for any later
+    attempt); ``auto``
+    (simulation rules: simulate, transport, overstability) is the cost model's estimate
+    of this job (benchmarks/workflow_cost.py) times RUNTIME_SAFETY, at least
+    RUNTIME_FLOOR_MIN minutes.
+    """
+    base = _configured(kind, "runtime")
+    if isinstance(base, list):  # minutes per attempt, the last for every later one
+        return lambda wildcards, attempt: base[min(attempt, len(base)) - 1]
+    if base != "auto":
+        return lambda wildcards, attempt: base * attempt
+
+    def auto(wildcards, attempt):
+        minutes = RUNTIME_SAFETY * job_cost_seconds(kind, experiment, wildcards) / 60.0
+        return max(RUNTIME_FLOOR_MIN, math.ceil(minutes)) * attempt
+
+    return auto
 
 
 def script(name):
@@ -572,3 +650,150 @@ def simulate_options():
 PROVENANCE_CONFIG = ",".join(_config_files())
 PROVENANCE_LABEL = str(config["run_label"])
 PROVENANCE_QUALITY = "--paper-quality" if config["paper_quality"] else "--not-paper-quality"
+
+
+# --------------------------------------------------------------------------- SLURM
+#: where the SLURM account and partition come from (workflow/profiles/slurm)
+SLURM_ENV = {"slurm_account": "RINGSIM_SLURM_ACCOUNT", "slurm_partition": "RINGSIM_SLURM_PARTITION"}
+
+
+def _slurm_requested():
+    """True when this invocation submits to SLURM (--executor slurm or the slurm profile)."""
+    argv = sys.argv[1:]
+    for i, arg in enumerate(argv):
+        if arg in ("--executor", "-e") and i + 1 < len(argv) and argv[i + 1] == "slurm":
+            return True
+        if arg == "--executor=slurm":
+            return True
+    defaults = workflow.resource_settings.default_resources or {}
+    return any(name in defaults for name in SLURM_ENV)
+
+
+def _check_slurm_settings():
+    """Account and partition must be set before anything is submitted (dry runs too)."""
+    if not workflow.is_main_process or not _slurm_requested():
+        return
+    defaults = workflow.resource_settings.default_resources or {}
+    lines = []
+    for name, env in SLURM_ENV.items():
+        if name == "slurm_account" and "--slurm-no-account" in sys.argv:
+            continue  # the plugin's option for clusters without accounts
+        raw = getattr(defaults.get(name), "raw", None) if name in defaults else None
+        value = os.path.expandvars(str(raw)) if raw is not None else ""
+        if not value.strip() or "$" in value:
+            lines.append(
+                f"{name} is not set: export {env}=<your {name.split('_')[1]}> (the profile "
+                f"workflow/profiles/slurm reads it), or pass --default-resources "
+                f"{name}=<value> (which replaces the profile's default-resources)"
+            )
+    if lines:
+        raise WorkflowError(
+            f"SLURM execution needs an account and a partition:{_NL}{_NL.join(lines)}"
+        )
+
+
+_check_slurm_settings()
+
+
+# --------------------------------------------------------------------------- report
+#: categories of `snakemake --report`, by the paper's sections (Snakemake sorts them by
+#: name: the numbers keep the paper's order); captions in workflow/report/NAME.rst
+REPORT_SECTIONS = {
+    "overstability": "1 Overstability in large boxes (Figs. 1-5; docs 6.1, 6.2)",
+    "steady": "2 Steady state (Table I; Figs. 6, 11, 12; docs 5.1)",
+    "transport": "3 Transport coefficients (Figs. 7-10, 13-17; Table II; docs 5.2-5.5)",
+    "stability": "4 Onset of overstability: beta_cr (docs 7)",
+}
+REPORT_SECTION_OF = {
+    **dict.fromkeys(["fig02c", "fig03", "fig04b", "waves"], "overstability"),
+    **dict.fromkeys(
+        ["fig01", "fig02ab", "fig03sg", "fig04a", "fig05", "selfgravity_summary"], "overstability"
+    ),
+    **dict.fromkeys(["table1", "table1_comparison", "fig06", "fig11", "fig12"], "steady"),
+    **dict.fromkeys(
+        ["fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16", "fig17"],
+        "transport",
+    ),
+    "table2": "transport",
+    **dict.fromkeys(["onset", "betacr"], "stability"),
+}
+
+
+def report_figure(path):
+    """Figure ``path`` (PRODUCTS/NAME.png) marked for the report: caption NAME.rst, section."""
+    name = Path(path).stem
+    return report(
+        path,
+        caption=f"../report/{name}.rst",
+        category=REPORT_SECTIONS[REPORT_SECTION_OF[name]],
+        subcategory="Figures",
+    )
+
+
+#: tables in the report: name -> section (the CSV product of the same name)
+REPORT_TABLES = {
+    "selfgravity_summary": "overstability",
+    "table1_comparison": "steady",
+    "table1": "steady",
+    "table2": "transport",
+    "betacr": "stability",
+}
+OS_SNAPSHOT_RUN = "results/overstability/snapshots/omegaz{oz}_tau{tau}_lx{lx}.nc"
+#: about this many frames over the animated run
+WAVES_FRAMES = 100
+
+
+def waves_run():
+    """The animation's run: the Fig. 2c run, repeated with snapshots."""
+    run = OVERSTABILITY["fig02c"]
+    return OS_SNAPSHOT_RUN.format(oz=fmt(run["omegaz"]), tau=fmt(run["tau"]), lx=int(run["lx"]))
+
+
+def snapshot_every(wildcards):
+    """Snapshot spacing in orbits: a whole number of 0.05-orbit intervals, ~WAVES_FRAMES."""
+    orbits = os_orbits(wildcards)
+    return round(max(1, round(orbits / WAVES_FRAMES / 0.05)) * 0.05, 2)
+
+
+def report_targets():
+    return [
+        *[f"results/report/{name}.html" for name in REPORT_TABLES],
+        f"{PRODUCTS}/waves.gif",
+        "results/report/waves.html",
+    ]
+
+
+# provenance in captions
+def _product_provenance(path):
+    """'made by ringsim V, git commit C, DATE' of a product (CSV header or PNG text)."""
+    p = Path(path)
+    text = ""
+    try:
+        if p.suffix == ".png":
+            from PIL import Image
+
+            with Image.open(p) as im:
+                text = im.text.get("Description", "")
+        elif p.suffix in (".csv", ".html"):
+            text = p.read_text(errors="replace")[:4000]
+    except (OSError, ValueError):
+        return ""
+    m = re.search(r"made by ringsim \S+, git commit [0-9a-f]+\S*", text)
+    return m.group(0).rstrip(",") if m else ""
+
+
+if "--report" in sys.argv:
+    # captions read this (config key "_report", set only while a report is built):
+    # the commit recorded in each product by the script that made it
+    _prov = {}
+    for _rule, _paths in {
+        **PAPER_PRODUCTS,
+        "waves": ["results/report/waves.html"],
+    }.items():
+        for _path in _paths:
+            if _path.endswith((".png", ".csv", ".html")) and Path(_path).exists():
+                _prov[_rule] = _product_provenance(_path)
+                break
+    for _name in REPORT_TABLES:
+        _prov[f"report_{_name}"] = _product_provenance(f"{PRODUCTS}/{_name}.csv")
+    config["_report"] = {"provenance": _prov, "configfiles": PROVENANCE_CONFIG}

@@ -57,7 +57,7 @@ rule fig06:
         coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig06.pdf",
-        png=f"{PRODUCTS}/fig06.png",
+        png=report_figure(f"{PRODUCTS}/fig06.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -83,7 +83,7 @@ rule fig11:
         coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig11.pdf",
-        png=f"{PRODUCTS}/fig11.png",
+        png=report_figure(f"{PRODUCTS}/fig11.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -109,7 +109,7 @@ rule fig12:
         coefficients=script("_coefficients.py"),
     output:
         pdf=f"{PRODUCTS}/fig12.pdf",
-        png=f"{PRODUCTS}/fig12.png",
+        png=report_figure(f"{PRODUCTS}/fig12.png"),
     conda:
         "../envs/ringsim.yaml"
     log:

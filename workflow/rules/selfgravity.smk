@@ -71,7 +71,7 @@ rule fig01:
         helpers=script("_common.py"),
     output:
         pdf=f"{PRODUCTS}/fig01.pdf",
-        png=f"{PRODUCTS}/fig01.png",
+        png=report_figure(f"{PRODUCTS}/fig01.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -97,7 +97,7 @@ rule fig04a:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/fig04a.pdf",
-        png=f"{PRODUCTS}/fig04a.png",
+        png=report_figure(f"{PRODUCTS}/fig04a.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -152,7 +152,7 @@ rule fig02ab:
         fig02c=script("fig02c.py"),
     output:
         pdf=f"{PRODUCTS}/fig02ab.pdf",
-        png=f"{PRODUCTS}/fig02ab.png",
+        png=report_figure(f"{PRODUCTS}/fig02ab.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -181,7 +181,7 @@ rule fig03sg:
         helpers=script("_common.py"),
     output:
         pdf=f"{PRODUCTS}/fig03sg.pdf",
-        png=f"{PRODUCTS}/fig03sg.png",
+        png=report_figure(f"{PRODUCTS}/fig03sg.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
@@ -207,7 +207,7 @@ rule fig05:
         overstability=script("_overstability.py"),
     output:
         pdf=f"{PRODUCTS}/fig05.pdf",
-        png=f"{PRODUCTS}/fig05.png",
+        png=report_figure(f"{PRODUCTS}/fig05.png"),
     conda:
         "../envs/ringsim.yaml"
     log:
