@@ -118,7 +118,6 @@ def _run(
 ) -> tuple[xr.Dataset, Runner]:
     n_relax = orbits_to_intervals(cfg, relax, "--relax")
     n_avg = orbits_to_intervals(cfg, orbits, "--orbits")
-    check_blocks(orbits, block_orbits, cfg.intervals_per_orbit)
     settings = {"experiment": "steady", "orbits": orbits, "relax": relax}
     runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg)
     sim = runner.sim
@@ -166,6 +165,11 @@ def _run(
 
 def _steady_main(args: argparse.Namespace) -> int:
     cfg = run_config_from_args(args)
+    # the command's result is its errors too: two blocks at least, checked before any work
+    # (the library call allows shorter windows, e.g. for benchmarks, with NaN errors)
+    orbits_to_intervals(cfg, args.relax, "--relax")
+    orbits_to_intervals(cfg, args.orbits, "--orbits")
+    check_blocks(args.orbits, args.block_orbits, cfg.intervals_per_orbit)
     checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
     ds, runner = _run(
         cfg,
