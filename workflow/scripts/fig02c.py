@@ -5,7 +5,7 @@ after ~100 orbits: zone profiles of tau, the local vertical thickness H = sqrt(6
 the radial velocity v_x and the shear-corrected azimuthal velocity v_y + (3/2) Omega x,
 for every 0.05-orbit collection interval of the last orbit of the run (thin grey), the
 first one thick solid and the last one thick dashed, as in the paper. (Panels 2a and 2b,
-the self-gravitating runs, need the self-gravity solver and are not drawn.)
+the self-gravitating runs, are ``fig02ab.py``.)
 
     python workflow/scripts/fig02c.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out fig02c.pdf --out fig02c.png RUN.nc

@@ -8,7 +8,7 @@ least-stable mode of the hydrodynamic linear stability analysis (non-isothermal 
 and isothermal (ii), :mod:`ringsim.stability`) at the run's tau, with the project's own
 coefficients (solid) and the published Table I (dashed) where they cover that tau.
 The epicyclic frequency Omega is the long-wave limit. (The paper's self-gravitating
-curves need the self-gravity solver and are not drawn.)
+panel is ``fig03sg.py``.)
 
     python workflow/scripts/fig03.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --coefficients coefficients.csv \\

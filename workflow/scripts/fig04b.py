@@ -3,8 +3,8 @@
 Large boxes without self-gravity (docs §6.1), the same tau and box for every
 Omega_z/Omega: the whole-box rms <v_x^2>^(1/2) (one-orbit means) against time after the
 seed; the dominant radial wavenumber at the end of each run is given in the legend.
-(The paper's Fig. 4a, the self-gravitating runs, needs the self-gravity solver and is
-not drawn.)
+(The paper's Fig. 4a, the self-gravitating runs, is ``fig04a.py``; the F_z-only curve
+of the paper's Fig. 4b is not drawn yet.)
 
     python workflow/scripts/fig04b.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out fig04b.pdf --out fig04b.png ANALYSIS.nc ...
