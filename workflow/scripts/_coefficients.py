@@ -169,6 +169,32 @@ def add_inputs_to_provenance(prov, *path_lists) -> None:
                 prov.inputs.append(str(p))
 
 
+def steady_figure_main(description: str, name: str, build, argv=None) -> int:
+    """``main`` of a figure of the combined steady datasets beside the published Table I.
+
+    ``build(ds, published)`` returns the figure, or ``(figure, top)`` when it needs the
+    layout below a top legend at figure height ``top``.
+    """
+    from _common import Provenance, base_parser, finish, load_steady, save, stamp
+
+    parser = base_parser(description)
+    add_dataset_options(parser, published="optional")
+    args = parser.parse_args(argv)
+    ds = load_steady(args.inputs)
+    prov = Provenance(args, [ds])
+    published = published_path(args.published)
+    add_inputs_to_provenance(prov, published)
+    made = build(ds, read_published(published))
+    if isinstance(made, tuple):
+        fig, top = made
+        finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
+    else:
+        stamp(made, prov)
+        save(made, args.out, prov)
+    print(f"{name}: {', '.join(args.out)}")
+    return 0
+
+
 # --------------------------------------------------------------------------- data
 def zeta_names(variant: str) -> dict[str, str]:
     """Dataset variable of the total/local/nonlocal bulk viscosity for the variant."""

@@ -28,26 +28,18 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
     PUBLISHED_AUTHORS,
-    add_dataset_options,
-    add_inputs_to_provenance,
     draw_published,
     published_for,
-    published_path,
-    read_published,
+    steady_figure_main,
 )
 from _common import (  # noqa: E402
     COMPONENT_STYLE,
-    Provenance,
-    base_parser,
-    load_steady,
     log_axis_if_wide,
     omegaz_label,
     omegaz_style,
     ratio_err,
-    save,
     series,
     setup_matplotlib,
-    stamp,
 )
 
 TWO_PI = 2.0 * np.pi
@@ -168,18 +160,9 @@ def figure(ds, published: dict | None):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 6: viscous gain vs collisional dissipation")
-    add_dataset_options(parser, published="optional")
-    args = parser.parse_args(argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
-    published = published_path(args.published)
-    add_inputs_to_provenance(prov, published)
-    fig = figure(ds, read_published(published))
-    stamp(fig, prov)
-    save(fig, args.out, prov)
-    print(f"fig06: {', '.join(args.out)}")
-    return 0
+    return steady_figure_main(
+        "Fig. 6: viscous gain vs collisional dissipation", "fig06", figure, argv
+    )
 
 
 if __name__ == "__main__":

@@ -21,22 +21,15 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
     PUBLISHED_AUTHORS,
-    add_dataset_options,
-    add_inputs_to_provenance,
     draw_published,
     omegaz_legend_handles,
     published_for,
-    published_path,
-    read_published,
+    steady_figure_main,
     top_legend,
 )
 from _common import (  # noqa: E402
     COMPONENT_STYLE,
-    Provenance,
-    base_parser,
     component_handles,
-    finish,
-    load_steady,
     log_axis_if_wide,
     omegaz_label,
     omegaz_style,
@@ -191,17 +184,7 @@ def figure(ds, published: dict | None):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 11: steady-state T, p/tau, nu, w_c")
-    add_dataset_options(parser, published="optional")
-    args = parser.parse_args(argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
-    published = published_path(args.published)
-    add_inputs_to_provenance(prov, published)
-    fig, top = figure(ds, read_published(published))
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
-    print(f"fig11: {', '.join(args.out)}")
-    return 0
+    return steady_figure_main("Fig. 11: steady-state T, p/tau, nu, w_c", "fig11", figure, argv)
 
 
 if __name__ == "__main__":

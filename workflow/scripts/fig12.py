@@ -23,20 +23,13 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
     PUBLISHED_AUTHORS,
-    add_dataset_options,
-    add_inputs_to_provenance,
     draw_published,
     omegaz_legend_handles,
     published_for,
-    published_path,
-    read_published,
+    steady_figure_main,
     top_legend,
 )
 from _common import (  # noqa: E402
-    Provenance,
-    base_parser,
-    finish,
-    load_steady,
     log_axis_if_wide,
     omegaz_label,
     omegaz_style,
@@ -150,17 +143,7 @@ def figure(ds, published: dict | None):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 12: velocity dispersion tensor")
-    add_dataset_options(parser, published="optional")
-    args = parser.parse_args(argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
-    published = published_path(args.published)
-    add_inputs_to_provenance(prov, published)
-    fig, top = figure(ds, read_published(published))
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
-    print(f"fig12: {', '.join(args.out)}")
-    return 0
+    return steady_figure_main("Fig. 12: velocity dispersion tensor", "fig12", figure, argv)
 
 
 if __name__ == "__main__":
