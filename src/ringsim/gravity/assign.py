@@ -58,6 +58,21 @@ def _z_weights(u, zorder, w):
 
 
 @njit(cache=True)
+def _particle_weights(pos, i, lx, ly, hx, hy, s, z0, dz, order, zorder, wx, wy, wz):
+    """First node (ix0, iy0, iz0) of particle i on the sheared grid; fills wx, wy, wz.
+
+    One place for deposit and interpolation, so both use the same weights, which is
+    what makes the mesh force conserve momentum. ``hx``, ``hy`` are the cell sizes.
+    """
+    x = pos[i, 0]
+    eta = pos[i, 1] + s * x  # sheared coordinate: the grid is periodic in (x, eta)
+    ix0 = _plane_weights((x + 0.5 * lx) / hx, order, wx)
+    iy0 = _plane_weights((eta + 0.5 * ly) / hy, order, wy)
+    iz0 = _z_weights((pos[i, 2] - z0) / dz, zorder, wz)
+    return ix0, iy0, iz0
+
+
+@njit(cache=True)
 def deposit(pos, mass, lx, ly, s, z0, dz, order, zorder, rho):
     """Deposit masses on the sheared grid.
 
@@ -87,11 +102,9 @@ def deposit(pos, mass, lx, ly, s, z0, dz, order, zorder, rho):
     npx = 3 if order == 3 else 2
     npz = 4 if zorder == 4 else 2
     for i in range(pos.shape[0]):
-        x = pos[i, 0]
-        eta = pos[i, 1] + s * x
-        ix0 = _plane_weights((x + 0.5 * lx) / hx, order, wx)
-        iy0 = _plane_weights((eta + 0.5 * ly) / hy, order, wy)
-        iz0 = _z_weights((pos[i, 2] - z0) / dz, zorder, wz)
+        ix0, iy0, iz0 = _particle_weights(
+            pos, i, lx, ly, hx, hy, s, z0, dz, order, zorder, wx, wy, wz
+        )
         m = mass[i]
         for c in range(npz):
             k = iz0 + c
@@ -124,11 +137,9 @@ def interpolate(pos, lx, ly, s, z0, dz, order, zorder, field, out):
     npx = 3 if order == 3 else 2
     npz = 4 if zorder == 4 else 2
     for i in range(pos.shape[0]):
-        x = pos[i, 0]
-        eta = pos[i, 1] + s * x
-        ix0 = _plane_weights((x + 0.5 * lx) / hx, order, wx)
-        iy0 = _plane_weights((eta + 0.5 * ly) / hy, order, wy)
-        iz0 = _z_weights((pos[i, 2] - z0) / dz, zorder, wz)
+        ix0, iy0, iz0 = _particle_weights(
+            pos, i, lx, ly, hx, hy, s, z0, dz, order, zorder, wx, wy, wz
+        )
         fx = 0.0
         fy = 0.0
         fz = 0.0
