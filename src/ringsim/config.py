@@ -10,7 +10,10 @@ import json
 import math
 from dataclasses import asdict, dataclass, fields
 
+import numpy as np
+
 from ringsim.kernels.restitution import LAWS
+from ringsim.sizes import power_law_radii
 
 TWO_PI = 2.0 * math.pi
 
@@ -35,7 +38,7 @@ class BoxConfig:
     tau : float
         Dynamical optical depth N pi r^2 / (Lx Ly) (> 0).
     n : int
-        Number of (identical, r = 1) particles.
+        Number of particles.
     lx, ly : float or None
         Box size [r]; None means a square box with the requested tau (if only one
         is given the other follows from tau).
@@ -47,6 +50,10 @@ class BoxConfig:
         eps_n of the constant law.
     amplitude : float
         A_eps of ``bridges_x`` (v_c(x) = v_c [1 + A_eps cos(2 pi x / Lx)]).
+    r_min, r_max, size_exponent : float
+        Particle radii [length unit]: identical particles (r_min = r_max = 1, the
+        default, which makes r the length unit) or a power law n(r) ∝ r^-q on
+        [r_min, r_max] (:mod:`ringsim.sizes`; then tau = sum(pi r_i^2) / (Lx Ly)).
     """
 
     omegaz: float = 3.6
@@ -58,6 +65,9 @@ class BoxConfig:
     vc_ratio: float = 1.0
     epsilon: float = 0.5
     amplitude: float = 0.0
+    r_min: float = 1.0
+    r_max: float = 1.0
+    size_exponent: float = 3.0
 
     def __post_init__(self) -> None:
         _require(
@@ -76,21 +86,54 @@ class BoxConfig:
         _require(self.vc_ratio > 0, f"vc_ratio must be > 0, got {self.vc_ratio}")
         _require(0.0 <= self.epsilon <= 1.0, f"epsilon must be in [0, 1], got {self.epsilon}")
         _require(0.0 <= self.amplitude < 1.0, f"amplitude must be in [0, 1), got {self.amplitude}")
+        _require(
+            0.0 < self.r_min <= self.r_max < math.inf,
+            f"radii must satisfy 0 < r_min <= r_max < inf, got r_min={self.r_min}, "
+            f"r_max={self.r_max}",
+        )
+        _require(
+            math.isfinite(self.size_exponent),
+            f"size_exponent must be finite, got {self.size_exponent}",
+        )
         for name in ("lx", "ly"):
             value = getattr(self, name)
             _require(value is None or value > 0, f"{name} must be > 0, got {value}")
         lx, ly = self.box_size
-        _require(
-            min(lx, ly) >= MIN_BOX_SIDE,
-            f"n = {self.n} is too small for tau = {self.tau}: the box would be "
-            f"{lx:.3g} x {ly:.3g} r, and each side must be >= {MIN_BOX_SIDE:g} r "
-            f"(needs n >= {math.ceil(self.tau * MIN_BOX_SIDE**2 / math.pi)} for a square box)",
-        )
+        if self.identical:
+            _require(
+                min(lx, ly) >= MIN_BOX_SIDE * self.r_max,
+                f"n = {self.n} is too small for tau = {self.tau}: the box would be "
+                f"{lx:.3g} x {ly:.3g} r, and each side must be >= {MIN_BOX_SIDE:g} r "
+                f"(needs n >= {math.ceil(self.tau * MIN_BOX_SIDE**2 / math.pi)} for a "
+                "square box)",
+            )
+        else:
+            _require(
+                min(lx, ly) >= MIN_BOX_SIDE * self.r_max,
+                f"the box {lx:.3g} x {ly:.3g} is too small for particles up to r_max = "
+                f"{self.r_max:g}: each side must be >= {MIN_BOX_SIDE:g} r_max",
+            )
+
+    @property
+    def identical(self) -> bool:
+        """True for identical particles (r_min == r_max)."""
+        return self.r_min == self.r_max
+
+    def radii(self) -> np.ndarray:
+        """Radii of the n particles, shape (n,) [length unit] (:mod:`ringsim.sizes`)."""
+        return power_law_radii(self.n, self.r_min, self.r_max, self.size_exponent)
+
+    @property
+    def sum_square_radii(self) -> float:
+        """sum_i r_i^2 (n for the default identical r = 1 particles)."""
+        if self.identical:
+            return self.n * self.r_min**2
+        return float(np.sum(self.radii() ** 2))
 
     @property
     def box_size(self) -> tuple[float, float]:
         """(Lx, Ly) [r] for the requested n and tau."""
-        area = self.n * math.pi / self.tau
+        area = math.pi * self.sum_square_radii / self.tau
         if self.lx is None and self.ly is None:
             side = math.sqrt(area)
             return side, side

@@ -116,7 +116,7 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     box = cfg.box
     rng = np.random.default_rng(cfg.seed)
     lx, ly = box.box_size
-    radius = np.ones(box.n)
+    radius = box.radii()
     mass = radius**3
     volume = (4.0 / 3.0) * math.pi * float(np.sum(radius**3))
     hz = max(volume / (lx * ly * cfg.init_filling), 4.0 * radius.max())

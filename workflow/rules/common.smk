@@ -241,6 +241,8 @@ wildcard_constraints:
     rho=r"\d+\.\d+",
     lxl=r"\d+\.\d+",
     gravity=r"full|vertical|cut",
+    law=r"(vc|eps)\d+\.\d+",
+    sizes=r"mono|powerlaw",
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
     vc=r"\d+\.\d+",
@@ -294,28 +296,63 @@ OS_SURVEYS = [
 ]
 
 SELFGRAVITY = config["selfgravity"]
-SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
-SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
+#: a run: internal density, tau, impact law (vc{v_c/v_B}: Bridges; eps{e}: constant
+#: eps_n), sizes (mono: identical r = r_rho / rho; powerlaw: selfgravity.sizes), gravity
+#: variant (full | vertical | cut), radial box in lambda_cr
+SG_NAME = "rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}"
+SG_RUN = f"results/selfgravity/runs/{SG_NAME}.nc"
+SG_ANALYSIS = f"results/selfgravity/analysis/{SG_NAME}.nc"
+
+
+def sg_key(rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
+    """The wildcards (rho, tau, law, sizes, gravity, lxl) of one self-gravity run."""
+    sg = SELFGRAVITY
+    return (
+        fmt(rho),
+        fmt(sg["tau"] if tau is None else tau),
+        law,
+        sizes,
+        gravity,
+        fmt(sg["lx_lambda"] if lx_lambda is None else lx_lambda),
+    )
+
+
+SG_KEY_NAMES = ("rho", "tau", "law", "sizes", "gravity", "lxl")
 
 
 def _sg_specs(cfg):
-    """((rho, tau, vc, gravity, lx_lambda), orbits) of every self-gravity run asked for."""
+    """(key, orbits) of every self-gravity run the products ask for (key: sg_key)."""
     sg = cfg["selfgravity"]
-    base = (fmt(sg["tau"]), "1.0")
-    lx = fmt(sg["lx_lambda"])
     specs = []
     for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
-        specs.append(((fmt(rho), *base, "full", lx), sg["orbits"]))
+        specs.append((sg_key(rho), sg["orbits"]))
+    for rho in sg["gravity_cut"]["rho"]:
+        specs.append((sg_key(rho, gravity="cut"), sg["gravity_cut"]["orbits"]))
     for gravity in ("full", "vertical"):
-        specs.append(((fmt(sg["fig02ab"]["rho"]), *base, gravity, lx), sg["orbits"]))
+        specs.append((sg_key(sg["fig02ab"]["rho"], gravity=gravity), sg["orbits"]))
+    specs.append((sg_key(sg["fig04b"]["rho"], gravity="vertical"), sg["orbits"]))
     f3 = sg["fig03"]
-    specs.append(((fmt(f3["rho"]), *base, "full", fmt(f3["lx_lambda"])), f3["orbits"]))
+    specs.append((sg_key(f3["rho"], lx_lambda=f3["lx_lambda"]), f3["orbits"]))
     f5 = sg["fig05"]
-    for tau in f5["tau"]:
-        for vc in f5["vc_ratio"]:
-            key = (fmt(f5["rho"]), fmt(tau), fmt(vc), "full", fmt(f5["lx_lambda"]))
-            specs.append((key, f5["orbits"]))
+    for key in fig05_keys(cfg):
+        specs.append((key, f5["orbits"]))
     return specs
+
+
+def fig05_keys(cfg=config):
+    """Fig. 5's runs: the tau x v_c/v_B survey, then the size-distribution runs."""
+    f5 = cfg["selfgravity"]["fig05"]
+    keys = [
+        sg_key(f5["rho"], tau, f"vc{fmt(vc)}", "mono", "full", f5["lx_lambda"])
+        for vc in f5["vc_ratio"]
+        for tau in f5["tau"]
+    ]
+    sd = f5["size_distribution"]
+    laws = [f"vc{fmt(v)}" for v in sd["vc_ratio"]] + [f"eps{fmt(e)}" for e in sd["epsilon"]]
+    keys += [
+        sg_key(f5["rho"], sd["tau"], law, "powerlaw", "full", f5["lx_lambda"]) for law in laws
+    ]
+    return keys
 
 
 #: orbits of each self-gravity run: the longest any product asks for
@@ -324,30 +361,46 @@ for _key, _orbits in _sg_specs(config):
     SG_ORBITS[_key] = max(_orbits, SG_ORBITS.get(_key, 0))
 
 
-def sg_file(pattern, rho, tau=None, vc=1.0, gravity="full", lx_lambda=None):
-    return pattern.format(
-        rho=fmt(rho),
-        tau=fmt(SELFGRAVITY["tau"] if tau is None else tau),
-        vc=fmt(vc),
-        gravity=gravity,
-        lxl=fmt(SELFGRAVITY["lx_lambda"] if lx_lambda is None else lx_lambda),
-    )
+def sg_file(pattern, *args, **kwargs):
+    """``pattern`` (SG_RUN or SG_ANALYSIS) for the run ``sg_key(*args, **kwargs)``."""
+    return sg_path(pattern, sg_key(*args, **kwargs))
+
+
+def sg_path(pattern, key):
+    return pattern.format(**dict(zip(SG_KEY_NAMES, key)))
+
+
+def sg_wildcard_key(wildcards):
+    return tuple(getattr(wildcards, name) for name in SG_KEY_NAMES)
 
 
 def sg_orbits(wildcards):
-    key = (wildcards.rho, wildcards.tau, wildcards.vc, wildcards.gravity, wildcards.lxl)
+    key = sg_wildcard_key(wildcards)
     if key not in SG_ORBITS:
         raise WorkflowError(
-            f"no self-gravity run rho={key[0]}, tau={key[1]}, vc={key[2]}, gravity={key[3]}, "
-            f"lx={key[4]} lambda_cr in the config (selfgravity.fig01 ... fig05)"
+            "no self-gravity run "
+            + ", ".join(f"{n}={v}" for n, v in zip(SG_KEY_NAMES, key))
+            + " in the config (selfgravity.fig01 ... fig05, gravity_cut)"
         )
     return SG_ORBITS[key]
 
 
+def sg_law_options(wildcards):
+    """ringsim selfgravity options of the law and sizes wildcards."""
+    law = wildcards.law
+    if law.startswith("vc"):
+        opts = f"--law bridges --vc-ratio {law[2:]}"
+    else:
+        opts = f"--law constant --epsilon {law[3:]}"
+    if wildcards.sizes == "powerlaw":
+        sd = SELFGRAVITY["sizes"]
+        opts += f" --r-min {sd['r_min']} --r-max {sd['r_max']} --size-exponent {sd['q']}"
+    return opts
+
+
 def sg_all_analyses(pattern=SG_ANALYSIS):
     """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
-    keys = sorted(SG_ORBITS)
-    return [pattern.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys]
+    return [sg_path(pattern, key) for key in sorted(SG_ORBITS)]
 
 
 def sg_all_runs():
@@ -356,12 +409,11 @@ def sg_all_runs():
 
 
 def fig05_analyses():
-    f5 = SELFGRAVITY["fig05"]
-    return [
-        sg_file(SG_ANALYSIS, f5["rho"], tau, vc, "full", f5["lx_lambda"])
-        for vc in f5["vc_ratio"]
-        for tau in f5["tau"]
-    ]
+    return [sg_path(SG_ANALYSIS, key) for key in fig05_keys()]
+
+
+def fig05_runs():
+    return [sg_path(SG_RUN, key) for key in fig05_keys()]
 
 
 PAPER_PRODUCTS = {

@@ -1,13 +1,16 @@
 # Self-gravitating large-box runs (docs §6.2): simulate -> analyse -> products.
 #
-#   results/selfgravity/runs/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc      ringsim selfgravity
-#       (identical particles of internal density rho, r = r_rho / rho, the box in
-#       lambda_cr; gravity full | vertical | cut; resumes from its .ckpt.npz)
-#   results/selfgravity/analysis/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc  ringsim onset
+#   results/selfgravity/runs/rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}.nc
+#       ringsim selfgravity: internal density rho; law vc{v_c/v_B} (Bridges, physical
+#       v_B = 0.077 mm/s) or eps{eps_n} (constant); sizes mono (identical, r = r_rho /
+#       rho) or powerlaw (selfgravity.sizes); gravity full | vertical | cut; the box in
+#       lambda_cr; resumes from its .ckpt.npz
+#   results/selfgravity/analysis/<the same name>.nc                          ringsim onset
 #   Fig. 1 (views and v_x profile at the end), Figs. 2a/b (profiles over the last orbit,
 #   full and vertical-only gravity), Fig. 3 left (fig03sg: frequency against wavelength),
-#   Fig. 4a (rms v_x against time), Fig. 5 (onset against tau and v_c/v_B) and
-#   selfgravity_summary.csv (one row per run)
+#   Fig. 4a (rms v_x against time, with the gravity-cut runs), Fig. 5 (onset against tau
+#   and v_c/v_B, and the size-distribution runs per size bin) and selfgravity_summary.csv
+#   (one row per run, with the wake analysis of the final state)
 
 
 localrules:
@@ -25,9 +28,9 @@ rule selfgravity_simulate:
     conda:
         "../envs/ringsim.yaml"
     log:
-        "logs/selfgravity/simulate/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.log",
+        f"logs/selfgravity/simulate/{SG_NAME}.log",
     benchmark:
-        "logs/selfgravity/simulate/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.benchmark.tsv"
+        f"logs/selfgravity/simulate/{SG_NAME}.benchmark.tsv"
     params:
         r_rho=SELFGRAVITY["r_rho"],
         ly=SELFGRAVITY["ly_lambda"],
@@ -35,13 +38,14 @@ rule selfgravity_simulate:
         orbits=sg_orbits,
         seed=SELFGRAVITY["seed"],
         frames=SELFGRAVITY["frames_per_orbit"],
+        law=sg_law_options,
     threads: res("selfgravity", "threads")
     resources:
         mem_mb=res("selfgravity", "mem_mb"),
         runtime=runtime("selfgravity"),
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim selfgravity --rho {wildcards.rho} "
-        "--tau {wildcards.tau} --vc-ratio {wildcards.vc} --gravity {wildcards.gravity} "
+        "--tau {wildcards.tau} {params.law} --gravity {wildcards.gravity} "
         "--r-rho {params.r_rho} --lx-lambda {wildcards.lxl} --ly-lambda {params.ly} --relax {params.relax} "
         "--orbits {params.orbits} --seed {params.seed} --frames-per-orbit {params.frames} "
         "--threads {threads} --progress 120 --out {output.run} > {log} 2>&1"
@@ -55,7 +59,7 @@ rule selfgravity_analyse:
     conda:
         "../envs/ringsim.yaml"
     log:
-        "logs/selfgravity/analyse/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.log",
+        f"logs/selfgravity/analyse/{SG_NAME}.log",
     threads: res("measure", "threads")
     resources:
         mem_mb=res("measure", "mem_mb"),
@@ -91,7 +95,8 @@ rule fig01:
 
 rule fig04a:
     input:
-        analyses=[sg_file(SG_ANALYSIS, rho) for rho in SELFGRAVITY["fig04a"]["rho"]],
+        analyses=[sg_file(SG_ANALYSIS, rho) for rho in SELFGRAVITY["fig04a"]["rho"]]
+        + [sg_file(SG_ANALYSIS, rho, gravity="cut") for rho in SELFGRAVITY["gravity_cut"]["rho"]],
         script=script("fig04a.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
@@ -202,6 +207,7 @@ rule fig03sg:
 rule fig05:
     input:
         analyses=fig05_analyses(),
+        runs=fig05_runs(),
         script=script("fig05.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
@@ -222,4 +228,5 @@ rule fig05:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} "
+        "--runs {input.runs} > {log} 2>&1"

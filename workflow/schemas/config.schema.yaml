@@ -368,10 +368,10 @@ properties:
       self-gravitating large-box runs of the paper's Section 2 (docs §6.2): identical
       particles of internal density rho and radius r = r_rho / rho, surface density
       (4/3) rho r tau, box in Toomre wavelengths lambda_cr; gravity kicks every frame.
-      A run is named by (rho, tau, v_c/v_B, gravity variant, L_x); a run that several
-      products ask for runs to the longest of their orbits
+      A run is named by (rho, tau, impact law, sizes, gravity variant, L_x); a run that
+      several products ask for runs to the longest of their orbits
     additionalProperties: false
-    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, fig01, fig02ab, fig03, fig04a, fig05]
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
     properties:
       tau: {$ref: "#/$defs/tau_value"}
       r_rho:
@@ -394,6 +394,38 @@ properties:
         maximum: 10000
         multipleOf: 20
         description: frames per orbit = gravity kicks per orbit (the kick interval)
+      sizes:
+        type: object
+        additionalProperties: false
+        required: [r_min, r_max, q]
+        description: >
+          the power-law size distribution n(r) ∝ r^-q of the size-distribution runs (the
+          paper: 0.5-5 m, q = 3); every side of the box must be >= 12 r_max
+        properties:
+          r_min: {type: number, exclusiveMinimum: 0, maximum: 100, description: "smallest radius [m]"}
+          r_max: {type: number, exclusiveMinimum: 0, maximum: 100, description: "largest radius [m]"}
+          q: {type: number, minimum: 0, maximum: 10, description: power-law exponent}
+      gravity_cut:
+        type: object
+        additionalProperties: false
+        required: [rho, orbits]
+        description: >
+          runs with gravity only from particles within r_cut = lambda_cr (no mesh; the
+          paper's "gravity limited to one lambda_cr", for rho = 450); drawn in Fig. 4a.
+          The direct sum over ~4 tau (lambda_cr / r)^2 neighbours makes them the costliest
+        properties:
+          rho:
+            type: array
+            uniqueItems: true
+            items: {$ref: "#/$defs/rho_value"}
+          orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed}
+      fig04b:
+        type: object
+        additionalProperties: false
+        required: [rho]
+        description: "Fig. 4b's vertical-only (F_z) self-gravity run (the paper: rho = 300)"
+        properties:
+          rho: {$ref: "#/$defs/rho_value"}
       fig01:
         type: object
         additionalProperties: false
@@ -427,8 +459,8 @@ properties:
       fig05:
         type: object
         additionalProperties: false
-        required: [rho, tau, vc_ratio, lx_lambda, orbits]
-        description: Fig. 5, onset against tau for several v_c/v_B
+        required: [rho, tau, vc_ratio, lx_lambda, orbits, size_distribution]
+        description: Fig. 5, onset against tau for several v_c/v_B, and size distributions
         properties:
           rho: {$ref: "#/$defs/rho_value"}
           tau: {$ref: "#/$defs/tau_list"}
@@ -439,6 +471,23 @@ properties:
             items: {$ref: "#/$defs/positive_number"}
           lx_lambda: {$ref: "#/$defs/lambda_box"}
           orbits: {$ref: "#/$defs/positive_number"}
+          size_distribution:
+            type: object
+            additionalProperties: false
+            required: [tau, vc_ratio, epsilon]
+            description: >
+              runs with the selfgravity.sizes distribution at this tau: one per Bridges
+              v_c/v_B and one per constant eps_n (the paper: v_c/v_B = 1 and eps_n = 0.1)
+            properties:
+              tau: {$ref: "#/$defs/tau_value"}
+              vc_ratio:
+                type: array
+                uniqueItems: true
+                items: {$ref: "#/$defs/positive_number"}
+              epsilon:
+                type: array
+                uniqueItems: true
+                items: {type: number, minimum: 0, maximum: 1}
 
   resources:
     type: object

@@ -61,6 +61,7 @@ from ringsim.experiments.common import (
 )
 from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_OVERLAP_PAIRS
 from ringsim.kernels.sampling import LOC_AREA, LOC_C, LOC_CC, LOC_COUNT, LOC_Z2
+from ringsim.sizes import moment, power_law_radii
 
 #: r Omega in m/s for r = 1 m at Saturn's A/B ring (Omega = 1.945e-4 s^-1)
 R_OMEGA_M_PER_S = 1.945e-4
@@ -77,9 +78,9 @@ def default_zones(lx: float) -> int:
     return max(1, int(round(lx / 4.0)))
 
 
-def particle_number(tau: float, lx: float, ly: float) -> int:
-    """N = round(tau L_x L_y / pi) for identical particles of radius r = 1."""
-    return max(2, int(round(tau * lx * ly / math.pi)))
+def particle_number(tau: float, lx: float, ly: float, mean_square_radius: float = 1.0) -> int:
+    """N = round(tau L_x L_y / (pi <r^2>)) (identical particles of radius r = 1: <r^2> = 1)."""
+    return max(2, int(round(tau * lx * ly / (math.pi * mean_square_radius))))
 
 
 def seed_phases(seed: int, kmax: int) -> np.ndarray:
@@ -160,6 +161,7 @@ def run_overstability_full(
     acceleration: Callable[[Simulation], Acceleration] | None = None,
     settings: dict | None = None,
     snapshot_every: float | None = None,
+    sizes: tuple[float, float, float] | None = None,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -189,6 +191,9 @@ def run_overstability_full(
         Further settings that key the checkpoint (those of the acceleration).
     snapshot_every : float, optional
         Store x, y, v_x of every particle every this many orbits after the seed.
+    sizes : (r_min, r_max, q), optional
+        A power-law size distribution n(r) ∝ r^-q on [r_min, r_max] [length unit]
+        (:mod:`ringsim.sizes`); default identical particles of radius 1.
 
     Returns
     -------
@@ -203,12 +208,14 @@ def run_overstability_full(
         raise ValueError(f"zones = {zones} must be >= 2 kmax = {2 * kmax}")
     if not seed_amplitude >= 0:
         raise ValueError(f"seed_amplitude must be >= 0, got {seed_amplitude}")
-    n_req = particle_number(tau, lx, ly)
+    r_min, r_max, q = (1.0, 1.0, 3.0) if sizes is None else map(float, sizes)
+    n_req = particle_number(tau, lx, ly, moment(r_min, r_max, q, 2))
     if n is None:
         n = n_req
-    elif abs(n * math.pi / (lx * ly) - tau) > 0.01 * tau:
+    tau_n = math.pi * float(np.sum(power_law_radii(int(n), r_min, r_max, q) ** 2)) / (lx * ly)
+    if abs(tau_n - tau) > 0.01 * tau:
         raise ValueError(
-            f"n = {n} gives tau = {n * math.pi / (lx * ly):.4g} in a {lx:g} x {ly:g} r box, "
+            f"n = {n} gives tau = {tau_n:.4g} in a {lx:g} x {ly:g} r box, "
             f"not the requested tau = {tau:g}; omit --n (it follows from tau, lx, ly: {n_req})"
         )
     box = BoxConfig(
@@ -220,6 +227,9 @@ def run_overstability_full(
         law=law,
         vc_ratio=vc_ratio,
         epsilon=epsilon,
+        r_min=r_min,
+        r_max=r_max,
+        size_exponent=q,
     )
     cfg = RunConfig(box=box, seed=seed, frames_per_orbit=frames_per_orbit, n_zones=zones)
     n_relax = orbits_to_intervals(cfg, relax, "--relax")
@@ -310,7 +320,7 @@ class _Snapshots:
     def take(self, sim) -> None:
         if sim.n_intervals in self.interval:
             return  # taken before the checkpoint this run resumed from
-        state = sim.state
+        state = sim.state_by_id()  # particle axis = identity (memory order changes)
         self.interval.append(int(sim.n_intervals))
         self.data.append(np.stack([state[:, 0], state[:, 1], state[:, 3]]).astype(np.float32))
 

@@ -41,9 +41,11 @@ from ringsim.experiments.overstability import (
     default_zones,
     run_overstability_full,
 )
-from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, particle_parameters, toomre_q
+from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, toomre_q
 from ringsim.gravity.solver import VARIANTS, SelfGravity, parse_grid, resolve_settings
+from ringsim.kernels.restitution import engine_vc_ratio
 from ringsim.kernels.sampling import LOC_C, LOC_CC, LOC_COUNT
+from ringsim.sizes import log_size_bins, moment
 
 #: the paper's runs: r rho [kg m^-2], tau, box in lambda_cr
 PAPER_R_RHO = 450.0
@@ -60,36 +62,82 @@ def patch_parameters(
     ly_lambda: float = PAPER_LY_LAMBDA,
     omega: float = OMEGA_SATURN,
     g: float = G_SI,
+    sizes: tuple[float, float, float] | None = None,
 ) -> dict:
-    """Physical and engine parameters of a self-gravitating patch of identical spheres.
+    """Physical and engine parameters of a self-gravitating patch.
+
+    Identical spheres of radius r = r_rho / rho (the engine's length unit), or, with
+    ``sizes = (r_min, r_max, q)`` in metres, a power law n(r) ∝ r^-q of internal density
+    rho (length unit 1 m; ``r_rho`` is then not used): sigma = (4/3) rho tau <r^3>/<r^2>.
 
     Returns
     -------
     dict
-        ``radius_m``, ``mass_kg``, ``sigma`` [kg m^-2], ``lambda_cr_m``, ``lx_m``,
-        ``ly_m``, ``n``, and the box in engine units ``lx``, ``ly`` [r] (N from tau).
+        ``radius_m`` (the length unit [m]), ``mass_kg`` (of a particle of radius 1 length
+        unit), ``sigma`` [kg m^-2], ``lambda_cr_m``, ``lx_m``, ``ly_m``, ``n``, the box in
+        engine units ``lx``, ``ly``, and ``sizes`` in engine units (or None).
     """
     if not (rho > 0 and tau > 0 and r_rho > 0 and lx_lambda > 0 and ly_lambda > 0):
         raise ValueError(
             f"rho, tau, r_rho and the box must be > 0, got rho={rho}, tau={tau}, "
             f"r_rho={r_rho}, box {lx_lambda} x {ly_lambda} lambda_cr"
         )
-    radius = r_rho / rho
-    sigma = 4.0 / 3.0 * rho * radius * tau
+    if sizes is None:
+        radius = r_rho / rho
+        effective_radius = radius  # <r^3> / <r^2>
+        mean_r2 = radius * radius
+    else:
+        r_min, r_max, q = sizes
+        if not 0 < r_min < r_max:
+            raise ValueError(f"a size distribution needs 0 < r_min < r_max, got {sizes}")
+        radius = 1.0
+        mean_r2 = moment(r_min, r_max, q, 2)
+        effective_radius = moment(r_min, r_max, q, 3) / mean_r2
+    sigma = 4.0 / 3.0 * rho * effective_radius * tau
     lam = lambda_cr(sigma, omega, g)
     lx_m, ly_m = lx_lambda * lam, ly_lambda * lam
-    p = particle_parameters(rho, tau, r_rho, lx_m, ly_m)
     return {
         "radius_m": radius,
-        "mass_kg": p["mass"],
+        "effective_radius_m": effective_radius,
+        "mass_kg": 4.0 / 3.0 * math.pi * rho * radius**3,
         "sigma": sigma,
         "lambda_cr_m": lam,
         "lx_m": lx_m,
         "ly_m": ly_m,
-        "n": p["n"],
+        "n": int(round(tau * lx_m * ly_m / (math.pi * mean_r2))),
         "lx": lx_m / radius,
         "ly": ly_m / radius,
+        "sizes": None if sizes is None else tuple(float(v) for v in sizes),
     }
+
+
+def rms_vx_per_size_bin(
+    vx: np.ndarray, radius: np.ndarray, edges: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Total rms radial velocity <v_x^2>^(1/2) per size bin (the paper's Fig. 5, lower).
+
+    Parameters
+    ----------
+    vx : ndarray, shape (S, N)
+        v_x of every particle at S snapshots (particle identity order).
+    radius : ndarray, shape (N,)
+        Radii in the same order.
+    edges : ndarray, shape (B + 1,)
+        Bin edges (the last bin includes its upper edge).
+
+    Returns
+    -------
+    (rms, count) : ndarray shape (S, B), ndarray shape (B,)
+    """
+    b = np.clip(np.searchsorted(edges, radius, side="right") - 1, 0, edges.size - 2)
+    nb = edges.size - 1
+    count = np.bincount(b, minlength=nb)
+    rms = np.empty((vx.shape[0], nb))
+    for s in range(vx.shape[0]):
+        sum2 = np.bincount(b, weights=vx[s].astype(np.float64) ** 2, minlength=nb)
+        rms[s] = np.sqrt(sum2 / np.where(count > 0, count, 1))
+    rms[:, count == 0] = np.nan
+    return rms, count
 
 
 def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: float):
@@ -154,6 +202,9 @@ def run_selfgravity(
     epsilon: float = 0.5,
     frames_per_orbit: int = 100,
     omega: float = OMEGA_SATURN,
+    sizes: tuple[float, float, float] | None = None,
+    size_bins: int = 6,
+    size_snapshot_every: float = 0.5,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -177,10 +228,21 @@ def run_selfgravity(
         Amplitude of each seed mode k = 1..kmax [m s^-1] (paper: 2e-4).
     kmax : int, optional
         Highest seeded and recorded k (default: 30, or half the zones in a small box).
+    law, vc_ratio, epsilon
+        Restitution law; ``vc_ratio`` is the physical v_c / v_B (v_B = 0.077 mm/s),
+        converted to the engine's units for the run's particle radius and Omega.
+    sizes : (r_min, r_max, q), optional
+        Power-law size distribution [m] (default: identical particles r = r_rho / rho).
+        The run then also records the rms v_x of ``size_bins`` logarithmic size bins
+        every ``size_snapshot_every`` orbits after the seed.
     """
     if variant not in VARIANTS:
         raise ValueError(f"--gravity must be one of {VARIANTS}, got {variant!r}")
-    par = patch_parameters(rho, tau, r_rho, lx_lambda, ly_lambda, omega)
+    par = patch_parameters(rho, tau, r_rho, lx_lambda, ly_lambda, omega, sizes=sizes)
+    if zones is None:
+        # radial zones about 4 particle radii wide (of the mass-weighted radius for a
+        # size distribution, so that both kinds of run resolve the same wavelengths)
+        zones = default_zones(par["lx_m"] / par["effective_radius_m"])
     settings = resolve_settings(
         par["lx_m"], par["ly_m"], par["sigma"], omega, grid=grid, rcut=rcut, variant=variant
     )
@@ -189,7 +251,7 @@ def run_selfgravity(
     )
     r_omega = par["radius_m"] * omega  # velocity unit [m/s]
     if kmax is None:
-        kmax = min(DEFAULT_KMAX, (default_zones(par["lx"]) if zones is None else zones) // 2)
+        kmax = min(DEFAULT_KMAX, zones // 2)
     gravity_settings = {
         "rho": rho,
         "r_rho": r_rho,
@@ -200,6 +262,8 @@ def run_selfgravity(
         "rs_m": settings.rs,
         "rcut_m": settings.rcut,
         "omega": omega,
+        "vc_ratio_physical": vc_ratio,
+        "sizes_m": None if sizes is None else list(par["sizes"]),
     }
     ds, runner = run_overstability_full(
         omegaz=1.0,  # the planet's vertical tide only; the layer's gravity does the rest
@@ -214,10 +278,12 @@ def run_selfgravity(
         zones=zones,
         n=par["n"],
         law=law,
-        vc_ratio=vc_ratio,
+        vc_ratio=engine_vc_ratio(vc_ratio, par["radius_m"], omega),
         epsilon=epsilon,
         frames_per_orbit=frames_per_orbit,
         keep_raw=False,
+        sizes=par["sizes"],
+        snapshot_every=None if sizes is None else size_snapshot_every,
         checkpoint=checkpoint,
         checkpoint_every=checkpoint_every,
         progress=progress,
@@ -225,6 +291,21 @@ def run_selfgravity(
         settings={"experiment": "selfgravity", **gravity_settings},
     )
     sim = runner.sim
+    radius_by_id = np.empty_like(sim.radius)
+    radius_by_id[sim.ids] = sim.radius
+    if sizes is not None:
+        edges = log_size_bins(sizes[0], sizes[1], size_bins)
+        rms_bin, count = rms_vx_per_size_bin(ds["snap_vx"].values, radius_by_id, edges)
+        ds = ds.drop_vars(["snap_x", "snap_y", "snap_vx"])
+        ds = ds.assign_coords(size_bin=np.arange(size_bins))
+        r_omega_bin = par["radius_m"] * omega
+        ds["size_edges_m"] = (("size_edge",), edges, {"units": "m", "long_name": "size bin edges"})
+        ds["size_bin_count"] = (("size_bin",), count, {"units": "1", "long_name": "particles"})
+        ds["rms_vx_size_bin"] = (
+            ("snapshot", "size_bin"),
+            rms_bin * r_omega_bin,
+            {"units": "m s-1", "long_name": "total rms radial velocity per size bin"},
+        )
     loc = np.array(sim.loc)
     c_r = radial_dispersion(loc) * r_omega
     q_t = np.array([toomre_q(c, par["sigma"], omega) for c in c_r])
@@ -235,9 +316,17 @@ def run_selfgravity(
         "c_r": (("interval",), c_r, "m s-1", "radial velocity dispersion (zone-local)"),
         "Q_T": (("interval",), q_t, "1", "Toomre parameter c_r Omega / (pi G sigma) (Eq. 3)"),
         "rho": ((), rho, "kg m-3", "internal density of the particles"),
-        "radius_m": ((), par["radius_m"], "m", "particle radius r (the length unit)"),
-        "mass_kg": ((), par["mass_kg"], "kg", "particle mass"),
-        "sigma": ((), par["sigma"], "kg m-2", "surface density (4/3) rho r tau"),
+        "radius_m": ((), par["radius_m"], "m", "length unit r (identical particles: the radius)"),
+        "mass_kg": ((), par["mass_kg"], "kg", "mass of a particle of radius r"),
+        "sigma": ((), par["sigma"], "kg m-2", "surface density (4/3) rho tau <r^3>/<r^2>"),
+        "effective_radius_m": (
+            (),
+            par["effective_radius_m"],
+            "m",
+            "<r^3>/<r^2> (the radius of identical particles of the same tau and sigma)",
+        ),
+        "vc_ratio_physical": ((), vc_ratio, "1", "physical v_c / v_B of the Bridges law"),
+        "radius_final": (("particle",), radius_by_id, "r", "particle radius"),
         "lambda_cr_m": ((), par["lambda_cr_m"], "m", "Toomre wavelength 4 pi^2 G sigma/Omega^2"),
         "lx_m": ((), par["lx_m"], "m", "radial box size"),
         "ly_m": ((), par["ly_m"], "m", "azimuthal box size"),
@@ -264,8 +353,26 @@ def run_selfgravity(
 
     ds.attrs["config"] = json.dumps(config, sort_keys=True)
     ds.attrs["gravity"] = variant
+    ds.attrs["size_distribution"] = (
+        "identical" if sizes is None else f"power law q={sizes[2]:g}, {sizes[0]:g}-{sizes[1]:g} m"
+    )
     ds.attrs["gravity_solver"] = settings.describe()
     return ds, runner
+
+
+def _sizes(args: argparse.Namespace) -> tuple[float, float, float] | None:
+    """(r_min, r_max, q) [m] from --r-min/--r-max/--size-exponent, or None."""
+    given = [args.r_min is not None, args.r_max is not None]
+    if not any(given):
+        return None
+    if not all(given):
+        raise SystemExit("ringsim selfgravity: error: --r-min and --r-max go together")
+    if not args.r_min < args.r_max:
+        raise SystemExit(
+            f"ringsim selfgravity: error: --r-min {args.r_min:g} must be below "
+            f"--r-max {args.r_max:g}"
+        )
+    return (args.r_min, args.r_max, args.size_exponent)
 
 
 def _main(args: argparse.Namespace) -> int:
@@ -288,6 +395,8 @@ def _main(args: argparse.Namespace) -> int:
         vc_ratio=args.vc_ratio,
         epsilon=args.epsilon,
         frames_per_orbit=args.frames_per_orbit,
+        sizes=_sizes(args),
+        size_bins=args.size_bins,
         **runner_options(args),
     )
     after = ds["t"].values > 0
@@ -347,3 +456,14 @@ def register(sub) -> None:
         default=None,
         help=f"highest seeded/recorded k (default: {DEFAULT_KMAX}, or half the zones)",
     )
+    g = p.add_argument_group(
+        "size distribution (default: identical particles of radius r_rho / rho)"
+    )
+    g.add_argument(
+        "--r-min", type=positive_float, default=None, help="smallest radius [m] (paper: 0.5)"
+    )
+    g.add_argument(
+        "--r-max", type=positive_float, default=None, help="largest radius [m] (paper: 5)"
+    )
+    g.add_argument("--size-exponent", type=float, default=3.0, help="q of n(r) ∝ r^-q (paper: 3)")
+    g.add_argument("--size-bins", type=int, default=6, help="logarithmic size bins for the rms v_x")

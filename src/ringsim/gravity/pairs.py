@@ -56,7 +56,7 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, tab, out):
     offset : float
         Shear offset [m].
     rcut : float
-        Cutoff [m], < min(L_x, L_y) / 2.
+        Cutoff [m], <= min(L_x, L_y) / 2.
     g : float
         Gravitational constant.
     tab : ndarray

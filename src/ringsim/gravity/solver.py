@@ -195,9 +195,11 @@ class SelfGravity:
             raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
         if not (lx > 0 and ly > 0):
             raise ValueError(f"box sides must be positive, got lx={lx}, ly={ly}")
-        if not (0 < rcut < 0.5 * min(lx, ly)):
+        if not (0 < rcut <= 0.5 * min(lx, ly)):
+            # up to half the box every pair within rcut has exactly one image there
+            # (pairs at exactly rcut are excluded)
             half = 0.5 * min(lx, ly)
-            raise ValueError(f"rcut must be in (0, min(lx, ly)/2 = {half:g}), got {rcut:g}")
+            raise ValueError(f"rcut must be in (0, min(lx, ly)/2 = {half:g}], got {rcut:g}")
         self.lx, self.ly = float(lx), float(ly)
         self.rs = float(rs)
         self.rcut = float(rcut)

@@ -16,8 +16,12 @@ import math
 import numpy as np
 from numba import njit
 
-#: v_B of Bridges et al. (1984) in units of r Omega for r = 1 m, Omega = 1.945e-4 1/s
-V_BRIDGES = 0.077e-3 / (1.0 * 1.945e-4)
+#: v_B of Bridges et al. (1984) [m/s]
+V_BRIDGES_SI = 0.077e-3
+#: the orbital frequency of the paper's runs (100,000 km from Saturn) [1/s]
+OMEGA_REFERENCE = 1.945e-4
+#: v_B in units of r Omega for r = 1 m, Omega = 1.945e-4 1/s (the non-gravitating runs)
+V_BRIDGES = V_BRIDGES_SI / (1.0 * OMEGA_REFERENCE)
 BRIDGES_EXPONENT = -0.234
 
 LAW_BRIDGES = 0
@@ -46,6 +50,17 @@ def law_parameters(
         raise ValueError(f"bridges_x amplitude must be in [0, 1), got {amplitude}")
     params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx], dtype=np.float64)
     return LAWS[law], params
+
+
+def engine_vc_ratio(vc_ratio: float, length_m: float, omega: float = OMEGA_REFERENCE) -> float:
+    """The ``vc_ratio`` to give the engine for a physical v_c = vc_ratio v_B.
+
+    The engine's Bridges law uses v_c = vc_ratio V_BRIDGES in its own units; V_BRIDGES is
+    v_B for a length unit of 1 m at Omega = 1.945e-4 1/s. A run whose length unit is
+    ``length_m`` metres at ``omega`` must scale the ratio by 1 m Omega_ref /
+    (length_m omega) to keep the physical v_c (2 m particles: half the ratio).
+    """
+    return vc_ratio * (1.0 * OMEGA_REFERENCE) / (length_m * omega)
 
 
 @njit(cache=True, inline="always")
