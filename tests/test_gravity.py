@@ -247,7 +247,8 @@ def test_momentum_conservation_all_variants():
         assert np.all(total < 1e-14 * np.sum(m[:, None] * np.abs(acc)))
 
 
-def test_vertical_and_cut_variants():
+@pytest.mark.parametrize("rcut", [40.0, 0.5 * min(LX, LY)])
+def test_vertical_and_cut_variants(rcut):
     pos, m = contract_layer(5)
     off = 0.12 * LY
     sigma = m.sum() / (LX * LY)
@@ -255,8 +256,8 @@ def test_vertical_and_cut_variants():
     vert = default_solver(sigma, variant="vertical").accelerations(pos, m, off)
     assert np.all(vert[:, :2] == 0.0)
     np.testing.assert_array_equal(vert[:, 2], full[:, 2])
-    # cut: plain Newton from the nearest image within r_cut, nothing else
-    rcut = 40.0
+    # cut: plain Newton from the nearest image within r_cut (up to half the box), nothing
+    # else
     cut = SelfGravity(LX, LY, (0, 0, 0), rcut, rcut, variant="cut").accelerations(pos, m, off)
     ref = np.zeros_like(pos)
     for i in range(len(m)):

@@ -71,6 +71,61 @@ def test_gravity_conserves_momentum_and_confines_the_layer(tiny_runs):
     assert full["x_final"].size == int(full["n"])
 
 
+def test_bridges_scale_is_physical_for_every_particle_size(tiny_runs):
+    """v_c = v_B = 0.077 mm/s whatever r: for r = 2 m the engine's ratio (per 1 m) halves."""
+    import json
+
+    from ringsim.kernels.restitution import V_BRIDGES, engine_to_physical_vc, engine_vc_ratio
+
+    full, _ = tiny_runs
+    box = json.loads(full.attrs["config"])["run"]["box"]
+    assert box["vc_ratio"] == pytest.approx(0.5)
+    assert float(full["vc_ratio_physical"]) == 1.0
+    r_omega = float(full["radius_m"]) * float(full["omega_s"])  # m/s
+    assert box["vc_ratio"] * V_BRIDGES * r_omega == pytest.approx(0.077e-3)
+    assert engine_to_physical_vc(engine_vc_ratio(2.0, 1.25, 2e-4), 1.25, 2e-4) == 2.0
+
+
+def test_size_distribution_run_records_each_size_bin(tmp_path):
+    """A power-law patch: tau and sigma as asked, rms v_x per bin, small ones fastest."""
+    ds, runner = run_selfgravity(
+        **(TINY | dict(seed=5)), orbits=1.0, sizes=(0.5, 4.0, 3.0), size_snapshot_every=0.25
+    )
+    sim = runner.sim
+    area = float(ds["lx_m"]) * float(ds["ly_m"])
+    assert float(ds["tau"]) == pytest.approx(1.4, rel=1e-3)  # N is an integer
+    assert math.pi * np.sum(sim.radius**2) / area == pytest.approx(1.4, rel=0.01)
+    # sigma = (4/3) rho tau <r^3>/<r^2> = the mass of the particles per area
+    mass = 4.0 / 3.0 * math.pi * 225.0 * np.sum(sim.radius**3)
+    assert mass / area == pytest.approx(float(ds["sigma"]), rel=0.01)
+    rms = ds["rms_vx_size_bin"].values
+    assert rms.shape == (5, 6) and np.all(np.isfinite(rms))
+    counts = ds["size_bin_count"].values
+    assert counts.sum() == int(ds["n"]) and np.all(np.diff(counts) < 0)
+    assert rms[-1, 0] > rms[-1, -1]  # the smallest particles have the largest dispersion
+    assert ds.attrs["size_distribution"].startswith("power law q=3")
+    assert "snap_vx" not in ds  # the snapshots are reduced to the per-bin series
+
+
+def test_rms_per_size_bin_by_hand():
+    from ringsim.experiments.selfgravity import rms_vx_per_size_bin
+
+    radius = np.array([0.6, 0.7, 1.5, 3.0, 5.0])
+    vx = np.array([[1.0, -3.0, 2.0, 0.5, -0.5]])
+    rms, count = rms_vx_per_size_bin(vx, radius, np.array([0.5, 1.0, 2.0, 5.0]))
+    np.testing.assert_array_equal(count, [2, 1, 2])
+    np.testing.assert_allclose(rms[0], [math.sqrt(5.0), 2.0, 0.5])
+
+
+def test_cli_size_and_cut_options_are_checked(tmp_path, capsys):
+    out = tmp_path / "sg.nc"
+    with pytest.raises(SystemExit, match="go together"):
+        cli.main(["selfgravity", "--r-min", "0.5", "--orbits", "1", "--out", str(out)])
+    with pytest.raises(SystemExit, match="not both"):
+        cli.main(["selfgravity", "--rcut", "10", "--rcut-lambda", "0.5", "--out", str(out)])
+    assert not out.exists()
+
+
 def test_vertical_variant_differs_from_full(tiny_runs):
     full, _ = tiny_runs
     vertical, _ = run_selfgravity(**TINY, orbits=2.0, variant="vertical")

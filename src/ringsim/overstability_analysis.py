@@ -246,7 +246,18 @@ EARLY_WINDOW = (5.0, 50.0)
 
 
 #: scalars copied from a self-gravitating run into its analysis
-PHYSICAL_SCALARS = ("rho", "radius_m", "sigma", "lambda_cr_m", "lx_m", "ly_m", "omega_s")
+PHYSICAL_SCALARS = (
+    "rho",
+    "radius_m",
+    "effective_radius_m",
+    "vc_ratio_physical",
+    "sigma",
+    "lambda_cr_m",
+    "lx_m",
+    "ly_m",
+    "omega_s",
+    "rcut_m",
+)
 
 
 def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: float = 20.0):
@@ -367,6 +378,7 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         "source_git_commit": ds.attrs.get("git_commit", "unknown"),
         "source_config": ds.attrs.get("config", ""),
         "gravity": ds.attrs.get("gravity", "none"),
+        "size_distribution": ds.attrs.get("size_distribution", "identical"),
     }
     return out
 

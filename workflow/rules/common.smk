@@ -392,6 +392,8 @@ def sg_law_options(wildcards):
         opts = f"--law bridges --vc-ratio {law[2:]}"
     else:
         opts = f"--law constant --epsilon {law[3:]}"
+    if wildcards.gravity == "cut":
+        opts += f" --rcut-lambda {SELFGRAVITY['gravity_cut']['rcut_lambda']}"
     if wildcards.sizes == "powerlaw":
         sd = SELFGRAVITY["sizes"]
         opts += f" --r-min {sd['r_min']} --r-max {sd['r_max']} --size-exponent {sd['q']}"

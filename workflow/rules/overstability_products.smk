@@ -99,6 +99,7 @@ rule fig03:
 rule fig04b:
     input:
         analyses=fig04b_analyses(),
+        selfgravity=sg_file(SG_ANALYSIS, SELFGRAVITY["fig04b"]["rho"], gravity="vertical"),
         script=script("fig04b.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
@@ -119,7 +120,8 @@ rule fig04b:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
+        "{params.quality} --out {output.pdf} --out {output.png} --selfgravity {input.selfgravity} "
+        "{input.analyses} > {log} 2>&1"
 
 
 rule onset:

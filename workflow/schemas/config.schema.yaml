@@ -408,9 +408,9 @@ properties:
       gravity_cut:
         type: object
         additionalProperties: false
-        required: [rho, orbits]
+        required: [rho, orbits, rcut_lambda]
         description: >
-          runs with gravity only from particles within r_cut = lambda_cr (no mesh; the
+          runs with gravity only from particles within r_cut (no mesh; the
           paper's "gravity limited to one lambda_cr", for rho = 450); drawn in Fig. 4a.
           The direct sum over ~4 tau (lambda_cr / r)^2 neighbours makes them the costliest
         properties:
@@ -419,6 +419,11 @@ properties:
             uniqueItems: true
             items: {$ref: "#/$defs/rho_value"}
           orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed}
+          rcut_lambda:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 50
+            description: "r_cut in lambda_cr (the paper: 1); at most half of L_y"
       fig04b:
         type: object
         additionalProperties: false

@@ -1,8 +1,10 @@
 """Fig. 4a: rms radial velocity against time in self-gravitating patches, per density.
 
 The whole-box rms <v_x^2>^(1/2) (one-orbit means, mm/s) after the seed for each internal
-density rho of the self-gravity runs; the legend gives the onset decision of
-``ringsim onset`` and the dominant radial wavenumber (wavelength in m) at the end.
+density rho of the self-gravity runs (solid: full gravity; dashed: gravity only from
+within r_cut = lambda_cr, the paper's gravity cut for rho = 450); the legend gives the
+onset decision of ``ringsim onset`` and the dominant radial wavenumber (wavelength in
+m) at the end.
 
     python workflow/scripts/fig04a.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out fig04a.pdf --out fig04a.png ANALYSIS.nc ...
@@ -21,7 +23,10 @@ from _overstability import load_analyses, plain_log_ticks  # noqa: E402
 def figure(runs):
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.2, 4.0))
-    for i, d in enumerate(sorted(runs, key=lambda d: float(d["rho"]))):
+    densities = sorted({float(d["rho"]) for d in runs})
+    for d in sorted(runs, key=lambda d: (d.attrs.get("gravity") == "cut", float(d["rho"]))):
+        i = densities.index(float(d["rho"]))
+        cut = d.attrs.get("gravity") == "cut"
         r = float(d["radius_m"])
         v_unit = r * float(d["omega_s"]) * 1e3  # r Omega in mm/s
         k_end = int(d["dominant_k_orbit"].values[-1])
@@ -31,7 +36,9 @@ def figure(runs):
             d["rms_vx_orbit"].values * v_unit,
             color=f"C{i}",
             lw=1.2,
+            ls="--" if cut else "-",
             label=rf"$\rho$ = {float(d['rho']):g} kg m$^{{-3}}$"
+            + (rf", gravity within {float(d['rcut_m']):.0f} m" if cut else "")
             + (" (growing)" if int(d["growing"]) else "")
             + f", k = {k_end} ({lam_k:.0f} m) at the end",
         )

@@ -4,7 +4,11 @@ Columns: rho [kg m^-3], radius [m], n, tau, vc_ratio, gravity (full | vertical |
 size_distribution, epsilon_law, lx and ly [m], orbits (after the seed), lambda_cr [m],
 Q_T (last orbit), growing (the onset decision of ``ringsim onset``), dominant_k (at the
 end), dominant_lambda_m, growth_rate [Omega] (fastest-growing k, early window, of
-|A_k|) and frequency [Omega] (Lomb peak of the dominant k).
+|A_k|) and frequency [Omega] (Lomb peak of the dominant k); then the wake analysis of the
+final snapshot (:func:`ringsim.wakes.wake_analysis`, wavelengths 0.3-3 lambda_cr):
+wake_lambda_m and wake_pitch_deg of the strongest non-axisymmetric mode, whether it
+trails, and the power ratio of non-axisymmetric to axisymmetric modes; and the momentum
+diagnostic net_force_max = max |sum m a| / sum m |a| of the gravity (blank if not stored).
 
     python workflow/scripts/selfgravity_summary.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out summary.csv \\
@@ -26,6 +30,10 @@ import xarray as xr
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance  # noqa: E402
 
+from ringsim.kernels.boundary import SHEAR_RATE  # noqa: E402
+from ringsim.kernels.restitution import engine_to_physical_vc  # noqa: E402
+from ringsim.wakes import wake_analysis  # noqa: E402
+
 COLUMNS = [
     "rho",
     "radius",
@@ -45,7 +53,42 @@ COLUMNS = [
     "dominant_lambda_m",
     "growth_rate",
     "frequency",
+    "wake_lambda_m",
+    "wake_pitch_deg",
+    "wake_trailing",
+    "nonaxisymmetric_ratio",
+    "net_force_max",
 ]
+
+
+def physical_vc_ratio(run: xr.Dataset, box: dict) -> float:
+    """v_c / v_B in physical units (the engine's ratio is for a 1 m length unit)."""
+    if "vc_ratio_physical" in run:
+        return float(run["vc_ratio_physical"])
+    return engine_to_physical_vc(box["vc_ratio"], float(run["radius_m"]), float(run["omega_s"]))
+
+
+def final_offset(run: xr.Dataset, config: dict) -> float:
+    """Shear offset of the final snapshot [r] (stored, or from the run's length)."""
+    if "offset_final" in run:
+        return float(run["offset_final"])
+    lx, ly = float(run["lx"]), float(run["ly"])
+    t = 2.0 * np.pi * (float(config["relax"]) + float(config["orbits"]))
+    return (SHEAR_RATE * lx * t) % ly
+
+
+def wakes(run: xr.Dataset, config: dict) -> dict:
+    r = float(run["radius_m"])
+    radius = run["radius_final"].values if "radius_final" in run else np.ones(run["x_final"].size)
+    return wake_analysis(
+        run["x_final"].values * r,
+        run["y_final"].values * r,
+        radius**3,
+        float(run["lx_m"]),
+        float(run["ly_m"]),
+        final_offset(run, config) * r,
+        float(run["lambda_cr_m"]),
+    )
 
 
 def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
@@ -55,14 +98,15 @@ def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
     k = int(analysis["dominant_k_orbit"].values[-1])
     j = int(np.nonzero(analysis["k"].values == k)[0][0])
     law = box["law"]
+    w = wakes(run, config)
     return {
         "rho": float(run["rho"]),
         "radius": float(run["radius_m"]),
         "n": int(run["n"]),
         "tau": float(run["tau"]),
-        "vc_ratio": float(box["vc_ratio"]),
+        "vc_ratio": physical_vc_ratio(run, box) if law != "constant" else "",
         "gravity": run.attrs["gravity"],
-        "size_distribution": "identical",
+        "size_distribution": run.attrs.get("size_distribution", "identical"),
         "epsilon_law": law if law != "constant" else f"constant {box['epsilon']:g}",
         "lx": float(run["lx_m"]),
         "ly": float(run["ly_m"]),
@@ -74,6 +118,13 @@ def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
         "dominant_lambda_m": float(run["lx_m"]) / k,
         "growth_rate": float(analysis["rate_early"].values[j]),
         "frequency": float(analysis["frequency"].values[j]),
+        "wake_lambda_m": w["wavelength_m"],
+        "wake_pitch_deg": w["pitch_deg"],
+        "wake_trailing": bool(w["trailing"]),
+        "nonaxisymmetric_ratio": w["nonaxisymmetric_ratio"],
+        "net_force_max": float(run["gravity_net_force_max"])
+        if "gravity_net_force_max" in run
+        else "",
     }
 
 
@@ -106,7 +157,16 @@ def main(argv: list[str] | None = None) -> int:
         with xr.open_dataset(rp) as r, xr.open_dataset(ap) as a:
             pairs.append((r.load(), a.load()))
     prov = Provenance(args, [r for r, _ in pairs])
-    rows = sorted((row(r, a) for r, a in pairs), key=lambda x: (x["gravity"], x["rho"]))
+    rows = sorted(
+        (row(r, a) for r, a in pairs),
+        key=lambda x: (
+            x["gravity"],
+            x["size_distribution"],
+            x["rho"],
+            x["tau"],
+            str(x["vc_ratio"]),
+        ),
+    )
     buf = io.StringIO()
     buf.write("# Self-gravitating runs: one row per run (docs §6.2)\n")
     for line in prov.lines():

@@ -152,7 +152,7 @@ def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: fl
     acc_unit = radius_m * omega * omega
 
     def factory(sim):
-        cache = {"t": None, "acc_by_id": None}
+        cache = {"t": None, "acc_by_id": None, "net_force_max": 0.0, "evaluations": 0}
 
         def acceleration(t: float, state: np.ndarray) -> np.ndarray:
             if cache["t"] != t:
@@ -161,8 +161,16 @@ def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: fl
                 mass = sim.mass[order] * unit_mass
                 acc = solver.accelerations(pos, mass, sim.offset * radius_m) / acc_unit
                 cache["t"], cache["acc_by_id"] = t, acc
+                # momentum diagnostic: the net force of the layer on itself vanishes
+                force = mass[:, None] * acc
+                net = float(np.linalg.norm(force.sum(axis=0)))
+                total = float(np.sum(np.linalg.norm(force, axis=1)))
+                if total > 0:
+                    cache["net_force_max"] = max(cache["net_force_max"], net / total)
+                cache["evaluations"] += 1
             return cache["acc_by_id"][sim.ids]
 
+        acceleration.diagnostics = cache
         return acceleration
 
     return factory
@@ -337,6 +345,13 @@ def run_selfgravity(
         "y_final": (("particle",), state[:, 1], "r", "azimuthal position at the end"),
         "z_final": (("particle",), state[:, 2], "r", "vertical position at the end"),
         "vx_final": (("particle",), state[:, 3], "r Omega", "radial velocity at the end"),
+        "offset_final": ((), sim.offset, "r", "shear offset at the end (images: y - n D)"),
+        "gravity_net_force_max": (
+            (),
+            sim.acceleration.diagnostics["net_force_max"],
+            "1",
+            "max over the gravity evaluations of |sum m a| / sum m |a| (since the last resume)",
+        ),
     }
     for name, (dims, value, units, long_name) in variables.items():
         ds[name] = (dims, value, {"units": units, "long_name": long_name})
@@ -375,6 +390,19 @@ def _sizes(args: argparse.Namespace) -> tuple[float, float, float] | None:
     return (args.r_min, args.r_max, args.size_exponent)
 
 
+def _rcut_m(args: argparse.Namespace) -> float | None:
+    """--rcut [m], or --rcut-lambda times lambda_cr of the patch, or None (default)."""
+    if args.rcut_lambda is None:
+        return args.rcut
+    if args.rcut is not None:
+        raise SystemExit("ringsim selfgravity: error: give --rcut or --rcut-lambda, not both")
+    sizes = _sizes(args)
+    par = patch_parameters(
+        args.rho, args.tau, args.r_rho, args.lx_lambda, args.ly_lambda, sizes=sizes
+    )
+    return args.rcut_lambda * par["lambda_cr_m"]
+
+
 def _main(args: argparse.Namespace) -> int:
     ds, runner = run_selfgravity(
         rho=args.rho,
@@ -384,7 +412,7 @@ def _main(args: argparse.Namespace) -> int:
         ly_lambda=args.ly_lambda,
         variant=args.gravity,
         grid=parse_grid(args.grid) if args.grid else None,
-        rcut=args.rcut,
+        rcut=_rcut_m(args),
         threads=args.threads,
         orbits=args.orbits,
         relax=args.relax,
@@ -440,7 +468,16 @@ def register(sub) -> None:
         "--grid", default=None, help="mesh NXxNYxNZ (default: meets the force-accuracy contract)"
     )
     g.add_argument(
-        "--rcut", type=positive_float, default=None, help="pair cutoff [m] (default: lambda_cr/4)"
+        "--rcut",
+        type=positive_float,
+        default=None,
+        help="pair cutoff [m] (default: lambda_cr/4; with --gravity cut: lambda_cr)",
+    )
+    g.add_argument(
+        "--rcut-lambda",
+        type=positive_float,
+        default=None,
+        help="pair cutoff in lambda_cr (instead of --rcut)",
     )
     g.add_argument("--threads", type=int, default=1, help="FFTW threads")
     g.add_argument(

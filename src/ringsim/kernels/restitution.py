@@ -63,6 +63,13 @@ def engine_vc_ratio(vc_ratio: float, length_m: float, omega: float = OMEGA_REFER
     return vc_ratio * (1.0 * OMEGA_REFERENCE) / (length_m * omega)
 
 
+def engine_to_physical_vc(
+    engine_ratio: float, length_m: float, omega: float = OMEGA_REFERENCE
+) -> float:
+    """Inverse of :func:`engine_vc_ratio`: the physical v_c / v_B of an engine ratio."""
+    return engine_ratio * (length_m * omega) / (1.0 * OMEGA_REFERENCE)
+
+
 @njit(cache=True, inline="always")
 def bridges(vn, vc):
     """Bridges et al. (1984): eps_n = min(1, (v_n / v_c)^-0.234)."""

@@ -1,0 +1,106 @@
+"""Gravity wakes in a snapshot: the surface density's Fourier modes in the sheared box.
+
+At a time whose shear offset is D, the image of a particle at (x, y) lies at
+(x + L_x, y - D), so the surface density is periodic in x only at fixed sheared azimuth
+eta = y + (D / L_x) x. Its 2-D FFT in (x, eta) has modes exp(i (k_x x + k_y eta)), whose
+physical wavevector is K = (k_x + (D / L_x) k_y, k_y) -- the same mapping the gravity
+mesh uses (docs/gravity.md). A mode with K_y = 0 is axisymmetric (a radial wave); one
+with K_y != 0 is an inclined structure whose crests make the angle
+atan(|K_y| / |K_x|) with the azimuthal direction and trail (the outer side lags, as the
+Keplerian shear makes every structure do) when K_x K_y > 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def sheared_modes(
+    x: np.ndarray, y: np.ndarray, mass: np.ndarray, lx: float, ly: float, offset: float, cell: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Power of the surface-density modes of one snapshot.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (N,)
+        Positions in the box [m], x in [-L_x/2, L_x/2), y in [-L_y/2, L_y/2).
+    mass : ndarray, shape (N,)
+        Masses (any unit).
+    lx, ly, offset : float
+        Box sides and shear offset D of the snapshot [m].
+    cell : float
+        Wanted cell size [m] (rounded so that the cells tile the box).
+
+    Returns
+    -------
+    (kx, ky, power) : ndarrays, shape (nx, ny // 2 + 1)
+        Physical wavevector components [rad m^-1] and |FFT|^2 of the mass per cell,
+        normalised by (total mass)^2; only k_y >= 0 (the others are complex conjugates).
+    """
+    nx = max(4, int(round(lx / cell)))
+    ny = max(4, int(round(ly / cell)))
+    shear = offset / lx
+    eta = y + shear * x
+    eta = eta - ly * np.floor(eta / ly + 0.5)
+    hist, _, _ = np.histogram2d(
+        x, eta, bins=[nx, ny], range=[[-0.5 * lx, 0.5 * lx], [-0.5 * ly, 0.5 * ly]], weights=mass
+    )
+    power = np.abs(np.fft.rfft2(hist)) ** 2 / float(np.sum(mass)) ** 2
+    kx = 2.0 * math.pi * np.fft.fftfreq(nx, lx / nx)
+    ky = 2.0 * math.pi * np.fft.rfftfreq(ny, ly / ny)
+    kx_phys = kx[:, None] + shear * ky[None, :]
+    ky_phys = np.broadcast_to(ky[None, :], kx_phys.shape)
+    return kx_phys, np.array(ky_phys), power
+
+
+def wake_analysis(
+    x: np.ndarray,
+    y: np.ndarray,
+    mass: np.ndarray,
+    lx: float,
+    ly: float,
+    offset: float,
+    lambda_cr: float,
+    band: tuple[float, float] = (0.3, 3.0),
+) -> dict:
+    """The strongest inclined (wake) mode and the wake share of the power in a band.
+
+    Parameters
+    ----------
+    x, y, mass, lx, ly, offset
+        As :func:`sheared_modes` [m].
+    lambda_cr : float
+        Toomre's critical wavelength [m]; cells are lambda_cr / 16.
+    band : (float, float)
+        Wavelengths counted, in lambda_cr.
+
+    Returns
+    -------
+    dict
+        ``wavelength_m`` (2 pi / |K| of the strongest non-axisymmetric mode in the band),
+        ``pitch_deg`` (its crests' angle from the azimuthal direction), ``trailing``
+        (bool), ``nonaxisymmetric_ratio`` (power in non-axisymmetric modes / power in
+        axisymmetric modes, both within the band; both signs of K counted).
+    """
+    kx, ky, power = sheared_modes(x, y, mass, lx, ly, offset, lambda_cr / 16.0)
+    kmod = np.hypot(kx, ky)
+    with np.errstate(divide="ignore"):
+        wavelength = np.where(kmod > 0, 2.0 * math.pi / kmod, np.inf)
+    inside = (wavelength >= band[0] * lambda_cr) & (wavelength <= band[1] * lambda_cr)
+    axi = inside & (ky == 0.0)
+    nonaxi = inside & (ky > 0.0)
+    if not nonaxi.any():
+        raise ValueError(f"no non-axisymmetric mode between {band} lambda_cr in this box")
+    j = np.argmax(np.where(nonaxi, power, -1.0))
+    kxj, kyj = float(kx.flat[j]), float(ky.flat[j])
+    axi_power = float(np.sum(power[axi]))
+    return {
+        "wavelength_m": float(wavelength.flat[j]),
+        "pitch_deg": math.degrees(math.atan2(abs(kyj), abs(kxj))),
+        "trailing": kxj * kyj > 0.0,
+        "nonaxisymmetric_ratio": 2.0 * float(np.sum(power[nonaxi])) / axi_power
+        if axi_power > 0
+        else math.inf,
+    }
