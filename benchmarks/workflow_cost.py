@@ -13,6 +13,12 @@ cost with N (flat to 1e4, 1.6x at 3e4, 2.3x at 1e5). It reproduces the measured 
 Omega_z/Omega = 3.6 and 1.0; Omega_z/Omega = 2.0 takes their geometric mean).
 tderiv runs spend part of the time hotter than the steady state (up to f^2 = 4 times T):
 their perturbed orbits are counted with a factor 1.5.
+
+Self-gravitating runs (docs §6.2): the impacts as above at Omega_z/Omega = 3.6 (the
+layer's own vertical frequency), times 1.5 for the 0.5-5 m size distribution, plus one
+gravity evaluation per frame: 1.7 us per particle for the mesh with pairs within
+lambda_cr/4 (26 ms at N = 15,000, benchmarks/gravity.py) or 15 ns per pair within
+r_cut for the gravity cut (0.54 s per evaluation at N = 15,253, r_cut = lambda_cr).
 """
 
 from __future__ import annotations
@@ -32,6 +38,10 @@ PER_PARTICLE_S = 4e-5
 IMPACT_RATE = 4e5
 N_FACTOR = {1e3: 1.0, 1e4: 144 / 129, 3e4: 207 / 129, 1e5: 294 / 129}
 TDERIV_HOT = 1.5
+SG_OMEGAZ = 3.6
+SG_KICK_PER_PARTICLE_S = 1.7e-6
+SG_CUT_PAIR_S = 1.5e-8
+SG_SIZES_FACTOR = 1.5
 
 
 def impact_frequency(tau: float, omegaz: float) -> float:
@@ -52,6 +62,27 @@ def orbit_cost(tau: float, n: int, omegaz: float = 3.6) -> float:
     factor = float(np.interp(math.log(max(n, 1000)), ln, list(N_FACTOR.values())))
     wc = impact_frequency(tau, omegaz)
     return n * (PER_PARTICLE_S + wc * math.pi / IMPACT_RATE) * factor
+
+
+def selfgravity_cost(cfg: dict, run, orbits: float) -> float:
+    """CPU seconds of one self-gravity run (a ringsim.selfgravity_runs.SelfGravityRun)."""
+    from ringsim.experiments.selfgravity import patch_parameters
+
+    sg = cfg["selfgravity"]
+    sd = sg["sizes"]
+    sizes = (sd["r_min"], sd["r_max"], sd["q"]) if run.sizes == "powerlaw" else None
+    par = patch_parameters(
+        run.rho, run.tau, sg["r_rho"], run.lx_lambda, sg["ly_lambda"], sizes=sizes
+    )
+    n = par["n"]
+    impacts = orbit_cost(run.tau, n, SG_OMEGAZ) * (SG_SIZES_FACTOR if sizes else 1.0)
+    if run.gravity == "cut":
+        rcut = sg["gravity_cut"]["rcut_lambda"] * par["lambda_cr_m"]
+        pairs = 0.5 * n * n * math.pi * rcut**2 / (par["lx_m"] * par["ly_m"])
+        kick = pairs * SG_CUT_PAIR_S
+    else:
+        kick = n * SG_KICK_PER_PARTICLE_S
+    return (impacts + sg["frames_per_orbit"] * kick) * (orbits + sg["relax"])
 
 
 def estimate(cfg: dict) -> dict[str, float]:
@@ -103,6 +134,12 @@ def estimate(cfg: dict) -> dict[str, float]:
         orbit_cost(t, round(t * lx * os_cfg["ly"] / math.pi), oz) * (orb + os_cfg["relax"])
         for (oz, t, lx), orb in runs.items()
     )
+    if "selfgravity" in cfg:
+        from ringsim.selfgravity_runs import selfgravity_runs
+
+        out["selfgravity"] = sum(
+            selfgravity_cost(cfg, run, orb) for run, orb in selfgravity_runs(cfg).items()
+        )
     return out
 
 

@@ -116,6 +116,10 @@ def test_restitution_laws():
     assert math.isclose(restitution_coefficient(law, p, 4 * vc, 0.0), 4**-0.234)
     law, p = law_parameters("constant", epsilon=0.25)
     assert restitution_coefficient(law, p, 3.0, 1.0) == 0.25
+    assert restitution_coefficient(law, p, 1e-12, 1.0) == 0.25  # no floor by default
+    law, p = law_parameters("constant", epsilon=0.25, v_elastic=0.04)
+    assert restitution_coefficient(law, p, 0.05, 1.0) == 0.25
+    assert restitution_coefficient(law, p, 0.03, 1.0) == 1.0  # elastic below v_elastic
     law, p = law_parameters("bridges_x", vc_ratio=1.0, amplitude=0.2, lx=40.0)
     v = 3.0
     e0 = restitution_coefficient(law, p, v, 0.0)  # v_c = 1.2 v_B at x = 0

@@ -50,6 +50,9 @@ class BoxConfig:
         eps_n of the constant law.
     amplitude : float
         A_eps of ``bridges_x`` (v_c(x) = v_c [1 + A_eps cos(2 pi x / Lx)]).
+    v_elastic : float
+        Normal impact speed [r Omega] below which the ``constant`` law is elastic
+        (0: never; prevents inelastic collapse, see :mod:`ringsim.kernels.restitution`).
     r_min, r_max, size_exponent : float
         Particle radii [length unit]: identical particles (r_min = r_max = 1, the
         default, which makes r the length unit) or a power law n(r) ∝ r^-q on
@@ -65,6 +68,7 @@ class BoxConfig:
     vc_ratio: float = 1.0
     epsilon: float = 0.5
     amplitude: float = 0.0
+    v_elastic: float = 0.0
     r_min: float = 1.0
     r_max: float = 1.0
     size_exponent: float = 3.0
@@ -86,6 +90,7 @@ class BoxConfig:
         _require(self.vc_ratio > 0, f"vc_ratio must be > 0, got {self.vc_ratio}")
         _require(0.0 <= self.epsilon <= 1.0, f"epsilon must be in [0, 1], got {self.epsilon}")
         _require(0.0 <= self.amplitude < 1.0, f"amplitude must be in [0, 1), got {self.amplitude}")
+        _require(self.v_elastic >= 0.0, f"v_elastic must be >= 0, got {self.v_elastic}")
         _require(
             0.0 < self.r_min <= self.r_max < math.inf,
             f"radii must satisfy 0 < r_min <= r_max < inf, got r_min={self.r_min}, "

@@ -203,7 +203,12 @@ class Simulation:
         self.lx, self.ly = cfg.box.box_size
         self.tau = float(np.sum(math.pi * self.radius**2) / (self.lx * self.ly))
         self.law_id, self.law_params = law_parameters(
-            cfg.box.law, cfg.box.vc_ratio, cfg.box.epsilon, cfg.box.amplitude, self.lx
+            cfg.box.law,
+            cfg.box.vc_ratio,
+            cfg.box.epsilon,
+            cfg.box.amplitude,
+            self.lx,
+            cfg.box.v_elastic,
         )
         self.acceleration = acceleration
         self.frame = 0  # frames done
@@ -410,7 +415,12 @@ class Simulation:
         sim.lx, sim.ly = cfg.box.box_size
         sim.tau = float(np.sum(math.pi * sim.radius**2) / (sim.lx * sim.ly))
         sim.law_id, sim.law_params = law_parameters(
-            cfg.box.law, cfg.box.vc_ratio, cfg.box.epsilon, cfg.box.amplitude, sim.lx
+            cfg.box.law,
+            cfg.box.vc_ratio,
+            cfg.box.epsilon,
+            cfg.box.amplitude,
+            sim.lx,
+            cfg.box.v_elastic,
         )
         sim.acceleration = acceleration
         sim.frame = int(snap["frame"])

@@ -28,6 +28,7 @@ try:
 except ImportError:  # snakemake from outside the project's environment (e.g. --use-conda)
     sys.path.insert(0, str(REPO / "src"))
     from ringsim.workflow_config import schema_errors
+from ringsim.selfgravity_runs import SelfGravityRun, fig05_runs as fig05_run_specs, selfgravity_runs
 
 
 def _config_error_lines(cfg):
@@ -304,61 +305,29 @@ SG_RUN = f"results/selfgravity/runs/{SG_NAME}.nc"
 SG_ANALYSIS = f"results/selfgravity/analysis/{SG_NAME}.nc"
 
 
-def sg_key(rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
-    """The wildcards (rho, tau, law, sizes, gravity, lxl) of one self-gravity run."""
-    sg = SELFGRAVITY
-    return (
-        fmt(rho),
-        fmt(sg["tau"] if tau is None else tau),
-        law,
-        sizes,
-        gravity,
-        fmt(sg["lx_lambda"] if lx_lambda is None else lx_lambda),
-    )
-
-
 SG_KEY_NAMES = ("rho", "tau", "law", "sizes", "gravity", "lxl")
 
 
-def _sg_specs(cfg):
-    """(key, orbits) of every self-gravity run the products ask for (key: sg_key)."""
-    sg = cfg["selfgravity"]
-    specs = []
-    for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
-        specs.append((sg_key(rho), sg["orbits"]))
-    for rho in sg["gravity_cut"]["rho"]:
-        specs.append((sg_key(rho, gravity="cut"), sg["gravity_cut"]["orbits"]))
-    for gravity in ("full", "vertical"):
-        specs.append((sg_key(sg["fig02ab"]["rho"], gravity=gravity), sg["orbits"]))
-    specs.append((sg_key(sg["fig04b"]["rho"], gravity="vertical"), sg["orbits"]))
-    f3 = sg["fig03"]
-    specs.append((sg_key(f3["rho"], lx_lambda=f3["lx_lambda"]), f3["orbits"]))
-    f5 = sg["fig05"]
-    for key in fig05_keys(cfg):
-        specs.append((key, f5["orbits"]))
-    return specs
+def sg_run_key(run):
+    """The wildcards (rho, tau, law, sizes, gravity, lxl) of a SelfGravityRun."""
+    return (fmt(run.rho), fmt(run.tau), run.law, run.sizes, run.gravity, fmt(run.lx_lambda))
+
+
+def sg_key(rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
+    """The wildcards of one self-gravity run (defaults from the config)."""
+    sg = SELFGRAVITY
+    tau = sg["tau"] if tau is None else tau
+    lx_lambda = sg["lx_lambda"] if lx_lambda is None else lx_lambda
+    return (fmt(rho), fmt(tau), law, sizes, gravity, fmt(lx_lambda))
 
 
 def fig05_keys(cfg=config):
-    """Fig. 5's runs: the tau x v_c/v_B survey, then the size-distribution runs."""
-    f5 = cfg["selfgravity"]["fig05"]
-    keys = [
-        sg_key(f5["rho"], tau, f"vc{fmt(vc)}", "mono", "full", f5["lx_lambda"])
-        for vc in f5["vc_ratio"]
-        for tau in f5["tau"]
-    ]
-    sd = f5["size_distribution"]
-    laws = [f"vc{fmt(v)}" for v in sd["vc_ratio"]] + [f"eps{fmt(e)}" for e in sd["epsilon"]]
-    keys += [
-        sg_key(f5["rho"], sd["tau"], law, "powerlaw", "full", f5["lx_lambda"]) for law in laws
-    ]
-    return keys
+    """Fig. 5's runs (ringsim.selfgravity_runs.fig05_runs) as wildcards."""
+    return [sg_run_key(run) for run in fig05_run_specs(cfg)]
 
 
 #: orbits of each self-gravity run: the longest any product asks for
-SG_ORBITS = {}
-for _key, _orbits in _sg_specs(config):
-    SG_ORBITS[_key] = max(_orbits, SG_ORBITS.get(_key, 0))
+SG_ORBITS = {sg_run_key(run): orbits for run, orbits in selfgravity_runs(config).items()}
 
 
 def sg_file(pattern, *args, **kwargs):
@@ -391,7 +360,7 @@ def sg_law_options(wildcards):
     if law.startswith("vc"):
         opts = f"--law bridges --vc-ratio {law[2:]}"
     else:
-        opts = f"--law constant --epsilon {law[3:]}"
+        opts = f"--law constant --epsilon {law[3:]} --elastic-below {SELFGRAVITY['elastic_below']}"
     if wildcards.gravity == "cut":
         opts += f" --rcut-lambda {SELFGRAVITY['gravity_cut']['rcut_lambda']}"
     if wildcards.sizes == "powerlaw":
@@ -633,7 +602,8 @@ _COST_MODEL = None
 def job_cost_seconds(kind, experiment, wildcards):
     """CPU seconds of one simulation job by the cost model (benchmarks/workflow_cost.py)."""
     model = _cost_model()
-    oz, tau = float(wildcards.oz), float(wildcards.tau)
+    if kind != "selfgravity":
+        oz, tau = float(wildcards.oz), float(wildcards.tau)
     if kind == "simulate":  # steady runs (main grid and Table II's v_c/v_B)
         orbits = STEADY["orbits"] + STEADY["relax"]
         return model.orbit_cost(tau, STEADY["n"], oz) * orbits
@@ -646,6 +616,16 @@ def job_cost_seconds(kind, experiment, wildcards):
         else:
             orbits = t["relax"] + t["orbits"]
         return model.orbit_cost(tau, TRANSPORT["n"], oz) * orbits
+    if kind == "selfgravity":
+        run = SelfGravityRun(
+            float(wildcards.rho),
+            float(wildcards.tau),
+            wildcards.law,
+            wildcards.sizes,
+            wildcards.gravity,
+            float(wildcards.lxl),
+        )
+        return model.selfgravity_cost(config, run, sg_orbits(wildcards))
     if kind == "overstability":
         lx = int(wildcards.lx)
         n = round(tau * lx * OVERSTABILITY["ly"] / math.pi)
@@ -660,7 +640,8 @@ def runtime(kind, experiment=None):
     A number in the config's ``resources.<kind>.runtime`` is taken as it is (times the
     attempt), a list as the minutes of attempt 1, 2, ... (its last entry for any later
     attempt); ``auto``
-    (simulation rules: simulate, transport, overstability) is the cost model's estimate
+    (simulation rules: simulate, transport, overstability, selfgravity) is the cost
+    model's estimate
     of this job (benchmarks/workflow_cost.py) times RUNTIME_SAFETY, at least
     RUNTIME_FLOOR_MIN minutes.
     """

@@ -156,6 +156,9 @@ rule betacr:
         coefficients=COEFFICIENTS,
         published=PUBLISHED_TABLE1,
         steady=steady_combined(),
+        selfgravity=[
+            sg_path(SG_ANALYSIS, key) for key in fig05_keys() if key[3] == "mono"
+        ],
         script=script("betacr.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
@@ -182,4 +185,4 @@ rule betacr:
         "{params.quality} --coefficients {input.coefficients} --published {input.published} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out {output.pdf} --out {output.png} {input.analyses} --steady {input.steady} "
-        "> {log} 2>&1"
+        "--selfgravity {input.selfgravity} > {log} 2>&1"

@@ -371,7 +371,7 @@ properties:
       A run is named by (rho, tau, impact law, sizes, gravity variant, L_x); a run that
       several products ask for runs to the longest of their orbits
     additionalProperties: false
-    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
     properties:
       tau: {$ref: "#/$defs/tau_value"}
       r_rho:
@@ -394,6 +394,13 @@ properties:
         maximum: 10000
         multipleOf: 20
         description: frames per orbit = gravity kicks per orbit (the kick interval)
+      elastic_below:
+        type: number
+        minimum: 0
+        maximum: 10
+        description: >
+          runs with a constant eps_n: impacts slower than this many v_B are elastic
+          (prevents inelastic collapse of the event-driven engine in dense clumps)
       sizes:
         type: object
         additionalProperties: false

@@ -9,6 +9,10 @@ Per Omega_z/Omega of the onset surveys:
   zero), beta at tau_cr, the wavelength, frequency and growth rate of the most unstable
   mode there; each for the project's own coefficient table (``--coefficients``) and for
   the published Table I (``--published``) where they cover the tau range;
+* (v) with ``--selfgravity``: the self-gravitating runs of identical particles (Fig. 5),
+  the onset bracket in tau per internal density and impact law (the paper: tau ~ 1.2 at
+  rho = 225 kg m^-3 with Bridges' v_c = v_B; no Omega_z there: the layer's own gravity
+  provides the vertical frequency that Omega_z/Omega = 3.6 mimics in the other runs);
 * (iv) the large-box runs: the onset bracket (largest non-growing and smallest growing
   tau; criterion of ``ringsim onset``), beta there (from the steady tau grid), and per
   surveyed tau the fastest-growing box mode (growth rate of |A_k| 5-50 orbits after the
@@ -24,13 +28,14 @@ surveyed tau (theory lines, measured points) and the largest growth rate vs tau
         (--paper-quality|--not-paper-quality) --coefficients coefficients.csv \\
         --published table1_published.csv --out-csv betacr.csv --out-md betacr.md \\
         --out-tex betacr.tex --out betacr.pdf --out betacr.png ANALYSIS.nc ... \\
-        --steady steady_omegaz*.nc
+        --steady steady_omegaz*.nc [--selfgravity SG_ANALYSIS.nc ...]
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 import re
 import sys
@@ -609,6 +614,72 @@ def figure(groups, results, tables_by_oz):
     return fig, (0, bottom, 1, top)
 
 
+#: the paper's self-gravitating onset (Section 2, Fig. 5): rho = 225, Bridges v_c = v_B
+PAPER_SELFGRAVITY_ONSET = {225.0: 1.2}
+
+
+def selfgravity_onset(analyses) -> list[dict]:
+    """(v) Onset brackets of the self-gravitating runs of identical particles.
+
+    Grouped by internal density and impact law; the bracket is the largest non-growing
+    tau below the smallest growing one (``ringsim onset`` decisions).
+    """
+    groups: dict[tuple, list] = {}
+    for d in analyses:
+        if d.attrs.get("size_distribution", "identical") != "identical":
+            continue
+        if d.attrs.get("gravity", "full") != "full":
+            continue
+        box = json.loads(d.attrs["source_config"])["run"]["box"]
+        if box["law"] == "constant":
+            law = f"eps_n = {box['epsilon']:g}"
+        else:
+            vc = float(d["vc_ratio_physical"]) if "vc_ratio_physical" in d else math.nan
+            law = f"v_c/v_B = {vc:.3g}"
+        groups.setdefault((float(d["rho"]), law), []).append(d)
+    rows = []
+    for (rho, law), runs in sorted(groups.items()):
+        taus = sorted((float(d["tau"]), bool(int(d["growing"]))) for d in runs)
+        growing = [t for t, g in taus if g]
+        stable = [t for t, g in taus if not g]
+        hi = min(growing) if growing else math.nan
+        lo = max([t for t in stable if not growing or t < hi], default=math.nan)
+        status = (
+            "bracketed" if growing and np.isfinite(lo)
+            else "all growing" if growing
+            else "none growing"
+        )  # fmt: skip
+        rows.append(
+            {
+                "table": "selfgravity",
+                "omegaz": 1.0,
+                "method": "v",
+                "source": f"rho = {rho:g} kg m^-3, {law}",
+                "status": status,
+                "tau_low": lo,
+                "tau_high": hi,
+                "tau": PAPER_SELFGRAVITY_ONSET.get(rho, math.nan) if "v_B = 1" in law else math.nan,
+                "tau_range": "-".join(f"{t:.3g}" for t, _ in taus),
+            }
+        )
+    return rows
+
+
+def selfgravity_table(rows):
+    head = ["runs", "taus run", "onset bracket", "the paper"]
+    body = []
+    for r in rows:
+        if r["status"] == "bracketed":
+            text = f"{r['tau_low']:.3g} < tau_cr <= {r['tau_high']:.3g}"
+        elif r["status"] == "all growing":
+            text = f"<= {r['tau_high']:.3g} (all growing)"
+        else:
+            text = "none growing"
+        paper = f"~ {r['tau']:.2g}" if np.isfinite(r["tau"]) else "—"
+        body.append([r["source"], r["tau_range"].replace("-", ", "), text, paper])
+    return head, body
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = base_parser(__doc__.splitlines()[0])
     parser.add_argument("--coefficients", required=True, help="own coefficient CSV")
@@ -618,8 +689,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out-md", required=True)
     parser.add_argument("--out-tex", required=True)
     parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    parser.add_argument(
+        "--selfgravity", nargs="*", default=[], help="onset analyses of self-gravitating runs"
+    )
     args = parser.parse_args(argv)
     analyses = load_analyses(args.inputs)
+    sg_rows = selfgravity_onset(load_analyses(args.selfgravity)) if args.selfgravity else []
     steady = load_steady(args.steady)
     prov = Provenance(args, [steady, *analyses])
     groups = by_omegaz(analyses)
@@ -637,7 +712,7 @@ def main(argv: list[str] | None = None) -> int:
         critical += c
         survey += s
         results[omegaz] = info
-    write_text(args.out_csv, csv_text(critical + survey, prov))
+    write_text(args.out_csv, csv_text(critical + survey + sg_rows, prov))
     (h1, r1), (h2, r2) = tables(critical, survey)
     notes = (
         "tau_cr: where the largest growth rate over the box wavelengths L_x/kmax..L_x "
@@ -666,6 +741,19 @@ def main(argv: list[str] | None = None) -> int:
             markdown_table(h2, r2),
             "",
             notes,
+            *(
+                [
+                    "",
+                    "## Self-gravitating onset (v)",
+                    "",
+                    markdown_table(*selfgravity_table(sg_rows)),
+                    "",
+                    "Identical particles with full self-gravity and Omega_z = Omega (the "
+                    "layer's gravity confines it); same onset criterion as (iv).",
+                ]
+                if sg_rows
+                else []
+            ),
         ]
     )
     write_text(args.out_md, md)
@@ -675,6 +763,11 @@ def main(argv: list[str] | None = None) -> int:
             latex_table(h1, r1, "Onset of overstability: theory (i)-(iii) and runs (iv)"),
             "",
             latex_table(h2, r2, "Runs and (iii) predictions per surveyed tau. " + notes),
+            *(
+                ["", latex_table(*selfgravity_table(sg_rows), "Self-gravitating onset (v)")]
+                if sg_rows
+                else []
+            ),
         ]
     )
     write_text(args.out_tex, tex)

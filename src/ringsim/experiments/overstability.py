@@ -162,6 +162,7 @@ def run_overstability_full(
     settings: dict | None = None,
     snapshot_every: float | None = None,
     sizes: tuple[float, float, float] | None = None,
+    v_elastic: float = 0.0,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -194,6 +195,8 @@ def run_overstability_full(
     sizes : (r_min, r_max, q), optional
         A power-law size distribution n(r) ∝ r^-q on [r_min, r_max] [length unit]
         (:mod:`ringsim.sizes`); default identical particles of radius 1.
+    v_elastic : float
+        Impact speed below which the constant law is elastic [r Omega] (BoxConfig).
 
     Returns
     -------
@@ -230,6 +233,7 @@ def run_overstability_full(
         r_min=r_min,
         r_max=r_max,
         size_exponent=q,
+        v_elastic=v_elastic,
     )
     cfg = RunConfig(box=box, seed=seed, frames_per_orbit=frames_per_orbit, n_zones=zones)
     n_relax = orbits_to_intervals(cfg, relax, "--relax")

@@ -43,7 +43,7 @@ from ringsim.experiments.overstability import (
 )
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, toomre_q
 from ringsim.gravity.solver import VARIANTS, SelfGravity, parse_grid, resolve_settings
-from ringsim.kernels.restitution import engine_vc_ratio
+from ringsim.kernels.restitution import V_BRIDGES, engine_vc_ratio
 from ringsim.kernels.sampling import LOC_C, LOC_CC, LOC_COUNT
 from ringsim.sizes import log_size_bins, moment
 
@@ -213,6 +213,7 @@ def run_selfgravity(
     sizes: tuple[float, float, float] | None = None,
     size_bins: int = 6,
     size_snapshot_every: float = 0.5,
+    elastic_below: float = 0.1,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -239,6 +240,9 @@ def run_selfgravity(
     law, vc_ratio, epsilon
         Restitution law; ``vc_ratio`` is the physical v_c / v_B (v_B = 0.077 mm/s),
         converted to the engine's units for the run's particle radius and Omega.
+    elastic_below : float
+        With the constant law, impacts slower than ``elastic_below`` v_B are elastic
+        (against inelastic collapse; :mod:`ringsim.kernels.restitution`).
     sizes : (r_min, r_max, q), optional
         Power-law size distribution [m] (default: identical particles r = r_rho / rho).
         The run then also records the rms v_x of ``size_bins`` logarithmic size bins
@@ -271,6 +275,7 @@ def run_selfgravity(
         "rcut_m": settings.rcut,
         "omega": omega,
         "vc_ratio_physical": vc_ratio,
+        "elastic_below_vb": elastic_below if law == "constant" else 0.0,
         "sizes_m": None if sizes is None else list(par["sizes"]),
     }
     ds, runner = run_overstability_full(
@@ -292,6 +297,11 @@ def run_selfgravity(
         keep_raw=False,
         sizes=par["sizes"],
         snapshot_every=None if sizes is None else size_snapshot_every,
+        v_elastic=(
+            elastic_below * engine_vc_ratio(1.0, par["radius_m"], omega) * V_BRIDGES
+            if law == "constant"
+            else 0.0
+        ),
         checkpoint=checkpoint,
         checkpoint_every=checkpoint_every,
         progress=progress,
@@ -334,6 +344,12 @@ def run_selfgravity(
             "<r^3>/<r^2> (the radius of identical particles of the same tau and sigma)",
         ),
         "vc_ratio_physical": ((), vc_ratio, "1", "physical v_c / v_B of the Bridges law"),
+        "elastic_below_vb": (
+            (),
+            elastic_below if law == "constant" else 0.0,
+            "1",
+            "constant law: impacts below this many v_B are elastic",
+        ),
         "radius_final": (("particle",), radius_by_id, "r", "particle radius"),
         "lambda_cr_m": ((), par["lambda_cr_m"], "m", "Toomre wavelength 4 pi^2 G sigma/Omega^2"),
         "lx_m": ((), par["lx_m"], "m", "radial box size"),
@@ -425,6 +441,7 @@ def _main(args: argparse.Namespace) -> int:
         frames_per_orbit=args.frames_per_orbit,
         sizes=_sizes(args),
         size_bins=args.size_bins,
+        elastic_below=args.elastic_below,
         **runner_options(args),
     )
     after = ds["t"].values > 0
@@ -504,3 +521,11 @@ def register(sub) -> None:
     )
     g.add_argument("--size-exponent", type=float, default=3.0, help="q of n(r) ∝ r^-q (paper: 3)")
     g.add_argument("--size-bins", type=int, default=6, help="logarithmic size bins for the rms v_x")
+    p.add_argument(
+        "--elastic-below",
+        type=nonneg_float,
+        default=0.1,
+        help="with --law constant: impacts slower than this many v_B (0.077 mm/s) are "
+        "elastic, which prevents inelastic collapse in dense clumps (0: never; 0.01 "
+        "still collapses at eps_n = 0.1, rho = 225)",
+    )

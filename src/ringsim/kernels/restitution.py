@@ -4,7 +4,13 @@ Laws (``LAWS`` maps names to integer ids used inside kernels):
 
 - ``bridges``   : eps_n = min(1, (v_n / v_c)^-0.234), v_c = vc_ratio * v_B
                   (Bridges et al. 1984; v_B = 0.077 mm/s = 0.3959 r Omega).
-- ``constant``  : eps_n = const.
+- ``constant``  : eps_n = const for v_n >= v_elastic, 1 below (v_elastic = 0 by
+                  default). A small v_elastic prevents inelastic collapse: with a
+                  constant eps_n << 1 three particles in a row can collide infinitely
+                  often in a finite time (each impact slower by eps_n), which an
+                  event-driven engine cannot pass; the self-gravity runs use
+                  v_elastic = 0.1 v_B (0.01 v_B still stalls in their dense clumps;
+                  0.1, 0.3 and 1 v_B give the same rms v_x within 2 %).
 - ``bridges_x`` : Bridges with a position-dependent scale
                   v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] (heat-conductivity runs).
 """
@@ -31,7 +37,12 @@ LAWS = {"bridges": LAW_BRIDGES, "constant": LAW_CONSTANT, "bridges_x": LAW_BRIDG
 
 
 def law_parameters(
-    law: str, vc_ratio: float = 1.0, epsilon: float = 0.5, amplitude: float = 0.0, lx: float = 1.0
+    law: str,
+    vc_ratio: float = 1.0,
+    epsilon: float = 0.5,
+    amplitude: float = 0.0,
+    lx: float = 1.0,
+    v_elastic: float = 0.0,
 ) -> tuple[int, np.ndarray]:
     """Translate a law name and its parameters into (law_id, params) for the kernels.
 
@@ -48,7 +59,9 @@ def law_parameters(
         raise ValueError(f"constant epsilon must be in [0, 1], got {epsilon}")
     if law == "bridges_x" and not 0.0 <= amplitude < 1.0:
         raise ValueError(f"bridges_x amplitude must be in [0, 1), got {amplitude}")
-    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx], dtype=np.float64)
+    if not v_elastic >= 0.0:
+        raise ValueError(f"v_elastic must be >= 0, got {v_elastic}")
+    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx, v_elastic], dtype=np.float64)
     return LAWS[law], params
 
 
@@ -86,8 +99,9 @@ def restitution_coefficient(law_id, params, vn, x):
     ----------
     law_id : int
         One of ``LAWS.values()``.
-    params : ndarray, shape (4,)
-        (v_c [r Omega], constant eps, A_eps, L_x [r]) from :func:`law_parameters`.
+    params : ndarray, shape (5,)
+        (v_c [r Omega], constant eps, A_eps, L_x [r], v_elastic [r Omega]) from
+        :func:`law_parameters`.
     vn : float
         Normal impact speed |g . n| [r Omega].
     x : float
@@ -96,7 +110,7 @@ def restitution_coefficient(law_id, params, vn, x):
     if law_id == LAW_BRIDGES:
         return bridges(vn, params[0])
     if law_id == LAW_CONSTANT:
-        return params[1]
+        return params[1] if vn >= params[4] else 1.0
     # LAW_BRIDGES_X
     vc = params[0] * (1.0 + params[2] * math.cos(2.0 * math.pi * x / params[3]))
     return bridges(vn, vc)
