@@ -406,6 +406,10 @@ def check_ci_products(work: Path) -> None:
     assert {"i", "ii", "iii", "iv"} <= methods, methods
     survey = [r for r in rows if r["table"] == "survey"]
     assert len(survey) == sum(len(s["tau"]) for s in cfg["overstability"]["surveys"])
+    # (v): the self-gravitating onset of the identical-particle tau survey, per v_c/v_B
+    sg_onset = [r for r in rows if r["table"] == "selfgravity"]
+    assert len(sg_onset) == len(cfg["selfgravity"]["fig05"]["vc_ratio"]), sg_onset
+    assert all(r["method"] == "v" for r in sg_onset)
     coeffs = (work / "results/stability/coefficients.csv").read_text()
     assert "zeta" in coeffs and "NOT paper quality" in coeffs
     for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
@@ -415,11 +419,20 @@ def check_ci_products(work: Path) -> None:
     lines = (work / REDUCED_PRODUCTS / "selfgravity_summary.csv").read_text().splitlines()
     rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
     sg = cfg["selfgravity"]
-    assert {r["gravity"] for r in rows} == {"full", "vertical"}
+    assert {r["gravity"] for r in rows} == {"full", "vertical", "cut"}
     assert {float(r["rho"]) for r in rows} >= set(sg["fig01"]["rho"])
+    sized = [r for r in rows if r["size_distribution"] != "identical"]
+    sd = sg["fig05"]["size_distribution"]
+    assert len(sized) == len(sd["vc_ratio"]) + len(sd["epsilon"]), sized
+    assert {r["epsilon_law"] for r in sized} == {"bridges"} | {
+        f"constant {e:g}" for e in sd["epsilon"]
+    }
     for r in rows:
         assert r["growing"] in ("true", "false") and float(r["lambda_cr"]) > 0
         assert float(r["Q_T"]) > 0 and int(r["dominant_k"]) >= 1
+        assert float(r["wake_lambda_m"]) > 0 and 0 <= float(r["wake_pitch_deg"]) <= 90
+        if r["net_force_max"]:
+            assert float(r["net_force_max"]) < 1e-10  # gravity conserves momentum
 
 
 #: the PATH of a new user's shell: the system's, without this test run's venv
