@@ -85,7 +85,7 @@ selfgravity:
   fig02ab: {rho: 300}
   fig03: {rho: 225, lx_lambda: 20, orbits: 20}
   fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 10, orbits: 200, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: [0.1]}}
-  elastic_below: 0.1          # constant eps_n: elastic below 0.1 v_B (no inelastic collapse)
+  elastic_below: 1.0          # constant eps_n: elastic below v_B, as in Bridges' law (no collapse)
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3
   gravity_cut: {rho: [450], orbits: 200, rcut_lambda: 1.0}  # gravity from within one lambda_cr only
   fig04b: {rho: 300}              # the F_z-only curve of Fig. 4b

@@ -108,14 +108,14 @@ def test_size_distribution_run_records_each_size_bin(tmp_path):
 
 
 def test_constant_eps_with_sizes_runs_without_inelastic_collapse():
-    """eps_n = 0.1 and a size distribution: the elastic floor (0.1 v_B) keeps the
+    """eps_n = 0.1 and a size distribution: the elastic floor (v_B) keeps the
     event-driven engine going (with no floor it stalls within the first tenth orbit)."""
     ds, runner = run_selfgravity(
         **TINY, orbits=0.3, sizes=(0.5, 4.0, 3.0), law="constant", epsilon=0.1
     )
     assert int(ds["overlap_count"]) == 0
-    assert runner.sim.cfg.box.v_elastic == pytest.approx(0.1 * 0.077e-3 / (1.0 * 1.945e-4))
-    assert float(ds["elastic_below_vb"]) == 0.1
+    assert runner.sim.cfg.box.v_elastic == pytest.approx(0.077e-3 / (1.0 * 1.945e-4))
+    assert float(ds["elastic_below_vb"]) == 1.0
 
 
 def test_rms_per_size_bin_by_hand():

@@ -213,7 +213,7 @@ def run_selfgravity(
     sizes: tuple[float, float, float] | None = None,
     size_bins: int = 6,
     size_snapshot_every: float = 0.5,
-    elastic_below: float = 0.1,
+    elastic_below: float = 1.0,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -524,8 +524,8 @@ def register(sub) -> None:
     p.add_argument(
         "--elastic-below",
         type=nonneg_float,
-        default=0.1,
+        default=1.0,
         help="with --law constant: impacts slower than this many v_B (0.077 mm/s) are "
-        "elastic, which prevents inelastic collapse in dense clumps (0: never; 0.01 "
-        "still collapses at eps_n = 0.1, rho = 225)",
+        "elastic, as in Bridges' law, which keeps the engine out of inelastic collapse in "
+        "dense clumps (0: never; 0.01 and 0.1 stall at eps_n = 0.1, rho = 225)",
     )

@@ -9,8 +9,8 @@ Laws (``LAWS`` maps names to integer ids used inside kernels):
                   constant eps_n << 1 three particles in a row can collide infinitely
                   often in a finite time (each impact slower by eps_n), which an
                   event-driven engine cannot pass; the self-gravity runs use
-                  v_elastic = 0.1 v_B (0.01 v_B still stalls in their dense clumps;
-                  0.1, 0.3 and 1 v_B give the same rms v_x within 2 %).
+                  v_elastic = v_B, the elastic limit of Bridges' law (0.01 and 0.1 v_B
+                  still stall in their dense gravitating clumps).
 - ``bridges_x`` : Bridges with a position-dependent scale
                   v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] (heat-conductivity runs).
 """
