@@ -24,7 +24,7 @@ import xarray as xr  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from test_products import PUBLISHED, load_script, steady_files  # noqa: E402, F401
 
-from ringsim import stability  # noqa: E402
+from ringsim.theory import linear  # noqa: E402
 
 SALO = "Salo et al. (2001)"
 
@@ -217,7 +217,7 @@ def betacr_figure():
     betacr = load_script("betacr")
     ov = load_script("_overstability")
     runs = survey_runs()
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     groups = {3.6: runs}
     results = {3.6: {"lx": LX, "kmax": KMAX, "bracket": ov.onset_bracket(runs)}}
     tables = {3.6: {"own": table, "published": table}}
@@ -306,7 +306,7 @@ def test_onset_figure_title_and_mathtext_legends():
 
 def test_smooth_interpolation_has_no_kinks_at_the_table_rows():
     ov = load_script("_overstability")
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     taus = [r.tau for r in table]
     for r in table:  # reproduces the rows
         c = ov.smooth_interpolate(table, r.tau)
@@ -323,7 +323,7 @@ def test_smooth_interpolation_has_no_kinks_at_the_table_rows():
             right = (f(t + h) - f(t)) / h
             assert left == pytest.approx(right, rel=2e-2, abs=1e-3), (name, t)
     # the linear interpolation of the tables does have a kink there
-    lin = [stability.interpolate(table, x).kappa for x in (0.5 - h, 0.5, 0.5 + h)]
+    lin = [linear.interpolate(table, x).kappa for x in (0.5 - h, 0.5, 0.5 + h)]
     assert not math.isclose((lin[1] - lin[0]) / h, (lin[2] - lin[1]) / h, rel_tol=0.1)
     with pytest.raises(ValueError):
         ov.smooth_interpolate(table, 3.0)
@@ -389,7 +389,7 @@ def test_fig03_units_and_symbols_in_mathtext(covered):
         },
         coords={"k": k},
     )
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     fig = fig03.figure(d, [("ringsim", table, "-"), ("SSS01", None, "--")])
     ax = fig.axes[0]
     assert ax.get_xlabel() == r"wavelength $\lambda = L_x/k$  [$r$]"

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from ringsim import combine, stability
+from ringsim import combine
+from ringsim.theory import linear
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
@@ -516,7 +517,7 @@ def test_table1_transport_columns_match_published(tmp_path):
     comments, cmp_rows = _read_csv(f["c.csv"])
     quantities = {r["quantity"] for r in cmp_rows}
     # every coefficient column of the published table (ringsim.stability's layout)
-    assert quantities == set(stability.TABLE_COLUMNS) - {"omegaz_over_omega", "tau"}
+    assert quantities == set(linear.TABLE_COLUMNS) - {"omegaz_over_omega", "tau"}
     assert len(cmp_rows) == 10 * 12
     for r in cmp_rows:
         assert float(r["deviation"]) == pytest.approx(0.0, abs=1e-9), r
@@ -727,7 +728,7 @@ def test_table2_input_errors(tmp_path):
 def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
     """coefficients.py rebuilds the published Table I from (omegaz, tau) datasets, and
     ringsim.stability reads it (the extra _err columns are ignored) with the same result."""
-    from ringsim import stability
+    from ringsim.theory import linear
 
     files = table1_transport_inputs(tmp_path)
     out = tmp_path / "coefficients.csv"
@@ -749,14 +750,12 @@ def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
     text = out.read_text()
     assert "NOT paper quality" in text and "smoothed" in text
     for oz in (3.6, 1.0):
-        ours = stability.load_coefficients(out, oz)
-        pub = stability.load_coefficients(PUBLISHED, oz)
+        ours = linear.load_coefficients(out, oz)
+        pub = linear.load_coefficients(PUBLISHED, oz)
         assert [c.tau for c in ours] == [c.tau for c in pub]
         for a, b in zip(ours, pub, strict=True):
             assert a == b
-    mu = stability.most_unstable(
-        stability.interpolate(ours := stability.load_coefficients(out, 3.6), 1.0)
-    )
+    mu = linear.most_unstable(linear.interpolate(ours := linear.load_coefficients(out, 3.6), 1.0))
     assert abs(mu["growth_rate"] - 0.0045) < 0.0003 and 80 < mu["wavelength"] < 100
     assert len(ours) == len(PUB_TAUS)
 

@@ -1,7 +1,7 @@
 """Shared helpers of the overstability products (Figs. 2c, 3, 4b, onset, beta_cr).
 
 Reading ``ringsim onset`` analysis files, the linear-stability predictions of
-:mod:`ringsim.stability` for a shearing box (discrete wavelengths L_x / k), the onset
+:mod:`ringsim.theory.linear` for a shearing box (discrete wavelengths L_x / k), the onset
 bracket of a tau survey, and small Markdown/LaTeX table writers.
 """
 
@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ringsim import stability
+from ringsim.theory import linear
+from ringsim.theory.linear import smooth_interpolate
 
 #: the three theory variants of docs §7: (key, label, isothermal, zeta_equals_nu)
 VARIANTS = [
@@ -97,16 +98,16 @@ def onset_bracket(runs: Sequence[xr.Dataset]) -> dict[str, float | str]:
     return {"tau_low": low, "tau_high": high, "tau": 0.5 * (low + high), "status": status}
 
 
-def load_table(path: str | os.PathLike, omegaz: float) -> list[stability.Coefficients] | None:
+def load_table(path: str | os.PathLike, omegaz: float) -> list[linear.Coefficients] | None:
     """Coefficient rows of one Omega_z/Omega from a Table-I-style CSV (None if absent)."""
     try:
-        rows = stability.load_coefficients(path, omegaz)
+        rows = linear.load_coefficients(path, omegaz)
     except ValueError:
         return None
     return rows if len(rows) >= 2 else None
 
 
-def clamp_tau(table: Sequence[stability.Coefficients], tau: float) -> float:
+def clamp_tau(table: Sequence[linear.Coefficients], tau: float) -> float:
     """A realised box tau (N rounded) within 1 % outside the table is moved to its end."""
     lo, hi = min(r.tau for r in table), max(r.tau for r in table)
     if lo * 0.99 <= tau < lo or hi < tau <= hi * 1.01:
@@ -114,47 +115,8 @@ def clamp_tau(table: Sequence[stability.Coefficients], tau: float) -> float:
     return tau
 
 
-def smooth_interpolate(
-    table: Sequence[stability.Coefficients], tau: float
-) -> stability.Coefficients:
-    """Coefficients at ``tau``, smooth in tau: monotone cubic (PCHIP) in ln tau.
-
-    Each field is interpolated against ln tau through the table rows, as ln of the
-    value where the column is positive in every row (p, T, nu, zeta, kappa, ...), as the
-    value itself otherwise (log-derivatives that change sign). PCHIP keeps the rows'
-    values, does not overshoot between them and has a continuous first derivative, so
-    curves against tau have no kinks at the table rows (unlike the linear
-    :func:`ringsim.stability.interpolate` used for the tables). No extrapolation:
-    ValueError outside the table's tau range.
-    """
-    from dataclasses import fields
-
-    from scipy.interpolate import PchipInterpolator
-
-    rows = sorted(table, key=lambda r: r.tau)
-    if len(rows) < 2:
-        raise ValueError("smooth interpolation needs at least two coefficient rows")
-    taus = np.array([r.tau for r in rows], float)
-    if not (taus[0] * (1 - 1e-12) <= tau <= taus[-1] * (1 + 1e-12)):
-        raise ValueError(
-            f"tau = {tau:g} is outside the coefficient table [{taus[0]:g}, {taus[-1]:g}]"
-        )
-    tau = min(max(float(tau), taus[0]), taus[-1])
-    x = np.log(taus)
-    values = {}
-    for f in fields(stability.Coefficients):
-        if f.name == "tau":
-            continue
-        y = np.array([getattr(r, f.name) for r in rows], float)
-        if np.all(y > 0):
-            values[f.name] = float(np.exp(PchipInterpolator(x, np.log(y))(math.log(tau))))
-        else:
-            values[f.name] = float(PchipInterpolator(x, y)(math.log(tau)))
-    return stability.Coefficients(tau=tau, **values)
-
-
 def box_modes(
-    table: Sequence[stability.Coefficients],
+    table: Sequence[linear.Coefficients],
     tau: float,
     lx: float,
     kmax: int,
@@ -166,17 +128,17 @@ def box_modes(
 
     None when ``tau`` is outside the table (no extrapolation; a realised tau within 1 %
     of an end of the table uses that end). The coefficients at ``tau`` are interpolated
-    linearly in tau (:func:`ringsim.stability.interpolate`, as for the tables) or, with
+    linearly in tau (:func:`ringsim.theory.linear.interpolate`, as for the tables) or, with
     ``smooth``, by :func:`smooth_interpolate` (for curves against tau).
     """
-    interpolate = smooth_interpolate if smooth else stability.interpolate
+    interpolate = smooth_interpolate if smooth else linear.interpolate
     try:
         c = interpolate(table, clamp_tau(table, tau))
     except ValueError:
         return None
     k = np.arange(1, kmax + 1)
     wavenumber = 2.0 * np.pi * k / lx
-    growth, freq = stability.growth_rate(c, wavenumber, isothermal, zeta_equals_nu)
+    growth, freq = linear.growth_rate(c, wavenumber, isothermal, zeta_equals_nu)
     return {"k": k, "wavelength": lx / k, "growth": growth, "frequency": freq}
 
 

@@ -2,7 +2,7 @@
 
 Per Omega_z/Omega of the onset surveys:
 
-* theory, from the linear stability analysis of :mod:`ringsim.stability` with (i) the
+* theory, from the linear stability analysis of :mod:`ringsim.theory.linear` with (i) the
   isothermal system and zeta = nu, (ii) the isothermal system with the measured zeta and
   (iii) the non-isothermal system with every measured coefficient: the critical tau_cr
   (where the largest growth rate over the box's wavelengths L_x/kmax..L_x first crosses
@@ -69,7 +69,7 @@ from _overstability import (  # noqa: E402
     write_text,
 )
 
-from ringsim import stability  # noqa: E402
+from ringsim.theory import linear  # noqa: E402
 
 SOURCES = [("own", "ringsim coefficients"), ("published", "SSS01 Table I")]
 
@@ -103,17 +103,17 @@ def analyse_group(omegaz, runs, tables, steady):
         if table is None:
             continue
         for key, label, iso, zen in VARIANTS:
-            res = stability.critical_tau(
+            res = linear.critical_tau(
                 table, iso, zen, lambda_min=lam_min, lambda_max=lam_max, n_tau=41, n_grid=120
             )
             # long-wave (k -> 0) beta_cr with the other coefficients at tau_cr (or at the
             # low end of the table when there is no crossing)
             at = res["tau"] if np.isfinite(res["tau"]) else min(r.tau for r in table)
-            c = stability.interpolate(table, at)
+            c = linear.interpolate(table, at)
             if iso:
-                beta_lw = stability.beta_cr_long_wave_iso(c.nu if zen else c.zeta, c.nu)
+                beta_lw = linear.beta_cr_long_wave_iso(c.nu if zen else c.zeta, c.nu)
             else:
-                beta_lw = stability.beta_cr_long_wave(c)
+                beta_lw = linear.beta_cr_long_wave(c)
             critical.append(
                 {
                     "table": "critical",
@@ -389,7 +389,7 @@ def _wavelength_panel(ax, runs, table, name, lx, kmax, letter, omegaz):
         colour = cmap(j / max(1, len(runs) - 1))
         if table and box_modes(table, tau, lx, kmax) is not None:
             c = smooth_interpolate(table, clamp_tau(table, tau))
-            g, _ = stability.growth_rate(c, 2 * np.pi / lam)
+            g, _ = linear.growth_rate(c, 2 * np.pi / lam)
             (line,) = ax.plot(lam, g, color=colour, lw=1.2)
             curves.append((line, colour))
         rate = d[f"rate_{run_window(d)}"].values
@@ -641,7 +641,7 @@ def main(argv: list[str] | None = None) -> int:
     (h1, r1), (h2, r2) = tables(critical, survey)
     notes = (
         "tau_cr: where the largest growth rate over the box wavelengths L_x/kmax..L_x "
-        "first becomes positive (ringsim.stability.critical_tau); runs: onset criterion of "
+        "first becomes positive (ringsim.theory.linear.critical_tau); runs: onset criterion of "
         "ringsim onset (rms v_x growing by > 3 standard errors and by > 5 % over the "
         "second half); "
         "run rates: fastest |A_k| in the early window (5-50 orbits after the seed) for runs "

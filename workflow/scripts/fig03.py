@@ -5,7 +5,7 @@ the box the peak of the Lomb normalized periodogram of Re A_k(t) over the first 
 orbits after the seed (``ringsim onset``), plotted at lambda = L_x / k (filled: peak
 false-alarm probability < 1 %, open: not significant), against the frequency of the
 least-stable mode of the hydrodynamic linear stability analysis (non-isothermal (iii)
-and isothermal (ii), :mod:`ringsim.stability`) at the run's tau, with the project's own
+and isothermal (ii), :mod:`ringsim.theory.linear`) at the run's tau, with the project's own
 coefficients (solid) and the published Table I (dashed) where they cover that tau.
 The epicyclic frequency Omega is the long-wave limit. (The paper's self-gravitating
 panel is ``fig03sg.py``.)
@@ -31,7 +31,7 @@ from _overstability import (  # noqa: E402
     plain_log_axis,
 )
 
-from ringsim import stability  # noqa: E402
+from ringsim.theory import linear  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -80,7 +80,7 @@ def figure(d, sources):
             notes.append(rf"{source}: no coefficients for $\Omega_z/\Omega$ = {fmt_grid(omegaz)}")
             continue
         try:
-            c = stability.interpolate(table, clamp_tau(table, tau))
+            c = linear.interpolate(table, clamp_tau(table, tau))
         except ValueError:
             notes.append(rf"{source}: $\tau$ = {tau:.3g} outside its table")
             continue
@@ -88,7 +88,7 @@ def figure(d, sources):
             (False, "#2ca02c", "(iii) non-isothermal"),
             (True, "#ff7f0e", "(ii) isothermal"),
         ):
-            w = stability.eigenvalues(c, 2 * np.pi / grid, isothermal=iso)
+            w = linear.eigenvalues(c, 2 * np.pi / grid, isothermal=iso)
             # the epicyclic (overstable) branch: the eigenvalue with Im near Omega that has
             # the largest real part
             osc = np.where(np.abs(w.imag) > 0.05, w.real, -np.inf)

@@ -26,7 +26,7 @@ w_c/Omega > 10). All theory curves use the Carnahan-Starling g0 and T = <c^2>/3,
 the simulation's convention: ``ringsim.transport`` fits q = -kappa tau d_x T with
 T = (1/3) tr <cc> and q_l = (tau/2) <c^2 c_x>, i.e. kappa = lambda/rho, nu = eta/rho for
 q = -lambda grad T, so kappa/nu = lambda/eta needs no conversion factor. The theory
-formulas are in ``_coefficients.py`` (from docs §5.6 (``docs/measurements.md``)).
+formulas are in ``ringsim.theory.kinetic`` (from docs §5.6 (``docs/measurements.md``)).
 ``--zeta-variant`` picks the plain or smoothed bulk-viscosity fit (the figure says which).
 
     python workflow/scripts/fig17.py --config CONFIG --label LABEL --not-paper-quality \
@@ -43,7 +43,6 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _coefficients import (  # noqa: E402
-    DISSIPATIVE_THEORIES,
     WC_LABEL,
     ZETA_VARIANT_TEXT,
     add_dataset_options,
@@ -51,8 +50,6 @@ from _coefficients import (  # noqa: E402
     concat,
     draw,
     draw_published,
-    enskog_ratios,
-    garzo_dufty1999_ratios,
     gather,
     note,
     omegaz_legend_handles,
@@ -75,6 +72,12 @@ from _common import (  # noqa: E402
     series,
     setup_matplotlib,
     stamp,
+)
+
+from ringsim.theory.kinetic import (  # noqa: E402
+    DISSIPATIVE_THEORIES,
+    enskog_ratios,
+    garzo_dufty1999_ratios,
 )
 
 RATIOS = {"kappa": r"$\kappa/\nu$", "zeta": r"$\zeta/\nu$"}

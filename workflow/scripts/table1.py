@@ -35,6 +35,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
 
+from ringsim.theory import table  # noqa: E402
+
 #: (column, Markdown header, LaTeX header, units)
 COLUMNS = [
     ("wc_over_omega", "w_c/Ω", r"$w_c/\Omega$", "1"),
@@ -198,24 +200,12 @@ def fmt_grid(v) -> str:
 
 # --------------------------------------------------------------------------- data
 def read_published(path: str | os.PathLike) -> dict[tuple[float, float], dict]:
-    """Published Table I rows keyed by (omegaz, tau); '#' lines are comments.
+    """Published Table I rows keyed by (omegaz, tau) (:func:`ringsim.theory.table.by_point`).
 
     Each row maps a column to its float value (NaN if empty); ``row["_text"]`` keeps the
     numbers as printed (for the comparison tables).
     """
-    with open(path) as fh:
-        text = "".join(line for line in fh if not line.lstrip().startswith("#"))
-    out: dict[tuple[float, float], dict[str, float]] = {}
-    for row in csv.DictReader(io.StringIO(text)):
-        oz = float(row["omegaz_over_omega"])
-        tau = float(row["tau"])
-        vals: dict = {"_text": {}}
-        for q in QUANTITIES:
-            raw = (row.get(q) or "").strip()
-            vals[q] = float(raw) if raw else math.nan
-            vals["_text"][q] = raw
-        out[(round(oz, 6), round(tau, 6))] = vals
-    return out
+    return table.by_point(table.read_table(path))
 
 
 def _pick(ds, name: str, oz: float, tau: float) -> float:
