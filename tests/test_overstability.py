@@ -204,8 +204,9 @@ def test_resume_from_final_checkpoint_is_identical(tmp_path):
 
 
 def test_analysis_dataset_of_tiny_run(tiny, tmp_path):
+    from ringsim.cli.onset import register
     from ringsim.io import write_netcdf
-    from ringsim.overstability_analysis import analysis_dataset, register
+    from ringsim.overstability_analysis import analysis_dataset
 
     out = analysis_dataset(tiny, t_lomb=2.0)
     assert out["rate_early"].dims == ("k",) and out.sizes["k"] == 5

@@ -8,13 +8,15 @@ import importlib.util
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from ringsim import combine
+from ringsim import combine, provenance
+from ringsim.cli import combine as cli_combine
 from ringsim.theory import linear
 
 REPO = Path(__file__).resolve().parents[1]
@@ -224,7 +226,7 @@ def test_duplicate_and_inconsistent_runs_rejected(tmp_path):
 def test_cli_writes_atomically(tmp_path):
     paths = [write(make_measured(3.6, tau, 1), tmp_path / f"{tau}.nc") for tau in (0.25, 1.0)]
     parser = argparse.ArgumentParser()
-    combine.register(parser.add_subparsers())
+    cli_combine.register(parser.add_subparsers())
     out, raw = tmp_path / "out" / "steady.nc", tmp_path / "out" / "raw.nc"
     args = parser.parse_args(
         ["combine", "--out", str(out), "--raw-out", str(raw), "--label", "x", *paths]
@@ -238,9 +240,33 @@ def test_cli_writes_atomically(tmp_path):
     assert sorted(p.name for p in out.parent.iterdir()) == ["raw.nc", "steady.nc"]
 
 
-def test_git_commit_string():
-    commit = combine.git_commit()
-    assert commit == "unknown" or len(commit.split("+")[0].split("-")[0]) == 40
+def test_git_commit_string(monkeypatch):
+    """The tests run in a checkout: the commit is a real one, never "unknown"."""
+    monkeypatch.delenv("RINGSIM_GIT_COMMIT", raising=False)
+    commit = provenance.require_known(provenance.git_commit(), "the test checkout")
+    assert re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
+
+
+@pytest.mark.parametrize("commit", ["unknown", "", "unknown+dirty"])
+def test_an_unknown_commit_is_refused(commit):
+    with pytest.raises(ValueError, match="unknown git commit"):
+        provenance.require_known(commit)
+
+
+def assert_known_commit_in(head: list[str], name: str = "") -> None:
+    """The provenance lines name the checkout's commit, and it is a known one."""
+    commits = re.findall(r"git commit (\S+?),", "\n".join(head))
+    assert commits, f"{name}: no 'git commit' in the provenance lines"
+    for commit in commits:
+        assert commit != provenance.UNKNOWN and "unknown" not in commit, name
+        assert commit == provenance.git_commit(), name
+
+
+def test_the_provenance_check_fails_on_an_unknown_commit():
+    with pytest.raises(AssertionError):
+        assert_known_commit_in(["# made by ringsim 0.1.0, git commit unknown, 2026-12-15"])
+    with pytest.raises(AssertionError):
+        assert_known_commit_in(["# no commit here"])
 
 
 # --------------------------------------------------------------------------- table 1
@@ -304,7 +330,7 @@ def run_table1_script(
 def test_table1_products(steady_files, tmp_path):
     f = run_table1_script(tmp_path / "figures", list(steady_files.values()))
     # provenance in every format
-    commit = combine.git_commit()
+    commit = provenance.require_known(provenance.git_commit())
     for name, mark in (
         ("table1.csv", "#"),
         ("cmp.csv", "#"),
@@ -316,6 +342,7 @@ def test_table1_products(steady_files, tmp_path):
         head = [ln for ln in text.splitlines() if ln.startswith(mark)]
         assert any("config/ci.yaml" in ln for ln in head), name
         assert any(commit in ln for ln in head), name
+        assert_known_commit_in(head, name)
         assert any("NOT paper quality" in ln for ln in head), name
 
     comments, rows = _read_csv(f["table1.csv"])
@@ -410,7 +437,7 @@ def test_figures_written_with_provenance(name, steady_files, tmp_path):
     assert pdf.read_bytes()[:5] == b"%PDF-"
     with Image.open(png) as im:
         assert "config/config.yaml" in im.text["Description"]
-        assert combine.git_commit() in im.text["Description"]
+        assert provenance.git_commit() in im.text["Description"]
     assert sorted(p.name for p in tmp_path.glob(f"*{name}*")) == [f"{name}.pdf", f"{name}.png"]
 
 
@@ -649,7 +676,7 @@ def run_table2(tmp_path, files, *extra):
 def test_table2_rows_and_published_comparison(tmp_path):
     files = table2_inputs(tmp_path)
     f = run_table2(tmp_path, files[::-1])  # order of the inputs does not matter
-    commit = combine.git_commit()
+    commit = provenance.require_known(provenance.git_commit())
     for name, mark in (("t2.csv", "#"), ("t2.md", "<!--"), ("t2.tex", "%")):
         head = [ln for ln in f[name].read_text().splitlines() if ln.startswith(mark)]
         assert any("config/ci.yaml" in ln for ln in head), name

@@ -1,6 +1,7 @@
 """Combine per-run steady-state results into datasets keyed by ``omegaz`` and ``tau``.
 
-``ringsim combine --out OUT.nc [--raw-out RAW.nc] IN1.nc IN2.nc ...`` reads the small
+``ringsim combine --out OUT.nc [--raw-out RAW.nc] IN1.nc IN2.nc ...`` (:mod:`ringsim.cli.combine`,
+over :func:`combine_files`) reads the small
 netCDF files written by ``ringsim measure`` (or the raw run files of ``ringsim steady``;
 only their scalar and 1-D series variables are used) and writes
 
@@ -40,17 +41,17 @@ versions and configs of the runs themselves.
 
 from __future__ import annotations
 
-import argparse
-import datetime as _dt
 import json
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-__all__ = ["SEED_COMBINATION", "atomic_to_netcdf", "combine_runs", "git_commit", "register"]
+from ringsim.provenance import git_commit, now
+
+__all__ = ["SEED_COMBINATION", "atomic_to_netcdf", "combine_runs", "combine_files"]
 
 #: one-line description of the seed combination, stored in the datasets
 SEED_COMBINATION = (
@@ -89,27 +90,10 @@ _COORD_ATTRS = {
 }
 
 
-# --------------------------------------------------------------------------- provenance
-def git_commit() -> str:
-    """The git commit of the ringsim source tree (``+dirty`` if tracked files changed).
-
-    Same as :func:`ringsim.io.git_commit` (``RINGSIM_GIT_COMMIT`` in the environment
-    overrides the lookup, e.g. for a copy without ``.git`` on a cluster); ``"unknown"``
-    when it cannot be determined.
-    """
-    from ringsim.io import git_commit as _io_git_commit
-
-    return _io_git_commit()
-
-
 def _ringsim_version() -> str:
     from ringsim import __version__
 
     return __version__
-
-
-def _now() -> str:
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
 def atomic_to_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
@@ -296,7 +280,7 @@ def _jsonable_attrs(info: dict, label: str | None) -> dict:
     attrs = {
         "ringsim_version": _ringsim_version(),
         "git_commit": git_commit(),
-        "created": _now(),
+        "created": now(),
         "law": ",".join(sorted(info["law"])),
         "inputs": json.dumps(info["inputs"]),
         "n_inputs": len(info["inputs"]),
@@ -335,7 +319,7 @@ def combine_runs(
 
     The seed combination is described in the module docstring.
     """
-    combined, stacked = _combine_both(paths, label, scalars_only)
+    combined, stacked = combine_files(paths, label, scalars_only)
     return stacked if raw else combined
 
 
@@ -394,7 +378,7 @@ def add_density_derivatives(ds: xr.Dataset) -> xr.Dataset:
     return ds
 
 
-def _combine_both(
+def combine_files(
     paths: Iterable[str | os.PathLike], label: str | None, scalars_only: bool = False
 ):
     """(combined, raw) datasets of the runs in ``paths``, both with provenance attrs."""
@@ -416,47 +400,3 @@ def _combine_both(
         ds.attrs["title"] = title
         ds.attrs["seeds"] = seeds
     return combined, stacked
-
-
-# --------------------------------------------------------------------------- CLI
-def register(subparsers) -> argparse.ArgumentParser:
-    parser = subparsers.add_parser(
-        "combine",
-        help="combine single-run netCDF files into one (omegaz, tau) dataset",
-        description=(
-            "Combine single-run results (ringsim measure output) into one netCDF dataset "
-            "with dimensions omegaz and tau. Runs with different seeds at the same "
-            "(omegaz, tau) are merged: " + SEED_COMBINATION + "."
-        ),
-    )
-    parser.add_argument("inputs", nargs="+", metavar="IN.nc", help="single-run netCDF files")
-    parser.add_argument("--out", required=True, metavar="OUT.nc", help="combined dataset")
-    parser.add_argument(
-        "--raw-out",
-        metavar="RAW.nc",
-        default=None,
-        help="also write the uncombined dataset with a seed dimension",
-    )
-    parser.add_argument(
-        "--label", default=None, help="free-text provenance label stored as a global attribute"
-    )
-    parser.add_argument(
-        "--scalars-only",
-        action="store_true",
-        help="keep only the scalar variables of the inputs (e.g. the fitted transport "
-        "coefficients of bulk/heat/tderiv run files, not their zone data)",
-    )
-    parser.set_defaults(func=_main)
-    return parser
-
-
-def _main(args: argparse.Namespace) -> int:
-    inputs: Sequence[str] = args.inputs
-    combined, raw = _combine_both(inputs, args.label, args.scalars_only)
-    atomic_to_netcdf(combined, args.out)
-    msg = f"combined {len(inputs)} runs -> {args.out}"
-    if args.raw_out:
-        atomic_to_netcdf(raw, args.raw_out)
-        msg += f" (per seed: {args.raw_out})"
-    print(msg)
-    return 0

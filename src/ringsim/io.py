@@ -1,4 +1,4 @@
-"""All file I/O: netCDF results, checkpoints and provenance.
+"""All file I/O: netCDF results and checkpoints (provenance: :mod:`ringsim.provenance`).
 
 Every file is written atomically (to a temporary file in the target directory, then
 renamed), so a killed job never leaves a half-written file that looks finished.
@@ -6,55 +6,15 @@ renamed), so a killed job never leaves a half-written file that looks finished.
 
 from __future__ import annotations
 
-import datetime as _dt
 import json
 import os
-import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from ringsim import __version__
-
-
-def git_commit() -> str:
-    """Commit of the ringsim source tree (``+dirty`` if modified), or ``unknown``."""
-    env = os.environ.get("RINGSIM_GIT_COMMIT")
-    if env:
-        return env
-    here = Path(__file__).resolve().parent
-    try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
-        ).stdout.strip()
-        if not commit:
-            return "unknown"
-        dirty = subprocess.run(
-            # the products under figures/ are tracked but do not make the code dirty
-            ["git", "status", "--porcelain", "--untracked-files=no", "--", ":(top,exclude)figures"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=10,
-        ).stdout.strip()
-        return commit + ("+dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
-def provenance(config: dict, seed: int | None = None) -> dict[str, str | int]:
-    """Global attributes recording what made a file."""
-    attrs: dict[str, str | int] = {
-        "ringsim_version": __version__,
-        "git_commit": git_commit(),
-        "config": json.dumps(config, sort_keys=True),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-    }
-    if seed is not None:
-        attrs["seed"] = int(seed)
-    return attrs
+from ringsim.provenance import git_commit, provenance  # noqa: F401 (the old import path)
 
 
 def _umask() -> int:
@@ -196,3 +156,10 @@ def load_checkpoint(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dic
         arrays = {k: data[k] for k in data.files if k != "__meta__"}
         meta = json.loads(str(data["__meta__"]))
     return arrays, meta
+
+
+def add_variables(ds: xr.Dataset, variables: dict, dims: tuple[str, ...] = ()) -> xr.Dataset:
+    """Add ``{name: (values, units, long_name)}`` to ``ds`` (in place) with dimensions ``dims``."""
+    for name, (values, units, long_name) in variables.items():
+        ds[name] = (dims, values, {"units": units, "long_name": long_name})
+    return ds

@@ -7,7 +7,6 @@ Snakemake's own reader reports a YAML syntax error without its file or line).
 
 from __future__ import annotations
 
-import argparse
 import os
 from pathlib import Path
 
@@ -150,32 +149,3 @@ def find_schema(start: str | os.PathLike) -> Path:
     if here.is_file():
         return here
     raise FileNotFoundError(f"cannot find {SCHEMA_RELATIVE}; give --schema")
-
-
-# --------------------------------------------------------------------------- CLI
-def register(sub) -> None:
-    p = sub.add_parser(
-        "check-config",
-        help="check a workflow configuration file against the schema",
-        description=(
-            "Read a workflow configuration (YAML) and check it against "
-            f"{SCHEMA_RELATIVE}: syntax errors are reported with file, line and column, "
-            "and each schema violation with the key and its allowed values. The workflow "
-            "itself adds cross-key checks (see docs §8.3). Exit 0 if the file is valid."
-        ),
-    )
-    p.add_argument("config", help="YAML configuration file, e.g. config/ci.yaml")
-    p.add_argument("--schema", default=None, help="schema file (default: the repository's)")
-    p.set_defaults(func=_main)
-
-
-def _main(args: argparse.Namespace) -> int:
-    config = load_config(args.config)
-    schema_path = Path(args.schema) if args.schema else find_schema(Path(args.config).parent)
-    lines = schema_errors(config, load_schema(schema_path))
-    if lines:
-        raise ValueError(
-            f"invalid configuration {args.config} (schema {schema_path}):\n  " + "\n  ".join(lines)
-        )
-    print(f"[ringsim] {args.config}: valid ({schema_path})")
-    return 0

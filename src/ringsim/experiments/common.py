@@ -12,9 +12,16 @@ import numpy as np
 import xarray as xr
 
 from ringsim import interrupts
+from ringsim.cli.formatting import HelpFormatter  # noqa: F401 (the experiments' commands)
 from ringsim.config import TWO_PI, BoxConfig, RunConfig
 from ringsim.engine import Simulation
-from ringsim.io import load_checkpoint, provenance, save_checkpoint, write_netcdf
+from ringsim.io import (  # noqa: F401 (add_variables: the experiments' import path)
+    add_variables,
+    load_checkpoint,
+    provenance,
+    save_checkpoint,
+    write_netcdf,
+)
 from ringsim.kernels.layout import COLL_COLUMNS, DIAG_OVERLAP_PAIRS, LOC_COLUMNS, N_COLL, N_LOC
 
 
@@ -57,25 +64,6 @@ def particle_number(text: str) -> int:
     if value < MIN_PARTICLES:
         raise argparse.ArgumentTypeError(f"must be >= {MIN_PARTICLES}, got {value}")
     return value
-
-
-class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
-    """Shows each option's default once, from the parser: ``(default: X)``.
-
-    Options whose help already says what the default means (``default: ...`` written
-    by hand for a computed default) and required or valueless options get none.
-    """
-
-    def _get_help_string(self, action):
-        text = action.help or ""
-        if (
-            "default" in text
-            or action.required
-            or action.default in (None, argparse.SUPPRESS)
-            or action.nargs == 0
-        ):
-            return text
-        return text + " (default: %(default)s)"
 
 
 def add_common_options(
@@ -383,13 +371,6 @@ def runner_options(args: argparse.Namespace) -> dict:
         "checkpoint_every": args.checkpoint_every,
         "progress": args.progress,
     }
-
-
-def add_variables(ds: xr.Dataset, variables: dict, dims: tuple[str, ...] = ()) -> xr.Dataset:
-    """Add ``{name: (values, units, long_name)}`` to ``ds`` (in place) with dimensions ``dims``."""
-    for name, (values, units, long_name) in variables.items():
-        ds[name] = (dims, values, {"units": units, "long_name": long_name})
-    return ds
 
 
 def add_fit_results(ds: xr.Dataset, fit: dict, names: dict) -> xr.Dataset:

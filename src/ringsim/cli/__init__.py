@@ -1,7 +1,13 @@
 """Command-line interface: ``ringsim <subcommand> ...`` (also ``python -m ringsim``).
 
-Each experiment module exposes ``register(subparsers)`` which adds its subcommand and sets
-``func`` on the parser defaults; ``func(args)`` returns the process exit code.
+Every subcommand is a module with ``register(subparsers)``, which adds its parser and sets
+``func`` on the parser defaults; ``func(args)`` returns the process exit code. The
+commands over library functions live in this package (``stability``, ``combine``,
+``onset``, ``check-config``); the simulation commands are registered by their experiment
+modules (``ringsim.experiments.*``, each beside the run it drives) and ``forces`` by
+``ringsim.gravity.cli``. A subcommand module that fails to import is an error (a broken
+installation), never a command silently missing from ``--help``. Every subcommand's help
+shows each default once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
 from __future__ import annotations
@@ -19,11 +25,11 @@ SUBCOMMAND_MODULES = (
     "ringsim.experiments.tderiv",
     "ringsim.experiments.overstability",
     "ringsim.experiments.selfgravity",
-    "ringsim.overstability_analysis",
-    "ringsim.combine",
-    "ringsim.stability",
+    "ringsim.cli.onset",
+    "ringsim.cli.combine",
+    "ringsim.cli.stability",
     "ringsim.gravity.cli",
-    "ringsim.workflow_config",
+    "ringsim.cli.check_config",
 )
 
 
