@@ -8,10 +8,12 @@ import math
 import numpy as np
 import pytest
 
+from ringsim import fitting, reduce
 from ringsim import transport as tr
 from ringsim.kernels.frame import COLL_PNL
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT
-from ringsim.measure import block_quantities, moments
+from ringsim.reduce import box_values as block_quantities
+from ringsim.reduce import moments
 
 N_ZONES = 20
 LX = 40.0
@@ -47,7 +49,7 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
         (loc.sum(0)[None], coll.sum(0)[None], samples.sum()[None], loc.shape[0] * dt),
     ]
     for lo, co, sa, dur in cases:
-        prof = tr.zone_profiles(lo, co, sa, n, sim.lx, sim.ly, dur, tau_box=sim.tau)
+        prof = reduce.zone_profiles(lo, co, sa, n, sim.lx, sim.ly, dur, tau_box=sim.tau)
         box = block_quantities(lo, co, n, sim.tau, dur)
         assert prof["tau"].shape == lo.shape[:2]
         np.testing.assert_allclose(prof["tau"].mean(-1), sim.tau, rtol=1e-12)
@@ -86,10 +88,10 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
             np.testing.assert_allclose(prof["p_local"].mean(-1), box["p_local"], rtol=0.02)
             np.testing.assert_allclose(prof["q_local"].mean(-1), box["q_local"], atol=0.05)
     # a zone temperature is the central moment of that zone's particles
-    whole = tr.time_averaged_profiles(loc, coll, samples, n, sim.lx, sim.ly, dt, start=0)
+    whole = reduce.time_averaged_profiles(loc, coll, samples, n, sim.lx, sim.ly, dt, start=0)
     cc = moments(loc.sum(0))["cc"]
     np.testing.assert_allclose(whole["T"], np.trace(cc, axis1=-2, axis2=-1) / 3.0)
-    blocks = tr.time_averaged_profiles(
+    blocks = reduce.time_averaged_profiles(
         loc, coll, samples, n, sim.lx, sim.ly, dt, start=0, block_intervals=10
     )
     assert blocks["T"].shape == (4, sim.cfg.n_zones)
@@ -97,7 +99,7 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
 
 def test_periodic_derivative():
     f = np.sin(K * X)
-    d = tr.periodic_derivative(f, DX)
+    d = reduce.periodic_derivative(f, DX)
     # centred differences: exact up to the factor sin(k dx) / (k dx)
     np.testing.assert_allclose(d, K * np.cos(K * X) * math.sin(K * DX) / (K * DX), atol=1e-12)
 
@@ -111,7 +113,7 @@ def test_linear_fit_errors_match_scatter():
     est, errs = [], []
     for _ in range(400):
         y = 0.3 + 2.0 * x + rng.normal(scale=0.5, size=x.size)
-        fit = tr.linear_fit(x, y)
+        fit = fitting.linear_fit(x, y)
         est.append(fit["slope"])
         errs.append(fit["slope_err"])
     assert abs(np.mean(est) - 2.0) < 4 * np.std(est) / math.sqrt(len(est))
@@ -122,7 +124,7 @@ def test_linear_fit_errors_match_scatter():
         g = np.repeat(np.arange(10), 20)
         xx = rng.normal(size=g.size) + rng.normal(size=10)[g]
         yy = 2.0 * xx + rng.normal(scale=0.3, size=g.size) + 0.8 * rng.normal(size=10)[g] * xx
-        fit = tr.linear_fit(xx, yy, groups=g)
+        fit = fitting.linear_fit(xx, yy, groups=g)
         assert fit["error_method"] == "jackknife"
         est.append(fit["slope"])
         errs.append(fit["slope_err"])
@@ -155,7 +157,7 @@ def _synthetic_compression(rng, zeta_l, zeta_nl, noise, n_int=200, tau0=0.5):
     phase = np.sin(0.7 * t)[:, None] * np.exp(-0.02 * (t % 20.0))[:, None]
     du_x = 2.0 * phase * np.sin(K * X)[None, :]
     tau = tau0 * (1.0 + 0.2 * np.cos(0.7 * t)[:, None] * np.cos(K * X)[None, :])
-    delta = tr.periodic_derivative(du_x, DX)
+    delta = reduce.periodic_derivative(du_x, DX)
 
     def pcl(s):
         return 2.5 * s
@@ -200,7 +202,7 @@ def test_fit_bulk_viscosity_recovers_zeta():
 def _synthetic_heat(rng, kappa_l, kappa_nl, noise, n_blocks=10):
     T = 2.0 * (1.0 + 0.1 * np.cos(K * X))
     tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
-    grad = tr.periodic_derivative(T, DX)
+    grad = reduce.periodic_derivative(T, DX)
     shape = (n_blocks, N_ZONES)
     T_b = T + rng.normal(scale=0.01, size=shape) * 0
     q_l = -kappa_l * tau * grad + rng.normal(scale=noise, size=shape)
@@ -233,11 +235,11 @@ def test_energy_balance_residual():
     tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
     du_y = 0.05 * np.sin(K * X)
     nu = 2.0 * (1.0 + 0.1 * np.cos(K * X))
-    shear = 1.5 - tr.periodic_derivative(du_y, DX)
+    shear = 1.5 - reduce.periodic_derivative(du_y, DX)
     pxy = tau * nu * shear  # P_xy = tau nu (3/2 - d_x du_y)
-    heat = tr.periodic_derivative(tau * kappa * tr.periodic_derivative(T, DX), DX)
+    heat = reduce.periodic_derivative(tau * kappa * reduce.periodic_derivative(T, DX), DX)
     gamma = tau * nu * shear**2 + heat  # exactly balanced
-    q = -kappa * tau * tr.periodic_derivative(T, DX)
+    q = -kappa * tau * reduce.periodic_derivative(T, DX)
     fit = tr.fit_heat_conductivity(tau, T, 0.4 * q, 0.6 * q, DX, du_y=du_y, pxy=pxy, gamma=gamma)
     assert fit["kappa"] == pytest.approx(kappa, rel=1e-10)
     assert fit["kappa_local"] == pytest.approx(0.4 * kappa, rel=1e-10)
@@ -581,7 +583,7 @@ def test_zone_heat_flux_is_the_flux_in_the_zone_mean_flow_frame():
             np.add.at(coll[:, COLL_QNL + a], zone_imp, r_vec[:, a] * energy)
             for b in range(3):
                 np.add.at(coll[:, COLL_PNL + 3 * a + b], zone_imp, r_vec[:, a] * kick[:, b])
-        return tr.zone_profiles(loc, coll, 1.0, n_part, LX, ly, 10.0, tau_box=1.0)
+        return reduce.zone_profiles(loc, coll, 1.0, n_part, LX, ly, 10.0, tau_box=1.0)
 
     rest, moved = sums(np.zeros((N_ZONES, 3))), sums(boost)
     np.testing.assert_allclose(moved["du_y"] - rest["du_y"], boost[:, 1], atol=1e-12)

@@ -1,10 +1,8 @@
-"""Reductions of the zone/interval sums into the quantities of docs §3.
+"""The steady-state measurement of docs §3: time averages of the box values with errors.
 
-Inputs are the raw sums a run records per collection interval and radial zone:
-``loc[interval, zone, LOC_*]`` (frame-end samples of particle quantities) and
-``coll[interval, zone, COLL_*]`` (sums over impacts), plus ``samples[interval]``
-(number of frame-end samples in the interval).  "Simulation quantities" are
-reported (sigma replaced by tau), kinematic coefficients, units r and Omega.
+The reduction of the raw sums is :mod:`ringsim.reduce` (:func:`ringsim.reduce.box_values`);
+this module averages its blocks after the relaxation (:func:`steady_state`) and names the
+steady-state scalars (:data:`STEADY_VARIABLES`).
 """
 
 from __future__ import annotations
@@ -13,8 +11,7 @@ import math
 
 import numpy as np
 
-from ringsim.kernels.frame import COLL_ELOSS, COLL_IMPACTS, COLL_PNL, COLL_QNL
-from ringsim.kernels.sampling import LOC_C, LOC_C2C, LOC_CC, LOC_COUNT, LOC_Z, LOC_Z2
+from ringsim.reduce import block_sums, box_values, moments
 
 #: (name, units, long_name) of the steady-state scalars
 STEADY_VARIABLES = [
@@ -40,145 +37,6 @@ STEADY_VARIABLES = [
 ]
 
 
-def _block_sums(a: np.ndarray, block: int) -> np.ndarray:
-    """Sum consecutive groups of ``block`` intervals (drops an incomplete last group)."""
-    nb = a.shape[0] // block
-    return a[: nb * block].reshape((nb, block) + a.shape[1:]).sum(axis=1)
-
-
-def moments(loc: np.ndarray) -> dict[str, np.ndarray]:
-    """Central velocity moments from local sums summed over zones.
-
-    Parameters
-    ----------
-    loc : ndarray, shape (..., N_LOC)
-
-    Returns
-    -------
-    dict with ``cc`` (..., 3, 3) dispersion tensor <c_i c_j> - <c_i><c_j> [(r Omega)^2]
-    and ``q`` (...) central third moment <|c'|^2 c'_x> [(r Omega)^3].
-    """
-    s = loc[..., LOC_COUNT]
-    m = loc[..., LOC_C : LOC_C + 3] / s[..., None]
-    raw = loc[..., LOC_CC : LOC_CC + 6] / s[..., None]
-    idx = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
-    cc = np.empty(s.shape + (3, 3))
-    for k, (a, b) in enumerate(idx):
-        v = raw[..., k] - m[..., a] * m[..., b]
-        cc[..., a, b] = v
-        cc[..., b, a] = v
-    # <|c - m|^2 (c_x - m_x)> from raw moments
-    c2cx = loc[..., LOC_C2C] / s
-    tr_raw = raw[..., 0] + raw[..., 1] + raw[..., 2]
-    m2 = (m**2).sum(axis=-1)
-    # sum_k <c_k c_k c_x> - 2 m_k <c_k c_x> - m_x <c_k c_k> + 2 m_x |m|^2 ... expanded:
-    ck_cx = np.stack([raw[..., 0], raw[..., 3], raw[..., 4]], axis=-1)  # <c_k c_x>
-    q = c2cx - 2.0 * (m * ck_cx).sum(axis=-1) - m[..., 0] * tr_raw + 2.0 * m[..., 0] * m2
-    return {"cc": cc, "q": q}
-
-
-def dispersion_shape(cc: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Principal in-plane axes c1 >= c2, vertical c3 and tilt delta of the major axis."""
-    xx, yy, xy, zz = cc[..., 0, 0], cc[..., 1, 1], cc[..., 0, 1], cc[..., 2, 2]
-    mean = 0.5 * (xx + yy)
-    rad = np.sqrt((0.5 * (xx - yy)) ** 2 + xy**2)
-    c1 = np.sqrt(mean + rad)
-    c2 = np.sqrt(np.maximum(mean - rad, 0.0))
-    c3 = np.sqrt(zz)
-    delta = 0.5 * np.arctan2(2.0 * xy, xx - yy)
-    return c1, c2, c3, delta
-
-
-def zone_mean_dispersion(loc: np.ndarray) -> np.ndarray:
-    """Dispersion tensor about the zone mean velocities, averaged over the zones.
-
-    Parameters
-    ----------
-    loc : ndarray, shape (B, n_zones, N_LOC)
-
-    Returns
-    -------
-    ndarray, shape (B, 3, 3): sum_z S_z <c c>'_z / sum_z S_z, where <c c>'_z is zone z's
-    dispersion about its own mean velocity and S_z its number of samples [(r Omega)^2].
-    Unlike the dispersion of the zone-summed sums, it excludes the kinetic energy of a
-    radially varying mean flow (a density wave).
-    """
-    counts = loc[..., LOC_COUNT]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cc = moments(loc)["cc"]
-    cc = np.where(counts[..., None, None] > 0, cc, 0.0)
-    return (cc * counts[..., None, None]).sum(axis=1) / counts.sum(axis=1)[:, None, None]
-
-
-def block_quantities(
-    loc: np.ndarray,
-    coll: np.ndarray,
-    n: int,
-    tau: float,
-    duration: np.ndarray | float,
-    about_zone_means: bool = False,
-) -> dict[str, np.ndarray]:
-    """Steady-state quantities for each block of intervals, summed over zones.
-
-    Parameters
-    ----------
-    loc : ndarray, shape (B, n_zones, N_LOC)
-    coll : ndarray, shape (B, n_zones, N_COLL)
-    n : int
-        Number of particles.
-    tau : float
-        Optical depth of the box.
-    duration : float or ndarray, shape (B,)
-        Length of each block [1/Omega].
-    about_zone_means : bool
-        Take the velocity dispersion (T, local pressure and viscosity, c1..c3) about the
-        zone mean velocities (:func:`zone_mean_dispersion`) instead of the box mean.
-    """
-    zone_cc = zone_mean_dispersion(loc) if about_zone_means else None
-    loc = loc.sum(axis=1)
-    coll = coll.sum(axis=1)
-    mom = moments(loc)
-    cc = mom["cc"] if zone_cc is None else zone_cc
-    norm = tau / (n * np.asarray(duration))
-    pnl = coll[:, COLL_PNL : COLL_PNL + 9].reshape(-1, 3, 3) * norm[..., None, None]
-    T = np.trace(cc, axis1=1, axis2=2) / 3.0
-    p_local = tau * T
-    p_nonlocal = np.trace(pnl, axis1=1, axis2=2) / 3.0
-    p = p_local + p_nonlocal
-    nu_local = (2.0 / 3.0) * cc[:, 0, 1]
-    nu_nonlocal = (2.0 / 3.0) * pnl[:, 0, 1] / tau
-    nu = nu_local + nu_nonlocal
-    gamma = coll[:, COLL_ELOSS] * norm
-    c1, c2, c3, delta = dispersion_shape(cc)
-    # vertical extent: <z^2> about the mean height (identical particles, r = 1)
-    zbar = loc[:, LOC_Z] / loc[:, LOC_COUNT]
-    z2 = loc[:, LOC_Z2] / loc[:, LOC_COUNT] - zbar**2
-    h_eff = np.sqrt(12.0 * np.maximum(z2, 0.0))
-    return {
-        "T": T,
-        "p": p,
-        "p_local": p_local,
-        "p_nonlocal": p_nonlocal,
-        "pl_over_p": p_local / p,
-        "nu": nu,
-        "nu_local": nu_local,
-        "nu_nonlocal": nu_nonlocal,
-        "wc_over_omega": 2.0 * coll[:, COLL_IMPACTS] / (n * np.asarray(duration)),
-        "gamma_sim": gamma,
-        "energy_balance": gamma / (2.25 * tau * nu),
-        "c1": c1,
-        "c2": c2,
-        "c3": c3,
-        "delta": delta,
-        "q_local": 0.5 * tau * mom["q"],
-        # in the frame of the box mean flow, like q_local (see transport.zone_profiles)
-        "q_nonlocal": coll[:, COLL_QNL] * norm
-        - np.einsum("kb,kb->k", pnl[:, 0, :], loc[:, LOC_C : LOC_C + 3] / loc[:, LOC_COUNT, None]),
-        "H_eff": h_eff,
-        "filling_factor": (4.0 / 3.0) * tau / h_eff,
-    }
-
-
 def steady_state(
     loc: np.ndarray,
     coll: np.ndarray,
@@ -191,7 +49,7 @@ def steady_state(
 ) -> dict[str, tuple[float, float]]:
     """Time averages after relaxation, with standard errors from block averages.
 
-    ``about_zone_means`` is passed to :func:`block_quantities`.
+    ``about_zone_means`` is passed to :func:`ringsim.reduce.box_values`.
 
     Returns
     -------
@@ -205,13 +63,11 @@ def steady_state(
             f"only {loc.shape[0]} intervals after relaxation; need at least one block of "
             f"{block_intervals}"
         )
-    bl = _block_sums(loc, block_intervals)
-    bc = _block_sums(coll, block_intervals)
-    per_block = block_quantities(
-        bl, bc, n, tau, block_intervals * interval_length, about_zone_means
-    )
+    bl = block_sums(loc, block_intervals)
+    bc = block_sums(coll, block_intervals)
+    per_block = box_values(bl, bc, n, tau, block_intervals * interval_length, about_zone_means)
     # the mean is taken from the whole window (ratios of sums), the error from blocks
-    whole = block_quantities(
+    whole = box_values(
         bl.sum(axis=0)[None],
         bc.sum(axis=0)[None],
         n,
@@ -229,6 +85,6 @@ def steady_state(
 
 def temperature_series(loc: np.ndarray, intervals_per_orbit: int) -> np.ndarray:
     """Kinetic temperature per orbit, shape (n_orbits,) [(r Omega)^2]."""
-    per_orbit = _block_sums(loc, intervals_per_orbit).sum(axis=1)
+    per_orbit = block_sums(loc, intervals_per_orbit).sum(axis=1)
     cc = moments(per_orbit)["cc"]
     return np.trace(cc, axis1=1, axis2=2) / 3.0

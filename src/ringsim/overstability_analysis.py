@@ -19,39 +19,9 @@ import math
 
 import numpy as np
 
+from ringsim.fitting import block_average, linear_fit_columns
+
 TWO_PI = 2.0 * math.pi
-
-
-def _block_average(t: np.ndarray, y: np.ndarray, block_orbits: float | None):
-    """Mean of t and of y (n_t, ...) over consecutive blocks of ``block_orbits``."""
-    if block_orbits is None or t.size < 2:
-        return t, y
-    dt = float(np.median(np.diff(t)))
-    per = max(1, int(round(block_orbits / dt)))
-    nb = t.size // per
-    if nb < 3:  # too short to block: fit the samples
-        return t, y
-    m = nb * per
-    tb = t[:m].reshape(nb, per).mean(axis=1)
-    yb = y[:m].reshape((nb, per) + y.shape[1:]).mean(axis=1)
-    return tb, yb
-
-
-def _linear_fit(t: np.ndarray, y: np.ndarray):
-    """OLS y = a + b t per column of y (n_t, m); returns a, b, se_a, se_b."""
-    n = t.size
-    if n < 3:
-        raise ValueError(f"need >= 3 points to fit a growth rate with errors, got {n}")
-    tm = t.mean()
-    dtt = t - tm
-    sxx = float(np.sum(dtt**2))
-    b = (dtt @ (y - y.mean(axis=0))) / sxx
-    a = y.mean(axis=0) - b * tm
-    resid = y - (a + np.outer(t, b))
-    s2 = np.sum(resid**2, axis=0) / (n - 2)
-    se_b = np.sqrt(s2 / sxx)
-    se_a = np.sqrt(s2 * (1.0 / n + tm**2 / sxx))
-    return a, b, se_a, se_b
 
 
 def growth_rates(
@@ -86,8 +56,8 @@ def growth_rates(
         sel &= t <= t_max
     with np.errstate(divide="ignore"):
         ly = np.log(y[sel])
-    tb, lyb = _block_average(t[sel], ly, block_orbits)
-    a, b, _, se_b = _linear_fit(tb, lyb)
+    tb, lyb = block_average(t[sel], ly, block_orbits)
+    a, b, _, se_b = linear_fit_columns(tb, lyb)
     with np.errstate(divide="ignore", invalid="ignore"):
         efold = 1.0 / b
         efold_err = se_b / b**2

@@ -1,25 +1,15 @@
-"""Zone-resolved profiles and transport-coefficient fits (docs §5.1-5.4).
+"""The transport-coefficient fits of docs §5.1-5.4, on top of the reduction and fitting.
 
-Pure numpy functions; units are r (particle radius) and Omega = 1 throughout, and
-"simulation quantities" are used (sigma replaced by tau), so pressures and heat fluxes
-are per unit area in units of tau (r Omega)^2 and tau (r Omega)^3, and the transport
-coefficients are kinematic [r^2 Omega].
+Bulk viscosity (compression against the steady pressure relation), heat conductivity
+(heat flux against the temperature gradient), the temperature derivatives (pressure,
+viscosity and cooling against scaled temperatures) and the density derivatives of the
+steady tau grid. The zone profiles they fit come from :mod:`ringsim.reduce`, the linear
+fits, jackknife errors, interpolation and log-derivatives from :mod:`ringsim.fitting`.
 
-Inputs are the raw sums a run records per collection interval and radial zone
-(``loc[..., zone, LOC_*]``, ``coll[..., zone, COLL_*]``, ``samples[...]``; see
-:mod:`ringsim.measure`).
-
-Zone normalisation
-------------------
-The box of area ``lx * ly`` is cut into ``n_zones`` radial zones of equal area
-``A_z = lx * ly / n_zones``.  The box nonlocal pressure is
-``P_nl = (tau / (N dt)) sum_impacts R_a dv_b`` (docs §3).  The same flux density
-restricted to a zone is the zone's impact sum divided by the zone area instead of the
-box area, i.e. ``P_nl,zone = (tau * n_zones / (N dt)) sum_zone R_a dv_b``, so that the
-*mean over zones* reproduces the box value exactly (and likewise for Gamma_sim and
-q_nl).  The zone optical depth is ``sum pi r_i^2 / (A_z * samples)`` and its mean over
-zones is the box tau.  The zone temperature uses the zone's own mean velocity; the mean
-over zones of ``tau_z (T_z + |u_z - u_box|^2 / 3)`` equals the box ``tau T``.
+Units are r (particle radius) and Omega = 1 throughout, and "simulation quantities" are
+used (sigma replaced by tau), so pressures and heat fluxes are per unit area in units of
+tau (r Omega)^2 and tau (r Omega)^3, and the transport coefficients are kinematic
+[r^2 Omega].
 """
 
 from __future__ import annotations
@@ -29,16 +19,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ringsim.kernels.frame import COLL_ELOSS, COLL_IMPACTS, COLL_PNL, COLL_QNL
-from ringsim.kernels.sampling import LOC_AREA, LOC_C, LOC_COUNT
-from ringsim.measure import moments
+from ringsim.fitting import linear_fit, log_derivative_weights, quadratic_interpolator
+from ringsim.reduce import lowpass_profile, periodic_derivative
 
 __all__ = [
-    "zone_profiles",
-    "time_averaged_profiles",
-    "periodic_derivative",
-    "lowpass_profile",
-    "linear_fit",
     "steady_pressure_relation",
     "fit_bulk_viscosity",
     "fit_heat_conductivity",
@@ -50,321 +34,8 @@ __all__ = [
 
 
 # ---------------------------------------------------------------------------------
-# profiles
-# ---------------------------------------------------------------------------------
-def zone_profiles(
-    loc: np.ndarray,
-    coll: np.ndarray,
-    samples: np.ndarray | float,
-    n: int,
-    lx: float,
-    ly: float,
-    duration: np.ndarray | float,
-    tau_box: float | None = None,
-) -> dict[str, np.ndarray]:
-    """Zone-resolved quantities from raw zone sums.
-
-    Parameters
-    ----------
-    loc : ndarray, shape (..., n_zones, N_LOC)
-        Local sums (frame-end particle samples) of one set of intervals per leading
-        index (e.g. one interval, or a block of intervals summed).
-    coll : ndarray, shape (..., n_zones, N_COLL)
-        Impact sums of the same intervals.
-    samples : int or ndarray, shape (...)
-        Number of frame-end samples in each set of intervals.
-    n : int
-        Number of particles in the box.
-    lx, ly : float
-        Box size [r].
-    duration : float or ndarray, shape (...)
-        Length of each set of intervals [1/Omega].
-    tau_box : float, optional
-        Optical depth of the box (``Simulation.tau``); default ``n pi / (lx ly)``
-        (identical particles of radius 1).
-
-    Returns
-    -------
-    dict of ndarrays, shape (..., n_zones):
-
-    - ``tau`` zone optical depth [1]
-    - ``T`` kinetic temperature about the zone's own mean velocity [(r Omega)^2]
-    - ``p_local`` = tau_z T_z, ``p_nonlocal``, ``p`` [(r Omega)^2]
-    - ``pxy_local`` = tau_z <c_x c_y>, ``pxy_nonlocal``, ``pxy`` [(r Omega)^2]
-    - ``nu_local``, ``nu_nonlocal``, ``nu`` = (2/3) P_xy / tau_z [r^2 Omega]
-      (the steady-state definition, with the unperturbed shear 3/2 Omega)
-    - ``du_x``, ``du_y`` mean radial velocity and mean azimuthal velocity relative to
-      the Keplerian shear (u_y + 1.5 Omega x) [r Omega]
-    - ``du_z`` mean vertical velocity [r Omega]
-    - ``q_local`` = (tau_z / 2) <|c|^2 c_x> (central), ``q_nonlocal`` (also in the frame
-      of the zone's mean flow), ``q`` radial heat flux [(r Omega)^3]
-    - ``gamma`` collisional dissipation rate per unit area [r^2 Omega^3]
-    - ``impact_rate`` impacts per unit time and per particle of the box average,
-      zone-normalised like gamma [Omega]
-    - ``count`` mean number of particles in the zone [1]
-    """
-    loc = np.asarray(loc, dtype=float)
-    coll = np.asarray(coll, dtype=float)
-    n_zones = loc.shape[-2]
-    samples = np.asarray(samples, dtype=float)[..., None]
-    duration = np.asarray(duration, dtype=float)[..., None]
-    zone_area = lx * ly / n_zones
-    count = loc[..., LOC_COUNT]
-    tau_z = loc[..., LOC_AREA] / (zone_area * samples)
-    mom = moments(loc)
-    cc = mom["cc"]
-    T = np.trace(cc, axis1=-2, axis2=-1) / 3.0
-    mean_c = loc[..., LOC_C : LOC_C + 3] / count[..., None]
-    if tau_box is None:
-        tau_box = n * math.pi / (lx * ly)  # identical particles r = 1
-    # tau_box / (N dt) per unit box area, times n_zones for the zone area
-    norm = tau_box * n_zones / (n * duration)
-    pnl = coll[..., COLL_PNL : COLL_PNL + 9].reshape(coll.shape[:-1] + (3, 3)) * norm[..., None]
-    p_local = tau_z * T
-    p_nonlocal = np.trace(pnl, axis1=-2, axis2=-1) / 3.0
-    pxy_local = tau_z * cc[..., 0, 1]
-    pxy_nonlocal = pnl[..., 0, 1]
-    q_local = 0.5 * tau_z * mom["q"]
-    # The impact kernel books the energy an impact hands across R as dp_2 . c_cm with the
-    # centre-of-mass velocity taken relative to the Keplerian shear.  The heat flux is
-    # the energy flux in the frame of the zone's own mean flow, the frame of the central
-    # local flux and of the viscous gain P_xy (3/2 Omega - d_x du_y): the two differ by the
-    # work flux sum_b P^nl_xb du_b of the collisional stress on the mean-flow perturbation.
-    # In a non-uniform layer du_y is geostrophic (2 Omega tau du_y = d_x P_xx), so that
-    # term is proportional to d_x T and left in it would bias kappa low wherever the
-    # nonlocal stress dominates.
-    q_nonlocal = coll[..., COLL_QNL] * norm - np.einsum("...b,...b->...", pnl[..., 0, :], mean_c)
-    return {
-        "tau": tau_z,
-        "T": T,
-        "p_local": p_local,
-        "p_nonlocal": p_nonlocal,
-        "p": p_local + p_nonlocal,
-        "pxy_local": pxy_local,
-        "pxy_nonlocal": pxy_nonlocal,
-        "pxy": pxy_local + pxy_nonlocal,
-        "nu_local": (2.0 / 3.0) * pxy_local / tau_z,
-        "nu_nonlocal": (2.0 / 3.0) * pxy_nonlocal / tau_z,
-        "nu": (2.0 / 3.0) * (pxy_local + pxy_nonlocal) / tau_z,
-        "du_x": mean_c[..., 0],
-        "du_y": mean_c[..., 1],
-        "du_z": mean_c[..., 2],
-        "q_local": q_local,
-        "q_nonlocal": q_nonlocal,
-        "q": q_local + q_nonlocal,
-        "gamma": coll[..., COLL_ELOSS] * norm,
-        "impact_rate": 2.0 * coll[..., COLL_IMPACTS] * n_zones / (n * duration),
-        "count": count / samples,
-    }
-
-
-def time_averaged_profiles(
-    loc: np.ndarray,
-    coll: np.ndarray,
-    samples: np.ndarray,
-    n: int,
-    lx: float,
-    ly: float,
-    interval_length: float,
-    start: int = 0,
-    stop: int | None = None,
-    block_intervals: int | None = None,
-    tau_box: float | None = None,
-) -> dict[str, np.ndarray]:
-    """Zone profiles of intervals ``start:stop`` summed (ratios of sums).
-
-    Parameters
-    ----------
-    loc, coll : ndarray, shape (n_intervals, n_zones, N_LOC / N_COLL)
-    samples : ndarray, shape (n_intervals,)
-    n, lx, ly : see :func:`zone_profiles`
-    interval_length : float
-        Length of one collection interval [1/Omega].
-    start, stop : int
-        Interval range (e.g. skip the relaxation).
-    block_intervals : int, optional
-        If given, profiles of consecutive blocks of this many intervals are returned
-        instead (shape (n_blocks, n_zones); an incomplete last block is dropped).
-    tau_box : float, optional
-        See :func:`zone_profiles`.
-
-    Returns
-    -------
-    dict of ndarrays, shape (n_zones,) or (n_blocks, n_zones); see :func:`zone_profiles`.
-    """
-    loc = np.asarray(loc)[start:stop]
-    coll = np.asarray(coll)[start:stop]
-    samples = np.asarray(samples)[start:stop]
-    if loc.shape[0] == 0:
-        raise ValueError("no intervals in the requested range")
-    if block_intervals is None:
-        return zone_profiles(
-            loc.sum(axis=0),
-            coll.sum(axis=0),
-            samples.sum(),
-            n,
-            lx,
-            ly,
-            loc.shape[0] * interval_length,
-            tau_box,
-        )
-    nb = loc.shape[0] // block_intervals
-    if nb < 1:
-        raise ValueError(f"fewer than {block_intervals} intervals for one block")
-    k = nb * block_intervals
-
-    def blocks(a):
-        return a[:k].reshape((nb, block_intervals) + a.shape[1:]).sum(axis=1)
-
-    return zone_profiles(
-        blocks(loc),
-        blocks(coll),
-        blocks(samples),
-        n,
-        lx,
-        ly,
-        block_intervals * interval_length,
-        tau_box,
-    )
-
-
-def lowpass_profile(f: np.ndarray, modes: int) -> np.ndarray:
-    """Keep only the radial harmonics |m| <= ``modes`` of a periodic zone profile.
-
-    Parameters
-    ----------
-    f : ndarray, shape (..., n_zones)
-    modes : int
-        Highest harmonic kept (0 keeps only the mean).
-
-    Returns
-    -------
-    ndarray, same shape, real.
-    """
-    spec = np.fft.rfft(np.asarray(f, dtype=float), axis=-1)
-    spec[..., modes + 1 :] = 0.0
-    return np.fft.irfft(spec, n=f.shape[-1], axis=-1)
-
-
-def periodic_derivative(f: np.ndarray, dx: float) -> np.ndarray:
-    """Centred finite difference along the last (zone) axis of a periodic profile.
-
-    Parameters
-    ----------
-    f : ndarray, shape (..., n_zones)
-    dx : float
-        Zone width [r].
-
-    Returns
-    -------
-    ndarray, same shape: (f[i+1] - f[i-1]) / (2 dx), indices modulo n_zones.
-    """
-    f = np.asarray(f, dtype=float)
-    return (np.roll(f, -1, axis=-1) - np.roll(f, 1, axis=-1)) / (2.0 * dx)
-
-
-# ---------------------------------------------------------------------------------
-# fitting helpers
-# ---------------------------------------------------------------------------------
-def linear_fit(
-    x: np.ndarray, y: np.ndarray, intercept: bool = True, groups: np.ndarray | None = None
-) -> dict[str, float]:
-    """Ordinary least-squares fit y = a + b x (or y = b x).
-
-    Parameters
-    ----------
-    x, y : array_like, same shape (flattened)
-    intercept : bool
-        Fit the offset ``a`` too (otherwise a = 0).
-    groups : array_like of int, optional
-        Group label per point (e.g. the kick cycle or the run).  With at least three
-        groups the standard errors are delete-one-group jackknife errors, which allow
-        for correlations between points of a group; otherwise the usual OLS errors
-        from the residual scatter (which assume independent points).
-
-    Returns
-    -------
-    dict with ``slope``, ``slope_err``, ``intercept``, ``intercept_err``, ``n``
-    (points used) and ``error_method`` ("ols" or "jackknife").
-    """
-    x = np.asarray(x, dtype=float).ravel()
-    y = np.asarray(y, dtype=float).ravel()
-    ok = np.isfinite(x) & np.isfinite(y)
-    g = None if groups is None else np.asarray(groups).ravel()[ok]
-    x, y = x[ok], y[ok]
-    npar = 2 if intercept else 1
-    if x.size <= npar:
-        raise ValueError(f"need more than {npar} points for the fit, got {x.size}")
-
-    def solve(xx, yy):
-        if intercept:
-            xm, ym = xx.mean(), yy.mean()
-            sxx = np.sum((xx - xm) ** 2)
-            b = np.sum((xx - xm) * (yy - ym)) / sxx
-            return ym - b * xm, b
-        return 0.0, np.sum(xx * yy) / np.sum(xx * xx)
-
-    a, b = solve(x, y)
-    labels = None if g is None else np.unique(g)
-    if labels is not None and labels.size >= 3:
-        est = np.array([solve(x[g != lab], y[g != lab]) for lab in labels])
-        m = labels.size
-        var = (m - 1) / m * np.sum((est - est.mean(axis=0)) ** 2, axis=0)
-        a_err, b_err = np.sqrt(var)
-        method = "jackknife"
-    else:
-        res = y - a - b * x
-        s2 = np.sum(res**2) / (x.size - npar)
-        if intercept:
-            sxx = np.sum((x - x.mean()) ** 2)
-            b_err = math.sqrt(s2 / sxx)
-            a_err = math.sqrt(s2 * (1.0 / x.size + x.mean() ** 2 / sxx))
-        else:
-            b_err = math.sqrt(s2 / np.sum(x * x))
-            a_err = 0.0
-        method = "ols"
-    if not intercept:
-        a_err = 0.0
-    return {
-        "slope": float(b),
-        "slope_err": float(b_err),
-        "intercept": float(a),
-        "intercept_err": float(a_err),
-        "n": int(x.size),
-        "error_method": method,
-    }
-
-
-# ---------------------------------------------------------------------------------
 # bulk viscosity (docs §5.2)
 # ---------------------------------------------------------------------------------
-def _quadratic_interpolator(xg: np.ndarray, yg: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """Piecewise quadratic (Lagrange through the three nearest grid points)."""
-    order = np.argsort(xg)
-    xg = np.asarray(xg, dtype=float)[order]
-    yg = np.asarray(yg, dtype=float)[order]
-    m = xg.size
-    if m < 2:
-        raise ValueError("need at least two tabulated points")
-
-    def f(x):
-        x = np.asarray(x, dtype=float)
-        if m == 2:
-            return yg[0] + (yg[1] - yg[0]) * (x - xg[0]) / (xg[1] - xg[0])
-        # centre index of the 3-point stencil: nearest grid point, kept off the ends
-        k = np.clip(np.searchsorted(xg, x), 1, m - 1)
-        nearest = np.where(np.abs(x - xg[k - 1]) < np.abs(x - xg[k]), k - 1, k)
-        c = np.clip(nearest, 1, m - 2)
-        x0, x1, x2 = xg[c - 1], xg[c], xg[c + 1]
-        y0, y1, y2 = yg[c - 1], yg[c], yg[c + 1]
-        l0 = (x - x1) * (x - x2) / ((x0 - x1) * (x0 - x2))
-        l1 = (x - x0) * (x - x2) / ((x1 - x0) * (x1 - x2))
-        l2 = (x - x0) * (x - x1) / ((x2 - x0) * (x2 - x1))
-        return y0 * l0 + y1 * l1 + y2 * l2
-
-    return f
-
-
 def steady_pressure_relation(
     taus: np.ndarray, p_local: np.ndarray, p_nonlocal: np.ndarray, log: bool = True
 ) -> tuple[Callable[[np.ndarray], np.ndarray], Callable[[np.ndarray], np.ndarray]]:
@@ -396,9 +67,9 @@ def steady_pressure_relation(
     def relation(values):
         values = np.asarray(values, dtype=float)
         if log and np.all(values > 0) and np.all(taus > 0):
-            f = _quadratic_interpolator(np.log(taus), np.log(values))
+            f = quadratic_interpolator(np.log(taus), np.log(values))
             return lambda t: np.exp(f(np.log(np.asarray(t, dtype=float))))
-        return _quadratic_interpolator(taus, values)
+        return quadratic_interpolator(taus, values)
 
     return relation(p_local), relation(p_nonlocal)
 
@@ -715,33 +386,6 @@ def relaxation_samples(T: np.ndarray, T_st: float, lower: float) -> np.ndarray:
 # ---------------------------------------------------------------------------------
 # density derivatives (docs §5.1)
 # ---------------------------------------------------------------------------------
-def _log_derivative_weights(lx: np.ndarray, method: str) -> np.ndarray:
-    """Weights W (m, m) with d ln y / d ln x at grid point k = sum_j W[k, j] ln y_j."""
-    m = lx.size
-    w = np.zeros((m, m))
-    if m < 2:
-        raise ValueError("need at least two tau values for density derivatives")
-    if method not in ("quadratic", "centred"):
-        raise ValueError(f"unknown method {method!r}; use 'quadratic' or 'centred'")
-    if m == 2 or method == "centred":
-        for k in range(m):
-            i, j = max(k - 1, 0), min(k + 1, m - 1)  # one-sided at the ends
-            w[k, i] -= 1.0 / (lx[j] - lx[i])
-            w[k, j] += 1.0 / (lx[j] - lx[i])
-        return w
-    for k in range(m):
-        c = min(max(k, 1), m - 2)
-        s = [c - 1, c, c + 1]
-        x = lx[k]
-        for a in range(3):
-            others = [s[b] for b in range(3) if b != a]
-            xa = lx[s[a]]
-            denom = (xa - lx[others[0]]) * (xa - lx[others[1]])
-            # derivative of the Lagrange basis polynomial at x
-            w[k, s[a]] += ((x - lx[others[0]]) + (x - lx[others[1]])) / denom
-    return w
-
-
 def density_derivatives(
     tau: np.ndarray,
     p: np.ndarray,
@@ -782,7 +426,7 @@ def density_derivatives(
     tau = np.asarray(tau, dtype=float)
     order = np.argsort(tau)
     tau = tau[order]
-    w = _log_derivative_weights(np.log(tau), method)
+    w = log_derivative_weights(np.log(tau), method)
 
     def deriv(y, err):
         y = np.asarray(y, dtype=float)[order]

@@ -265,12 +265,12 @@ def log_derivative(
 ) -> tuple[np.ndarray, np.ndarray]:
     """d ln y / d ln tau along the tau grid, with its propagated error.
 
-    Uses :func:`ringsim.transport.density_derivatives` (the same local quadratic in
-    (ln tau, ln y) through each point and its neighbours as the datasets' ``beta`` and
-    ``Dp_Dtau``) on the points where y is finite and positive; the others, and every
-    point when fewer than ``min_points`` remain, are NaN.
+    :func:`ringsim.fitting.log_derivative` (the same local quadratic in (ln tau, ln y)
+    through each point and its neighbours as the datasets' ``beta`` and ``Dp_Dtau``) on
+    the points where y is finite and positive; the others, and every point when fewer
+    than ``min_points`` remain, are NaN.
     """
-    from ringsim.transport import density_derivatives
+    from ringsim.fitting import log_derivative as _log_derivative
 
     tau, y, err = (np.asarray(a, float) for a in (tau, y, err))
     err = np.where(np.isfinite(err), err, 0.0)
@@ -278,11 +278,7 @@ def log_derivative(
     ok = np.isfinite(tau) & (tau > 0) & np.isfinite(y) & (y > 0)
     if ok.sum() < max(min_points, 2):
         return out, out_err
-    idx = np.flatnonzero(ok)
-    res = density_derivatives(tau[idx], y[idx], y[idx], err[idx], err[idx])
-    order = np.argsort(tau[idx])
-    out[idx[order]] = res["beta"]
-    out_err[idx[order]] = res["beta_err"]
+    out[ok], out_err[ok] = _log_derivative(tau[ok], y[ok], err[ok])
     return out, out_err
 
 

@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from ringsim import __version__ as RINGSIM_VERSION
-from ringsim.combine import git_commit
+from ringsim.provenance import git_commit
 
 #: colours and markers per Omega_z/Omega (fixed, so every figure uses the same)
 OMEGAZ_STYLE = {

@@ -83,13 +83,11 @@ def ols_intercept(x, y, slope: float) -> float:
 
 
 def check_slope(name: str, x, y, stored: float, rtol: float = 1e-6) -> float:
-    """Refit the OLS slope of (x, y); warn on stderr when it differs from the stored one."""
-    x = np.asarray(x, float).ravel()
-    y = np.asarray(y, float).ravel()
-    ok = np.isfinite(x) & np.isfinite(y)
-    x, y = x[ok], y[ok]
-    xm = x - x.mean()
-    slope = float(np.sum(xm * (y - y.mean())) / np.sum(xm * xm))
+    """Refit the OLS slope of (x, y) (:func:`ringsim.fitting.linear_fit`); warn on stderr
+    when it differs from the stored one."""
+    from ringsim.fitting import linear_fit
+
+    slope = linear_fit(x, y)["slope"]
     if not math.isclose(slope, stored, rel_tol=rtol, abs_tol=1e-12):
         print(
             f"warning: refitted {name} slope {slope:.6g} differs from the stored {stored:.6g}",
@@ -109,11 +107,11 @@ def heat_profiles(ds: xr.Dataset) -> dict[str, np.ndarray] | None:
     """Per-block zone profiles of a heat run, recomputed from its raw sums.
 
     The blocks are the run's error blocks (``block_orbits`` after the relaxation, as in
-    ``ringsim heat``). Returns the :func:`ringsim.transport.time_averaged_profiles`
+    ``ringsim heat``). Returns the :func:`ringsim.reduce.time_averaged_profiles`
     dict (arrays (n_blocks, n_zones)) plus ``dTdx``, or None when the file has no raw
     sums or fewer than two blocks.
     """
-    from ringsim.transport import periodic_derivative, time_averaged_profiles
+    from ringsim.reduce import periodic_derivative, time_averaged_profiles
 
     cfg = run_config(ds)
     run = cfg.get("run", {})

@@ -17,12 +17,13 @@ written only where every column is finite (the stability matrix needs all of the
 from __future__ import annotations
 
 import math
-import os
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
+
+from ringsim.theory import table  # noqa: E402
 
 #: (CSV column, dataset group, variable) in the order of the published Table I
 COLUMNS = [
@@ -101,30 +102,23 @@ def main(argv: list[str] | None = None) -> int:
     }
     prov = Provenance(args, list(groups.values()))
     rows = coefficient_rows(groups, args.zeta_variant)
-    header = [
-        "# ringsim coefficient table in the layout of Salo, Schmidt & Spahn (2001) Table I",
-        "# (input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
-        "# nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
-        "# unit mass. Every quantity has an _err column (standard error).",
-        "# Dp_Dtau is at constant T (steady-state derivative - Dp_DT dlnT/dlntau, the kind",
-        "# of the published column; Dp_Dtau_total is the uncorrected one); beta is the",
-        "# derivative along the steady states, as in the paper.",
-        f"# zeta: the {args.zeta_variant} fit of ringsim bulk",
-        *(f"# {line}" for line in prov.lines()),
+    comments = [
+        "ringsim coefficient table in the layout of Salo, Schmidt & Spahn (2001) Table I",
+        "(input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
+        "nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
+        "unit mass. Every quantity has an _err column (standard error).",
+        "Dp_Dtau is at constant T (steady-state derivative - Dp_DT dlnT/dlntau, the kind",
+        "of the published column; Dp_Dtau_total is the uncorrected one); beta is the",
+        "derivative along the steady states, as in the paper.",
+        f"zeta: the {args.zeta_variant} fit of ringsim bulk",
+        *prov.lines(),
     ]
     columns = ["omegaz_over_omega", "tau"]
     for column, _, _ in COLUMNS:
         columns += [column, f"{column}_err"]
     columns += ["Dp_Dtau_total", "Dp_Dtau_total_err"]
     out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    with open(tmp, "w") as fh:
-        fh.write("\n".join(header) + "\n")
-        fh.write(",".join(columns) + "\n")
-        for row in rows:
-            fh.write(",".join(f"{row[c]:.6g}" for c in columns) + "\n")
-    os.replace(tmp, out)
+    table.write_table(out, rows, columns, comments)
     points = sorted({(r["omegaz_over_omega"], r["tau"]) for r in rows})
     print(f"wrote {out}: {len(rows)} rows {points}")
     if not rows:

@@ -81,7 +81,7 @@ def example_interval(ds, used: np.ndarray) -> int:
 def smoothed_regressor(ds) -> np.ndarray | None:
     """-tau Delta with du_x low-passed as in the ``zeta*_smoothed`` fit, or None."""
     try:
-        from ringsim.transport import lowpass_profile, periodic_derivative
+        from ringsim.reduce import lowpass_profile, periodic_derivative
     except ImportError:  # pragma: no cover
         return None
     dx = float(ds.attrs["lx"]) / ds.sizes["zone"]

@@ -43,7 +43,8 @@ from ringsim.experiments.common import (
     runner_options,
 )
 from ringsim.io import read_netcdf
-from ringsim.transport import fit_bulk_viscosity, steady_pressure_relation, zone_profiles
+from ringsim.reduce import zone_profiles
+from ringsim.transport import fit_bulk_viscosity, steady_pressure_relation
 
 DEFAULT_AMPLITUDE = 2.0
 DEFAULT_KICK_EVERY = 5.0

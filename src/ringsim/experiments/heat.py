@@ -4,7 +4,7 @@
 ``v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)]`` (law ``bridges_x``, ``--amplitude`` A_eps,
 default 0.2).  After the relaxation the zone profiles of tau, T, q_local, q_nonlocal,
 du_y, P_xy and Gamma_sim are time-averaged (ratios of sums; both heat fluxes in the frame
-of the zone's mean flow, see :func:`ringsim.transport.zone_profiles`) and kappa, kappa_local,
+of the zone's mean flow, see :func:`ringsim.reduce.zone_profiles`) and kappa, kappa_local,
 kappa_nonlocal are fitted to q = -kappa tau d_x T with d_x T from periodic centred
 differences (:func:`ringsim.transport.fit_heat_conductivity`); the errors are the
 standard errors of the same fits made on consecutive blocks of ``--block-orbits``.
@@ -42,7 +42,8 @@ from ringsim.experiments.common import (
     runner_options,
 )
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ
-from ringsim.transport import fit_heat_conductivity, periodic_derivative, time_averaged_profiles
+from ringsim.reduce import periodic_derivative, time_averaged_profiles
+from ringsim.transport import fit_heat_conductivity
 
 DEFAULT_AMPLITUDE = 0.2
 DEFAULT_BLOCK_ORBITS = 2.0

@@ -56,7 +56,7 @@ from ringsim.experiments.common import (
     run_diagnostics,
     runner_options,
 )
-from ringsim.measure import block_quantities
+from ringsim.reduce import box_values
 from ringsim.transport import fit_temperature_derivatives, relaxation_samples
 
 DEFAULT_FACTORS = tuple(float(f) for f in np.round(np.linspace(0.5, 2.0, 11), 6))
@@ -182,7 +182,7 @@ def run_tderiv(
     # per-interval quantities over the unperturbed segment: the zone means of a single
     # interval carry sampling noise whose energy is removed from T, so T_st must be
     # measured on the same interval length as the relaxation data.
-    per = block_quantities(loc, coll, n, tau, dt, about_zone_means=True)
+    per = box_values(loc, coll, n, tau, dt, about_zone_means=True)
     seg = slice(n_relax, n_relax + n_steady)
     block = max(1, min(cfg.intervals_per_orbit, n_steady // 2))
     nb = n_steady // block
