@@ -418,3 +418,33 @@ def test_fig04b_units_and_symbols_in_mathtext():
 def test_onset_and_betacr_symbols_in_mathtext(betacr_fig):
     assert_symbols_in_mathtext(betacr_fig[0])
     assert_symbols_in_mathtext(load_script("onset").figure({3.6: survey_runs()}))
+
+
+def test_betacr_bands_are_drawn_around_the_own_theory_curves():
+    """With sampled own coefficients the tau panel shades a band per theory variant; the
+    band's data are the sampled predictions' 16th-84th percentiles, and with the errors
+    of the published table taken as 5 % the central curve lies inside the band."""
+    from dataclasses import replace
+
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    from ringsim.theory import uncertainty
+
+    betacr = load_script("betacr")
+    ov = load_script("_overstability")
+    runs = survey_runs()
+    table = linear.load_coefficients(PUBLISHED, 3.6)
+    names = ("p", "T", "nu", "zeta", "kappa", "Dp_Dtau", "beta", "Dp_DT", "Dnu_DT", "E_T")
+    errors = [replace(r, **{f: 0.05 * abs(getattr(r, f)) for f in names}) for r in table]
+    samples = uncertainty.sample_tables(table, errors, 12, seed=4)
+    info = {"lx": LX, "kmax": KMAX, "bracket": ov.onset_bracket(runs), "samples": samples}
+    fig, _ = betacr.figure({3.6: runs}, {3.6: info}, {3.6: {"own": table, "published": table}})
+    ax = fig.axes[1]
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    assert len(bands) >= 3  # (i)-(iii); the runs' bracket is a patch, not a collection
+    grid, lo, hi = betacr.tau_curve_band(samples, LX, KMAX, False, False)
+    central = betacr.theory_vs_tau(table, LX, KMAX, False, False, n=grid.size)[1]
+    inside = np.isfinite(lo) & (lo <= central + 1e-12) & (central <= hi + 1e-12)
+    assert inside.mean() > 0.8
+    plt.close(fig)

@@ -131,3 +131,81 @@ def test_smooth_interpolation_keeps_the_rows_and_bounds() -> None:
         assert getattr(s, name) == pytest.approx(getattr(lin, name), rel=0.2)
     with pytest.raises(ValueError, match="outside"):
         smooth_interpolate(rows, rows[-1].tau * 1.5)
+
+
+# --------------------------------------------------------------------------- uncertainty
+def _with_errors(rows, rel: float, fields=None):
+    from dataclasses import replace
+
+    names = fields or ("p", "T", "nu", "zeta", "kappa", "Dp_Dtau", "beta", "Dp_DT", "Dnu_DT", "E_T")
+    zero = {
+        f: 0.0
+        for f in ("p", "T", "nu", "zeta", "kappa", "Dp_Dtau", "beta", "Dp_DT", "Dnu_DT", "E_T")
+    }
+    return [replace(r, **{**zero, **{f: rel * abs(getattr(r, f)) for f in names}}) for r in rows]
+
+
+def test_no_errors_no_band() -> None:
+    from ringsim.theory import linear, uncertainty
+
+    rows = table.load_coefficients(PUBLISHED, 3.6)
+    samples = uncertainty.sample_tables(rows, table.load_errors(PUBLISHED, 3.6), 5, seed=1)
+    assert all(s == rows for s in samples)
+    res = uncertainty.critical_tau_band(samples, n_tau=11, n_grid=40)
+    central = linear.critical_tau(rows, n_tau=11, n_grid=40)
+    assert res["tau_low"] == pytest.approx(central["tau"]) == res["tau_high"]
+
+
+def test_sampled_coefficients_have_the_measured_spread() -> None:
+    from ringsim.theory import uncertainty
+
+    rows = table.load_coefficients(PUBLISHED, 3.6)
+    errs = _with_errors(rows, 0.02)
+    samples = uncertainty.sample_tables(rows, errs, 2000, seed=3)
+    nu = np.array([s[2].nu for s in samples])
+    assert nu.mean() == pytest.approx(rows[2].nu, rel=2e-3)
+    assert nu.std() == pytest.approx(0.02 * rows[2].nu, rel=0.1)
+    # the same seed gives the same tables
+    assert uncertainty.sample_tables(rows, errs, 3, seed=3) == samples[:3]
+
+
+def test_long_wave_beta_cr_band_matches_the_formula() -> None:
+    """Isothermal long-wave limit beta_cr = zeta/(3 nu) - 2/9 is linear in zeta: with an
+    error on zeta alone its band is beta_cr +- sigma_zeta / (3 nu)."""
+    from ringsim.theory import linear, uncertainty
+
+    rows = table.load_coefficients(PUBLISHED, 3.6)
+    errs = _with_errors(rows, 0.05, ("zeta",))
+    samples = uncertainty.sample_tables(rows, errs, 4000, seed=7)
+    res = uncertainty.prediction_band(
+        samples, [rows[2].tau], lambda c: linear.beta_cr_long_wave_iso(c.zeta, c.nu)
+    )
+    half = 0.05 * rows[2].zeta / (3 * rows[2].nu)
+    centre = linear.beta_cr_long_wave_iso(rows[2].zeta, rows[2].nu)
+    assert res["low"][0] == pytest.approx(centre - half, abs=0.1 * half)
+    assert res["high"][0] == pytest.approx(centre + half, abs=0.1 * half)
+
+
+def test_critical_tau_band_widens_with_the_errors() -> None:
+    from ringsim.theory import linear, uncertainty
+
+    rows = table.load_coefficients(PUBLISHED, 3.6)
+    opts = {"n_tau": 11, "n_grid": 40, "lambda_max": 310.0, "smooth": True}
+    central = linear.critical_tau(rows, **opts)["tau"]
+    widths = []
+    for rel in (0.01, 0.05):
+        samples = uncertainty.sample_tables(rows, _with_errors(rows, rel), 30, seed=2)
+        res = uncertainty.critical_tau_band(samples, **opts)
+        assert res["tau_low"] <= central <= res["tau_high"]
+        widths.append(res["tau_high"] - res["tau_low"])
+    assert 0 < widths[0] < widths[1]
+
+
+def test_smooth_critical_tau_is_close_to_the_linear_one() -> None:
+    from ringsim.theory import linear
+
+    rows = table.load_coefficients(PUBLISHED, 3.6)
+    lin = linear.critical_tau(rows, n_tau=21, n_grid=60, lambda_max=310.0)
+    smo = linear.critical_tau(rows, n_tau=21, n_grid=60, lambda_max=310.0, smooth=True)
+    assert smo["status"] == lin["status"] == "crossing"
+    assert smo["tau"] == pytest.approx(lin["tau"], rel=0.1)

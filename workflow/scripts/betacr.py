@@ -69,7 +69,7 @@ from _overstability import (  # noqa: E402
     write_text,
 )
 
-from ringsim.theory import linear  # noqa: E402
+from ringsim.theory import linear, uncertainty  # noqa: E402
 
 SOURCES = [("own", "ringsim coefficients"), ("published", "SSS01 Table I")]
 
@@ -103,13 +103,11 @@ def analyse_group(omegaz, runs, tables, steady):
         if table is None:
             continue
         for key, label, iso, zen in VARIANTS:
-            res = linear.critical_tau(
-                table, iso, zen, lambda_min=lam_min, lambda_max=lam_max, n_tau=41, n_grid=120
-            )
+            res = linear.critical_tau(table, iso, zen, **critical_options(lam_min, lam_max))
             # long-wave (k -> 0) beta_cr with the other coefficients at tau_cr (or at the
             # low end of the table when there is no crossing)
             at = res["tau"] if np.isfinite(res["tau"]) else min(r.tau for r in table)
-            c = linear.interpolate(table, at)
+            c = linear.smooth_interpolate(table, at)
             if iso:
                 beta_lw = linear.beta_cr_long_wave_iso(c.nu if zen else c.zeta, c.nu)
             else:
@@ -176,10 +174,10 @@ def analyse_group(omegaz, runs, tables, steady):
         for source, table in tables.items():
             for key, _, iso, zen in VARIANTS[:2]:
                 other = fastest_box_mode(
-                    box_modes(table, tau, lx, kmax, iso, zen) if table else None
+                    box_modes(table, tau, lx, kmax, iso, zen, smooth=True) if table else None
                 )
                 row[f"{source}_{key}_growth"] = other["growth"]
-            pred = fastest_box_mode(box_modes(table, tau, lx, kmax) if table else None)
+            pred = fastest_box_mode(box_modes(table, tau, lx, kmax, smooth=True) if table else None)
             row[f"{source}_growth"] = pred["growth"]
             row[f"{source}_wavelength"] = pred["wavelength"]
             row[f"{source}_frequency"] = pred["frequency"]
@@ -205,6 +203,11 @@ CSV_COLUMNS = [
     "beta_low",
     "beta_high",
     "beta_longwave",
+    "tau_band_low",
+    "tau_band_high",
+    "beta_band_low",
+    "beta_band_high",
+    "crossing_fraction",
     "wavelength",
     "growth_rate",
     "frequency",
@@ -220,6 +223,8 @@ CSV_COLUMNS = [
     "own_i_growth",
     "own_ii_growth",
     "own_growth",
+    "own_growth_low",
+    "own_growth_high",
     "own_wavelength",
     "own_frequency",
     "own_agrees",
@@ -262,13 +267,13 @@ def _tau_text(row) -> str:
         return f"> {hi} (stable over the table range)"
     if row["status"] == "restabilises":
         return f"restabilises in {lo}-{hi}"
-    return fmt_num(row["tau"], 3)
+    return fmt_num(row["tau"], 3) + band_text(row, "tau")
 
 
 def _beta_text(row) -> str:
     if row["method"] == "iv" and np.isfinite(row.get("beta_low", math.nan)):
         return f"{fmt_num(row['beta_low'], 2)}-{fmt_num(row['beta_high'], 2)}"
-    return fmt_num(row["beta"], 3)
+    return fmt_num(row["beta"], 3) + band_text(row, "beta")
 
 
 def tables(critical, survey):
@@ -276,8 +281,8 @@ def tables(critical, survey):
         "Omega_z/Omega",
         "method",
         "coefficients",
-        "tau_cr",
-        "beta_cr",
+        "tau_cr [68 % band]",
+        "beta_cr [68 % band]",
         "long-wave beta_cr",
         "lambda of the onset mode [r]",
         "its frequency [Omega]",
@@ -304,7 +309,7 @@ def tables(critical, survey):
         "run: fastest k (lambda)",
         "run: its rate [Omega]",
         "(iii) own: fastest (lambda)",
-        "(iii) own: rate",
+        "(iii) own: rate [68 % band]",
         "agree",
         "(iii) SSS01: rate (lambda)",
         "agree",
@@ -323,7 +328,7 @@ def tables(critical, survey):
                 f"{r['run_k']} ({r['run_wavelength']:.0f} r)",
                 fmt_err(r["run_rate"], r["run_rate_err"]),
                 own_lam,
-                fmt_num(r.get("own_growth", math.nan), 2, signed=True),
+                fmt_num(r.get("own_growth", math.nan), 2, signed=True) + growth_band_text(r),
                 _agree(r.get("own_agrees", math.nan)),
                 f"{fmt_num(pub, 2, signed=True)} ({fmt_num(r.get('published_wavelength'), 3)})",
                 _agree(r.get("published_agrees", math.nan)),
@@ -348,11 +353,11 @@ CAPTION = (
     "Lines: linear hydrodynamic theory ((iii) with every measured coefficient), growth "
     "rate of the fastest box mode "
     r"$\lambda = L_x/k$ ($k = 1, \ldots, k_{\max}$), with the coefficients interpolated "
-    r"smoothly in $\tau$ (monotone cubic in $\ln\tau$; kinks only where the fastest $k$ "
-    "changes); ringsim = this project's coefficients, SSS01 = the published Table I of "
-    "Salo et al. (2001). The tabulated $\\tau_{\\rm cr}$ (betacr.md) interpolate the coefficients "
-    "linearly in $\\tau$, so the curves can cross zero at a slightly different $\\tau$: the "
-    "difference measures the interpolation uncertainty between the table rows.",
+    r"smoothly in $\tau$ (monotone cubic in $\ln\tau$, as for the tabulated $\tau_{\rm cr}$; "
+    "kinks only where the fastest $k$ changes); ringsim = this project's coefficients, "
+    "SSS01 = the published Table I of Salo et al. (2001). Shaded: the central 68 % of the "
+    "ringsim curves with every coefficient (and its $\\tau$-derivatives) sampled within its "
+    "standard error (the published table has no errors).",
     r"Points: measured in the large-box runs, growth rate of the fastest $|A_k|$ (squares; "
     r"filled: growing by the onset criterion) and of rms $v_x$ (circles; the onset "
     "criterion). They are fitted over a finite window of a noisy run and are NOT the same "
@@ -377,6 +382,99 @@ def theory_vs_tau(table, lx: float, kmax: int, iso: bool, zen: bool, n: int = N_
     return grid, growth
 
 
+# --------------------------------------------------------------------------- uncertainty bands
+#: tau points of the band curves (each point costs one prediction per sampled table)
+N_TAU_BAND = 61
+BAND_ALPHA = 0.18
+
+
+def critical_options(lam_min: float, lam_max: float) -> dict:
+    """Options of every tau_cr of the comparison: the box's wavelengths, smooth in tau."""
+    return {
+        "lambda_min": lam_min,
+        "lambda_max": lam_max,
+        "n_tau": 41,
+        "n_grid": 120,
+        "smooth": True,
+    }
+
+
+def band_samples(path, omegaz: float, table, n_samples: int, seed: int):
+    """Sampled own tables (coefficients within their errors), None without a table."""
+    if not table or n_samples < 1:
+        return None
+    errors = linear.load_errors(path, omegaz)
+    return uncertainty.sample_tables(table, errors, n_samples, seed)
+
+
+def add_bands(critical, survey, samples, lam_min: float, lam_max: float, lx: float, kmax: int):
+    """68 % bands of the own predictions: tau_cr and beta_cr of (i)-(iii), and the
+    fastest-box-mode growth rate of (iii) at every surveyed tau (in place)."""
+    if not samples:
+        return
+    for row in critical:
+        if row["source"] != "own" or row["method"] == "iv":
+            continue
+        _, _, iso, zen = next(v for v in VARIANTS if v[0] == row["method"])
+        res = uncertainty.critical_tau_band(
+            samples, isothermal=iso, zeta_equals_nu=zen, **critical_options(lam_min, lam_max)
+        )
+        row.update(
+            tau_band_low=res["tau_low"],
+            tau_band_high=res["tau_high"],
+            beta_band_low=res["beta_low"],
+            beta_band_high=res["beta_high"],
+            crossing_fraction=res["crossing_fraction"],
+        )
+    for row in survey:
+        res = box_growth_band(samples, [row["tau"]], lx, kmax, False, False)
+        row["own_growth_low"], row["own_growth_high"] = float(res["low"][0]), float(res["high"][0])
+
+
+def box_growth_band(samples, taus, lx: float, kmax: int, iso: bool, zen: bool):
+    """Band of the fastest box mode's growth rate along tau (realised taus clamped)."""
+    k = 2.0 * np.pi * np.arange(1, kmax + 1) / lx
+    table = samples[0]
+    taus = [clamp_tau(table, float(t)) for t in taus]
+
+    def fastest(c):
+        return float(np.max(linear.growth_rate(c, k, iso, zen)[0]))
+
+    return uncertainty.prediction_band(samples, taus, fastest)
+
+
+def tau_curve_band(samples, lx: float, kmax: int, iso: bool, zen: bool, n: int = N_TAU_BAND):
+    """(tau, low, high) of the fastest box mode's growth rate over the table's tau range."""
+    lo, hi = min(r.tau for r in samples[0]), max(r.tau for r in samples[0])
+    res = box_growth_band(samples, np.geomspace(lo, hi, n), lx, kmax, iso, zen)
+    return res["tau"], res["low"], res["high"]
+
+
+def band_text(row, key: str) -> str:
+    """' [low, high]' of a tau_cr or beta_cr band ('' without one)."""
+    lo, hi = row.get(f"{key}_band_low", math.nan), row.get(f"{key}_band_high", math.nan)
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return ""
+    share = row.get("crossing_fraction", 1.0)
+    note = f"; onset in {100 * share:.0f} % of samples" if share < 0.995 else ""
+    return f" [{fmt_num(lo, 3)}, {fmt_num(hi, 3)}{note}]"
+
+
+def growth_band_text(row) -> str:
+    lo, hi = row.get("own_growth_low", math.nan), row.get("own_growth_high", math.nan)
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return ""
+    return f" [{fmt_num(lo, 2, signed=True)}, {fmt_num(hi, 2, signed=True)}]"
+
+
+def draw_band(ax, samples, lx: float, kmax: int, iso: bool, zen: bool, colour) -> None:
+    """Shade the 68 % band of a theory curve (own coefficients) in a tau panel."""
+    grid, lo, hi = tau_curve_band(samples, lx, kmax, iso, zen)
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    ax.fill_between(grid[ok], lo[ok], hi[ok], color=colour, alpha=BAND_ALPHA, lw=0, zorder=1)
+
+
+# --------------------------------------------------------------------------- figure
 def _wavelength_panel(ax, runs, table, name, lx, kmax, letter, omegaz):
     """Growth rate against wavelength at the surveyed tau: theory (iii) lines, run points."""
     import matplotlib.pyplot as plt
@@ -464,6 +562,8 @@ def _tau_panel(ax, runs, tables_oz, info, letter, omegaz):
             if not t:
                 continue
             grid, g = theory_vs_tau(t, lx, kmax, iso, zen)
+            if src == "own" and info.get("samples"):
+                draw_band(ax, info["samples"], lx, kmax, iso, zen, THEORY_COLOUR[key])
             ax.plot(
                 grid,
                 g,
@@ -618,6 +718,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out-md", required=True)
     parser.add_argument("--out-tex", required=True)
     parser.add_argument("--out", action="append", required=True, help="figure file(s)")
+    parser.add_argument(
+        "--band-samples",
+        type=int,
+        default=uncertainty.N_SAMPLES,
+        help="sampled coefficient tables of the 68 %% bands (0: no bands; default: %(default)s)",
+    )
+    parser.add_argument(
+        "--band-seed", type=int, default=1, help="seed of the sampling (default: %(default)s)"
+    )
     args = parser.parse_args(argv)
     analyses = load_analyses(args.inputs)
     steady = load_steady(args.steady)
@@ -634,6 +743,12 @@ def main(argv: list[str] | None = None) -> int:
         }
         tables_by_oz[omegaz] = tabs
         c, s, info = analyse_group(omegaz, runs, tabs, steady)
+        info["samples"] = band_samples(
+            args.coefficients, omegaz, tabs["own"], args.band_samples, args.band_seed
+        )
+        add_bands(
+            c, s, info["samples"], info["lx"] / info["kmax"], info["lx"], info["lx"], info["kmax"]
+        )
         critical += c
         survey += s
         results[omegaz] = info
@@ -641,7 +756,10 @@ def main(argv: list[str] | None = None) -> int:
     (h1, r1), (h2, r2) = tables(critical, survey)
     notes = (
         "tau_cr: where the largest growth rate over the box wavelengths L_x/kmax..L_x "
-        "first becomes positive (ringsim.theory.linear.critical_tau); runs: onset criterion of "
+        "first becomes positive (ringsim.theory.linear.critical_tau, coefficients "
+        "interpolated smoothly in tau); [68 % band]: the central 68 % over tables with every "
+        "own coefficient sampled within its standard error (ringsim.theory.uncertainty; "
+        f"{args.band_samples} samples, seed {args.band_seed}); runs: onset criterion of "
         "ringsim onset (rms v_x growing by > 3 standard errors and by > 5 % over the "
         "second half); "
         "run rates: fastest |A_k| in the early window (5-50 orbits after the seed) for runs "

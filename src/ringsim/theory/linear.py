@@ -25,7 +25,7 @@ Units throughout: length r (particle radius), time 1/Ω, so Ω = 1; T and p in (
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -62,6 +62,7 @@ __all__ = [
     "most_unstable",
     "self_gravity_term",
     "smooth_interpolate",
+    "smooth_interpolator",
     "stability_matrix",
 ]
 
@@ -127,33 +128,46 @@ def interpolate(table: Sequence[Coefficients], tau: float) -> Coefficients:
     return Coefficients(tau=tau, **values)
 
 
-def smooth_interpolate(table: Sequence[Coefficients], tau: float) -> Coefficients:
-    """Coefficients at ``tau``, smooth in τ: monotone cubic (PCHIP) in ln τ.
+def smooth_interpolator(table: Sequence[Coefficients]) -> Callable[[float], Coefficients]:
+    """Coefficients as a smooth function of τ: monotone cubic (PCHIP) in ln τ.
 
     Each field is interpolated against ln τ through the table rows, as ln of the value
     where the column is positive in every row (p, T, ν, ζ, κ, ...), as the value itself
     otherwise (log-derivatives that change sign). PCHIP keeps the rows' values, does not
     overshoot between them and has a continuous first derivative, so curves against τ
-    have no kinks at the table rows (unlike the linear :func:`interpolate`). No
-    extrapolation: ValueError outside the table's τ range.
+    have no kinks at the table rows (unlike the linear :func:`interpolate`). The
+    interpolants are built once; the returned function raises ValueError outside the
+    table's τ range (no extrapolation).
     """
     from scipy.interpolate import PchipInterpolator
 
     rows = sorted(table, key=_tau)
     if len(rows) < 2:
         raise ValueError("smooth interpolation needs at least two coefficient rows")
-    tau = _tau_range(rows, tau)
     x = np.log([r.tau for r in rows])
-    values = {}
+    curves: dict[str, tuple[Any, bool]] = {}
     for name in _COEFF_FIELDS:
         if name == "tau":
             continue
         y = np.array([getattr(r, name) for r in rows], float)
-        if np.all(y > 0):
-            values[name] = float(np.exp(PchipInterpolator(x, np.log(y))(math.log(tau))))
-        else:
-            values[name] = float(PchipInterpolator(x, y)(math.log(tau)))
-    return Coefficients(tau=tau, **values)
+        positive = bool(np.all(y > 0))
+        curves[name] = (PchipInterpolator(x, np.log(y) if positive else y), positive)
+
+    def at(tau: float) -> Coefficients:
+        tau = _tau_range(rows, tau)
+        lt = math.log(tau)
+        values = {
+            name: float(np.exp(f(lt))) if positive else float(f(lt))
+            for name, (f, positive) in curves.items()
+        }
+        return Coefficients(tau=tau, **values)
+
+    return at
+
+
+def smooth_interpolate(table: Sequence[Coefficients], tau: float) -> Coefficients:
+    """Coefficients at ``tau`` from :func:`smooth_interpolator` (PCHIP in ln τ)."""
+    return smooth_interpolator(table)(tau)
 
 
 # --------------------------------------------------------------------------------------
@@ -431,6 +445,7 @@ def critical_tau(
     lambda_max: float = LAMBDA_MAX_DEFAULT,
     n_tau: int = 41,
     n_grid: int = 200,
+    smooth: bool = False,
 ) -> dict[str, Any]:
     """Onset optical depth: where the maximum growth rate first crosses zero upwards.
 
@@ -458,6 +473,9 @@ def critical_tau(
         Number of uniformly spaced τ samples used to bracket the crossing.
     n_grid : int, optional
         λ grid size passed to :func:`most_unstable`.
+    smooth : bool, optional
+        Interpolate the table smoothly in τ (:func:`smooth_interpolator`) instead of
+        linearly (:func:`interpolate`, the default).
 
     Returns
     -------
@@ -477,10 +495,11 @@ def critical_tau(
         raise ValueError("critical_tau needs at least two table rows")
     lo, hi = rows[0].tau, rows[-1].tau
     taus = np.unique(np.concatenate([np.linspace(lo, hi, n_tau), [r.tau for r in rows]]))
+    coefficients_at = smooth_interpolator(rows) if smooth else lambda t: interpolate(rows, t)
 
     def fmax(t: float) -> float:
         return most_unstable(
-            interpolate(rows, t), isothermal, zeta_equals_nu, lambda_min, lambda_max, n_grid
+            coefficients_at(t), isothermal, zeta_equals_nu, lambda_min, lambda_max, n_grid
         )["growth_rate"]
 
     g = np.array([fmax(t) for t in taus])
@@ -507,7 +526,7 @@ def critical_tau(
     }
     if up:
         t_cr = up[0]
-        c = interpolate(rows, t_cr)
+        c = coefficients_at(t_cr)
         mu = most_unstable(c, isothermal, zeta_equals_nu, lambda_min, lambda_max, n_grid)
         result.update(
             tau=t_cr,
