@@ -47,6 +47,11 @@ examples:
   heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
+# Analysis choices of the products (no simulation depends on them).
+analysis:
+  zeta_variant: smoothed          # bulk viscosity: smoothed (the estimate) or plain
+  betacr_band: {samples: 40, seed: 1}   # beta_cr bands: coefficient tables sampled within their errors
+
 overstability:
   ly: 12
   relax: 1

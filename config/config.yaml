@@ -57,6 +57,11 @@ examples:
   heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
+# Analysis choices of the products (no simulation depends on them).
+analysis:
+  zeta_variant: smoothed          # bulk viscosity: smoothed (the estimate) or plain
+  betacr_band: {samples: 200, seed: 1}   # beta_cr bands: coefficient tables sampled within their errors
+
 # Large-box overstability runs (docs §6.1) and the beta_cr comparison (docs §7).
 overstability:
   ly: 20

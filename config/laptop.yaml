@@ -55,6 +55,11 @@ examples:
   heat: {omegaz: 3.6, tau: 0.5}
   tderiv: {omegaz: 3.6, tau: 1.0}
 
+# Analysis choices of the products (no simulation depends on them).
+analysis:
+  zeta_variant: smoothed          # bulk viscosity: smoothed (the estimate) or plain
+  betacr_band: {samples: 100, seed: 1}   # beta_cr bands: coefficient tables sampled within their errors
+
 # Large boxes (docs §6.1), L_y = 20 r (the paper's self-gravity boxes are wider).
 overstability:
   ly: 20

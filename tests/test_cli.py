@@ -132,3 +132,34 @@ def test_unknown_law_is_rejected(tmp_path, capsys):
         main(["steady", "--law", "foo", "--out", str(tmp_path / "x.nc")])
     assert exc.value.code == 2
     assert "invalid choice: 'foo'" in capsys.readouterr().err
+
+
+def test_every_option_shows_its_parser_default_once():
+    """One source of defaults: each option's help states the default at most once, and
+    where the help does not describe it in words, the formatter states the parser's."""
+    import argparse
+    import re
+
+    from ringsim import cli
+
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        formatter = p._get_formatter()
+        for action in p._actions:
+            if not action.option_strings or action.help in (None, argparse.SUPPRESS):
+                continue
+            text = " ".join(formatter._format_action(action).split())
+            assert len(re.findall(r"\(default", text)) <= 1, (name, text)
+            shown = action.default not in (None, argparse.SUPPRESS) and action.nargs != 0
+            if "default" not in action.help and shown and not action.required:
+                # no hand-written default: the formatter states the parser's
+                assert f"(default: {action.default})" in text, (name, text)
+
+
+def test_frames_per_orbit_default_is_one_constant():
+    from ringsim import cli
+    from ringsim.experiments.common import DEFAULT_FRAMES_PER_ORBIT
+
+    args = cli.build_parser().parse_args(["steady", "--out", "x.nc"])
+    assert args.frames_per_orbit == DEFAULT_FRAMES_PER_ORBIT

@@ -97,6 +97,17 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
     assert blocks["T"].shape == (4, sim.cfg.n_zones)
 
 
+def test_zeta_variables_name_the_estimate_plainly_and_read_old_files():
+    new = ["zeta", "zeta_local", "zeta_nonlocal", "zeta_plain", "zeta_local_plain"]
+    old = ["zeta", "zeta_local", "zeta_nonlocal", "zeta_smoothed", "zeta_local_smoothed"]
+    assert tr.zeta_variables(new)["total"] == "zeta"
+    assert tr.zeta_variables(new, "plain")["local"] == "zeta_local_plain"
+    assert tr.zeta_variables(old)["local"] == "zeta_local_smoothed"
+    assert tr.zeta_variables(old, "plain")["total"] == "zeta"
+    with pytest.raises(ValueError, match="unknown zeta variant"):
+        tr.zeta_variables(new, "diluted")
+
+
 def test_periodic_derivative():
     f = np.sin(K * X)
     d = reduce.periodic_derivative(f, DX)
@@ -412,8 +423,12 @@ def test_bulk_experiment(tmp_path):
     assert ds.sizes["steady_tau"] == 3
     # Table I (tau = 0.5, Omega_z = 3.6): zeta = 6.65; the tiny box is noisy and the
     # plain zone fit is diluted by the zone noise (see fit_bulk_viscosity)
-    assert 2.0 < float(ds["zeta_smoothed"]) < 13.0
-    assert 0.5 < float(ds["zeta"]) < float(ds["zeta_smoothed"])
+    # zeta (the estimate) is the smoothed fit, zeta_plain the diluted zone-by-zone one
+    assert 2.0 < float(ds["zeta"]) < 13.0
+    assert 0.5 < float(ds["zeta_plain"]) < float(ds["zeta"])
+    assert "zeta_smoothed" not in ds and float(ds["zeta_local_plain_err"]) > 0
+    assert tr.zeta_variables(ds, "smoothed")["total"] == "zeta"
+    assert tr.zeta_variables(ds, "plain")["nonlocal"] == "zeta_nonlocal_plain"
     assert int(ds["overlap_count"]) == 0
     # p_c from a combined steady dataset instead of auxiliary runs
     steady = xr.Dataset(

@@ -23,6 +23,9 @@ from ringsim.fitting import linear_fit, log_derivative_weights, quadratic_interp
 from ringsim.reduce import lowpass_profile, periodic_derivative
 
 __all__ = [
+    "DEFAULT_ZETA_VARIANT",
+    "ZETA_VARIANTS",
+    "zeta_variables",
     "steady_pressure_relation",
     "fit_bulk_viscosity",
     "fit_heat_conductivity",
@@ -36,6 +39,40 @@ __all__ = [
 # ---------------------------------------------------------------------------------
 # bulk viscosity (docs §5.2)
 # ---------------------------------------------------------------------------------
+#: the two bulk-viscosity fits of ``ringsim bulk``: the product estimate (``smoothed``:
+#: the compression low-passed to the kicked harmonic) and the ``plain`` zone-by-zone fit,
+#: which zone noise in the compression dilutes in small boxes
+ZETA_VARIANTS: dict[str, str] = {
+    "smoothed": "fit with the compression low-passed to the fundamental mode (zone noise "
+    "dilutes the plain fit in small boxes)",
+    "plain": "plain fit of p - p_c = -tau zeta Delta over all zones and intervals",
+}
+#: the variant the products use unless told otherwise (the workflow: config analysis.zeta_variant)
+DEFAULT_ZETA_VARIANT = "smoothed"
+
+
+def zeta_variables(variables, variant: str = DEFAULT_ZETA_VARIANT) -> dict[str, str]:
+    """Names of the total/local/nonlocal bulk viscosity of ``variant`` in a bulk dataset.
+
+    ``variables`` is the dataset (or its variable names). The product estimate carries
+    the plain name: ``zeta``, ``zeta_local``, ``zeta_nonlocal`` are the smoothed fit and
+    ``zeta*_plain`` the plain one. Files written before that naming (``zeta`` the plain
+    fit, ``zeta*_smoothed`` the smoothed one; no ``zeta_plain``) are read by their own
+    names, so products rebuilt from old results are unchanged.
+    """
+    if variant not in ZETA_VARIANTS:
+        raise ValueError(f"unknown zeta variant {variant!r}; use one of {sorted(ZETA_VARIANTS)}")
+    names = set(variables)
+    legacy = "zeta_smoothed" in names and "zeta_plain" not in names
+    if variant == "smoothed":
+        suffix = "_smoothed" if legacy else ""
+    else:
+        suffix = "" if legacy else "_plain"
+    return {
+        c: f"zeta{'' if c == 'total' else '_' + c}{suffix}" for c in ("total", "local", "nonlocal")
+    }
+
+
 def steady_pressure_relation(
     taus: np.ndarray, p_local: np.ndarray, p_nonlocal: np.ndarray, log: bool = True
 ) -> tuple[Callable[[np.ndarray], np.ndarray], Callable[[np.ndarray], np.ndarray]]:

@@ -287,8 +287,12 @@ OS_ANALYSIS = "results/overstability/analysis/omegaz{oz}_tau{tau}_lx{lx}.nc"
 OS_ORBITS = {(oz, tau, lx): orbits for oz, tau, lx, orbits in _os_run_specs(config)}
 #: the project's own coefficient table (Table I layout), input of the stability analysis
 COEFFICIENTS = "results/stability/coefficients.csv"
-#: which bulk-viscosity fit the products use (see ringsim bulk: plain or smoothed)
-ZETA_VARIANT = "smoothed"
+#: analysis choices of the products (config key analysis; every key has a schema default)
+ANALYSIS = config.get("analysis") or {}
+#: which bulk-viscosity fit the products use (ringsim bulk: smoothed, the estimate, or plain)
+ZETA_VARIANT = ANALYSIS.get("zeta_variant", "smoothed")
+#: the beta_cr comparison's bands: sampled coefficient tables and their seed
+BETACR_BAND = {"samples": 100, "seed": 1, **(ANALYSIS.get("betacr_band") or {})}
 OS_SURVEYS = [
     (fmt(s["omegaz"]), [fmt(t) for t in s["tau"]], int(s["lx"])) for s in OVERSTABILITY["surveys"]
 ]

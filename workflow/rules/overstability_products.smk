@@ -86,13 +86,16 @@ rule fig03:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
+        band_samples=BETACR_BAND["samples"],
+        band_seed=BETACR_BAND["seed"],
     threads: res("paper", "threads")
     resources:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --coefficients {input.coefficients} --published {input.published} "
+        "{params.quality} --band-samples {params.band_samples} --band-seed {params.band_seed} "
+        "--coefficients {input.coefficients} --published {input.published} "
         "--out {output.pdf} --out {output.png} {input.analysis} > {log} 2>&1"
 
 
@@ -171,13 +174,16 @@ rule betacr:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
+        band_samples=BETACR_BAND["samples"],
+        band_seed=BETACR_BAND["seed"],
     threads: res("paper", "threads")
     resources:
         mem_mb=res("paper", "mem_mb"),
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --coefficients {input.coefficients} --published {input.published} "
+        "{params.quality} --band-samples {params.band_samples} --band-seed {params.band_seed} "
+        "--coefficients {input.coefficients} --published {input.published} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out {output.pdf} --out {output.png} {input.analyses} --steady {input.steady} "
         "> {log} 2>&1"

@@ -30,6 +30,7 @@ rule table1:
     log:
         "logs/paper/table1.log",
     params:
+        zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
@@ -43,7 +44,7 @@ rule table1:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --published {input.published} "
         "--omegaz {params.omegaz} --tau {params.tau} "
-        "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} "
+        "--zeta-variant {params.zeta} --bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out-comparison-csv {output.cmp_csv} --out-comparison-md {output.cmp_md} "
         "{input.steady} > {log} 2>&1"

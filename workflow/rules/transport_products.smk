@@ -135,6 +135,7 @@ rule fig13:
     log:
         "logs/paper/fig13.log",
     params:
+        zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
@@ -145,7 +146,7 @@ rule fig13:
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
-        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
+        "--zeta-variant {params.zeta} --bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule fig14:
@@ -163,6 +164,7 @@ rule fig14:
     log:
         "logs/paper/fig14.log",
     params:
+        zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
@@ -173,7 +175,7 @@ rule fig14:
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
-        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
+        "--zeta-variant {params.zeta} --bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule fig15:
@@ -246,6 +248,7 @@ rule fig17:
     log:
         "logs/paper/fig17.log",
     params:
+        zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
@@ -256,7 +259,7 @@ rule fig17:
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.pdf} --out {output.png} {input.steady} "
-        "--bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
+        "--zeta-variant {params.zeta} --bulk {input.bulk} --heat {input.heat} > {log} 2>&1"
 
 
 rule table2:
@@ -275,6 +278,7 @@ rule table2:
     log:
         "logs/paper/table2.log",
     params:
+        zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
         quality=PROVENANCE_QUALITY,
@@ -285,6 +289,6 @@ rule table2:
         runtime=runtime("paper"),
     shell:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --published {input.published} --tau {params.tau} "
+        "{params.quality} --published {input.published} --tau {params.tau} --zeta-variant {params.zeta} "
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} {input.data} "
         "> {log} 2>&1"

@@ -321,6 +321,32 @@ properties:
       heat: {$ref: "#/$defs/example_point"}
       tderiv: {$ref: "#/$defs/example_point"}
 
+  analysis:
+    type: object
+    description: >
+      analysis choices of the products (no simulation depends on them); every key has a
+      default
+    additionalProperties: false
+    default: {}
+    properties:
+      zeta_variant:
+        enum: [smoothed, plain]
+        default: smoothed
+        description: >
+          bulk-viscosity fit of the products (Tables I, II, the coefficient table, Figs.
+          13, 14, 17): smoothed (the estimate, compression low-passed to the kicked mode)
+          or plain (zone by zone, diluted by zone noise in small boxes)
+      betacr_band:
+        type: object
+        description: >
+          68 % bands of the beta_cr comparison: coefficient tables sampled within their
+          errors (0 samples: no bands)
+        additionalProperties: false
+        default: {}
+        properties:
+          samples: {type: integer, minimum: 0, maximum: 100000, default: 100}
+          seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
+
   overstability:
     type: object
     description: large-box overstability runs (docs §6.1) and the beta_cr comparison (docs §7)

@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from ringsim.theory import table
+from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS
 
 TAU_LABEL = r"optical depth $\tau$"
 WC_LABEL = r"impact frequency $w_c/\Omega$"
@@ -62,11 +63,11 @@ def add_dataset_options(
         )
         parser.add_argument(
             "--zeta-variant",
-            choices=["plain", "smoothed"],
-            default="smoothed",
-            help="bulk-viscosity fit plotted: 'smoothed' (compression low-passed to the "
-            "box's fundamental mode; zone noise dilutes the plain fit in small boxes) or "
-            "'plain' (default: smoothed)",
+            choices=sorted(ZETA_VARIANTS),
+            default=DEFAULT_ZETA_VARIANT,
+            help="bulk-viscosity fit plotted: 'smoothed' (the estimate: compression "
+            "low-passed to the box's fundamental mode; zone noise dilutes the plain fit in "
+            "small boxes) or 'plain' (default: %(default)s)",
         )
     if heat:
         parser.add_argument(
@@ -193,14 +194,12 @@ def steady_figure_main(description: str, name: str, build, argv=None) -> int:
 
 
 # --------------------------------------------------------------------------- data
-def zeta_names(variant: str) -> dict[str, str]:
-    """Dataset variable of the total/local/nonlocal bulk viscosity for the variant."""
-    suffix = "_smoothed" if variant == "smoothed" else ""
-    return {
-        "total": f"zeta{suffix}",
-        "local": f"zeta_local{suffix}",
-        "nonlocal": f"zeta_nonlocal{suffix}",
-    }
+def zeta_names(variant: str, bulk: xr.Dataset) -> dict[str, str]:
+    """Dataset variable of the total/local/nonlocal bulk viscosity for the variant
+    (:func:`ringsim.transport.zeta_variables`)."""
+    from ringsim.transport import zeta_variables
+
+    return zeta_variables(bulk, variant)
 
 
 def _pick(ds: xr.Dataset | None, names: Sequence[str]) -> xr.Dataset:

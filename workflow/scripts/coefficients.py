@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
 
 from ringsim.theory import table  # noqa: E402
+from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS, zeta_variables  # noqa: E402
 
 #: (CSV column, dataset group, variable) in the order of the published Table I
 COLUMNS = [
@@ -66,8 +67,8 @@ def coefficient_rows(groups: dict, zeta_variant: str) -> list[dict[str, float]]:
         for tau in grid.tau.values:
             row: dict[str, float] = {"omegaz_over_omega": float(omegaz), "tau": float(tau)}
             for column, group, name in COLUMNS:
-                if column == "zeta" and zeta_variant == "smoothed":
-                    name = "zeta_smoothed"
+                if column == "zeta":
+                    name = zeta_variables(groups["bulk"], zeta_variant)["total"]
                 v, e = _value(groups[group], name, float(omegaz), float(tau))
                 row[column], row[f"{column}_err"] = v, e
             # Dp_Dtau at constant T (the model's partial derivative; the published column
@@ -91,7 +92,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--bulk", nargs="+", required=True, help="combined bulk datasets")
     parser.add_argument("--heat", nargs="+", required=True, help="combined heat datasets")
     parser.add_argument("--tderiv", nargs="+", required=True, help="combined tderiv datasets")
-    parser.add_argument("--zeta-variant", choices=["plain", "smoothed"], default="smoothed")
+    parser.add_argument(
+        "--zeta-variant",
+        choices=sorted(ZETA_VARIANTS),
+        default=DEFAULT_ZETA_VARIANT,
+        help="bulk-viscosity fit of the zeta column (default: %(default)s)",
+    )
     parser.add_argument("--out", required=True, help="output CSV")
     args = parser.parse_args(argv)
     groups = {

@@ -18,7 +18,7 @@ pressure, right column: nonlocal pressure.
     grey scale; binned means as symbols): p - p_c against the fit regressor -tau Delta,
     with the run's least-squares line p - p_c = offset - tau zeta Delta (stored zeta and
     offset; solid). The dashed line is the diagnostic fit with du_x low-passed to the
-    kicked harmonic before differencing (stored ``zeta*_smoothed``, intercept recomputed
+    kicked harmonic before differencing (stored ``zeta*``, intercept recomputed
     from its own regressor), drawn on the same axes for comparison: it is largely free
     of the regression dilution of the plain fit by the noise of the zone means.
 
@@ -49,16 +49,21 @@ from _examples import (  # noqa: E402
     scalar,
 )
 
+from ringsim.transport import zeta_variables  # noqa: E402
+
 COMPONENTS = ("local", "nonlocal")
 COLOURS = {"local": "#1f77b4", "nonlocal": "#d62728"}
-#: harmonics kept by ringsim bulk in the ``zeta*_smoothed`` fit
+#: harmonics kept by ringsim bulk in the smoothed fit (its ``zeta*``)
 SMOOTH_MODES = 1
 
 
+def zeta_name(ds, comp: str, smoothed: bool = False) -> str:
+    """The run file's variable of one fit (:func:`ringsim.transport.zeta_variables`)."""
+    return zeta_variables(ds, "smoothed" if smoothed else "plain")[comp]
+
+
 def zeta_text(ds, comp: str, smoothed: bool = False) -> str:
-    name = "zeta" if comp == "total" else f"zeta_{comp}"
-    if smoothed:
-        name += "_smoothed"
+    name = zeta_name(ds, comp, smoothed)
     sub = "" if comp == "total" else rf"_{{\rm {comp}}}"
     return rf"$\zeta{sub} = {pm(scalar(ds, name), scalar(ds, name + '_err'))}\ r^2\Omega$"
 
@@ -79,7 +84,7 @@ def example_interval(ds, used: np.ndarray) -> int:
 
 
 def smoothed_regressor(ds) -> np.ndarray | None:
-    """-tau Delta with du_x low-passed as in the ``zeta*_smoothed`` fit, or None."""
+    """-tau Delta with du_x low-passed as in the smoothed ``zeta*`` fit, or None."""
     try:
         from ringsim.reduce import lowpass_profile, periodic_derivative
     except ImportError:  # pragma: no cover
@@ -138,9 +143,9 @@ def main(argv: list[str] | None = None) -> int:
         pc = np.asarray(ds[f"p_c_{comp}_zone"].values, float)
         dp = p - pc
         dp_all[comp] = dp
-        zeta = scalar(ds, f"zeta_{comp}")
+        zeta = scalar(ds, zeta_name(ds, comp))
         off = scalar(ds, f"offset_{comp}")
-        check_slope(f"zeta_{comp}", xfit[used], dp[used], zeta)
+        check_slope(zeta_name(ds, comp), xfit[used], dp[used], zeta)
         if not np.isfinite(off):
             off = ols_intercept(xfit[used], dp[used], zeta)
 
@@ -228,10 +233,10 @@ def main(argv: list[str] | None = None) -> int:
             label="fit: " + zeta_text(ds, comp),
             zorder=5,
         )
-        zs = scalar(ds, f"zeta_{comp}_smoothed")
+        zs = scalar(ds, zeta_name(ds, comp, smoothed=True))
         if np.isfinite(zs):
             if xs is not None:
-                check_slope(f"zeta_{comp}_smoothed", xs[used], dp[used], zs)
+                check_slope(zeta_name(ds, comp, smoothed=True), xs[used], dp[used], zs)
                 a_s = ols_intercept(xs[used], dp[used], zs)
             else:
                 a_s = ols_intercept(xx, yy, zs)

@@ -89,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     steady, bulk, heat = load_steady(args.inputs), load_steady(args.bulk), load_steady(args.heat)
     prov = Provenance(args, [steady, bulk, heat])
     add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = zeta_names(args.zeta_variant)
+    zn = zeta_names(args.zeta_variant, bulk)
     ds = gather(
         [
             (steady, ["nu", "nu_local", "nu_nonlocal"]),

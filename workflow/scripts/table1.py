@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
 
 from ringsim.theory import table  # noqa: E402
+from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS, zeta_variables  # noqa: E402
 
 #: (column, Markdown header, LaTeX header, units)
 COLUMNS = [
@@ -80,32 +81,21 @@ CRITERIA = {
     "E_T": ("relative", 25.0),
 }
 
-#: --zeta-variant: name -> (variable in the bulk datasets, description)
-ZETA_VARIANTS = {
-    "plain": ("zeta", "plain fit of p - p_c = -tau zeta Delta over all zones and intervals"),
-    "smoothed": (
-        "zeta_smoothed",
-        "fit with the compression low-passed to the fundamental mode (zone noise dilutes "
-        "the plain fit in small boxes)",
-    ),
-}
-DEFAULT_ZETA_VARIANT = "smoothed"
-
 
 def add_zeta_variant_option(parser) -> None:
     parser.add_argument(
         "--zeta-variant",
         choices=sorted(ZETA_VARIANTS),
         default=DEFAULT_ZETA_VARIANT,
-        help="which bulk-viscosity fit the zeta column shows: 'plain' (variable zeta) or "
-        "'smoothed' (zeta_smoothed, compression low-passed to the fundamental mode; "
-        f"default {DEFAULT_ZETA_VARIANT})",
+        help="which bulk-viscosity fit the zeta column shows: 'smoothed' (the estimate, "
+        "compression low-passed to the fundamental mode) or 'plain' (zone by zone; "
+        "default: %(default)s)",
     )
 
 
 def zeta_variable(ds, variant: str, where: str = "the bulk datasets") -> str:
     """Name of the zeta variable of ``variant`` in ``ds``; ValueError if it is missing."""
-    name = ZETA_VARIANTS[variant][0]
+    name = zeta_variables(ds, variant)["total"]
     if name not in ds:
         raise ValueError(
             f"{where} have no variable {name!r} (--zeta-variant {variant}); "
@@ -115,7 +105,7 @@ def zeta_variable(ds, variant: str, where: str = "the bulk datasets") -> str:
 
 
 def zeta_variant_note(variant: str) -> str:
-    return f"zeta: {variant} variant, {ZETA_VARIANTS[variant][1]}"
+    return f"zeta: {variant} variant, {ZETA_VARIANTS[variant]}"
 
 
 def criterion_text(q: str) -> str:

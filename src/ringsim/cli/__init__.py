@@ -49,6 +49,11 @@ def build_parser() -> argparse.ArgumentParser:
     for name in SUBCOMMAND_MODULES:
         # a subcommand module that fails to import is a broken installation: let it raise
         importlib.import_module(name).register(sub)
+    from ringsim.cli.formatting import HelpFormatter
+
+    for command in sub.choices.values():
+        # every default is shown once, from the parser (one source of defaults)
+        command.formatter_class = HelpFormatter
     return parser
 
 

@@ -10,13 +10,14 @@ the zone's instantaneous tau is interpolated (quadratic) from steady-state p_loc
 p_nonlocal(tau) relations: from ``--steady FILE.nc`` (a combined steady dataset with
 dimensions ``(omegaz, tau)``) or, without it, from short auxiliary steady runs at
 tau (1 - s), tau, tau (1 + s) made by the command itself (``--aux-spread`` s, default
-0.2).  zeta, zeta_local and zeta_nonlocal come from least-squares fits of
-p - p_c = -tau zeta Delta over all zones and intervals after the relaxation (see
+0.2).  The bulk viscosities come from least-squares fits of p - p_c = -tau zeta Delta
+over all zones and intervals after the relaxation (see
 :func:`ringsim.transport.fit_bulk_viscosity`); with three or more kicks the errors are
 jackknife errors over the kick cycles, otherwise OLS errors (too small: neighbouring
-points are correlated).  ``zeta*_smoothed`` repeat the fit with du_x low-passed to
-the lowest harmonics: in small boxes (few particles per zone) the noise of the zone
-means dilutes the plain fit (see :func:`ringsim.transport.fit_bulk_viscosity`).
+points are correlated).  The estimate, ``zeta``, ``zeta_local`` and ``zeta_nonlocal``,
+fits with du_x low-passed to the lowest harmonics; ``zeta*_plain`` fit the zone values
+as they are, which in small boxes (few particles per zone) the noise of the zone means
+dilutes (:func:`ringsim.transport.zeta_variables` names both, for old files too).
 """
 
 from __future__ import annotations
@@ -228,29 +229,27 @@ def run_bulk(
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw
     smoothed = fit(smooth_modes=SMOOTH_MODES)
-    for name in ("zeta", "zeta_local", "zeta_nonlocal"):
-        ds[f"{name}_smoothed"] = (
-            (),
-            smoothed[name],
-            {
-                "units": "r^2 Omega",
-                "long_name": f"{name} with du_x low-passed to harmonics <= {SMOOTH_MODES} "
-                "(diagnostic of the regression dilution by zone noise)",
-            },
-        )
-        ds[f"{name}_smoothed_err"] = (
-            (),
-            smoothed[f"{name}_err"],
-            {"units": "r^2 Omega", "long_name": f"standard error of {name}_smoothed"},
-        )
     units = "r^2 Omega"
+    low_passed = f"du_x low-passed to harmonics <= {SMOOTH_MODES}"
+    for name in ("zeta", "zeta_local", "zeta_nonlocal"):
+        what = name.replace("zeta", "kinematic bulk viscosity").replace("_", " ")
+        ds[f"{name}_plain"] = (
+            (),
+            plain[name],
+            {"units": units, "long_name": f"{what}, plain fit (diluted by zone noise)"},
+        )
+        ds[f"{name}_plain_err"] = (
+            (),
+            plain[f"{name}_err"],
+            {"units": units, "long_name": f"standard error of {name}_plain"},
+        )
     add_fit_results(
         ds,
-        plain,
+        smoothed,
         {
-            "zeta": (units, "kinematic bulk viscosity"),
-            "zeta_local": (units, "local kinematic bulk viscosity"),
-            "zeta_nonlocal": (units, "nonlocal kinematic bulk viscosity"),
+            "zeta": (units, f"kinematic bulk viscosity ({low_passed})"),
+            "zeta_local": (units, f"local kinematic bulk viscosity ({low_passed})"),
+            "zeta_nonlocal": (units, f"nonlocal kinematic bulk viscosity ({low_passed})"),
         },
     )
     for name in ("offset_local", "offset_nonlocal"):
@@ -323,7 +322,7 @@ def _main(args: argparse.Namespace) -> int:
         aux_orbits=args.aux_orbits,
         **runner_options(args),
     )
-    summary = fit_summary(ds, ("zeta", "zeta_local", "zeta_nonlocal", "zeta_smoothed"))
+    summary = fit_summary(ds, ("zeta", "zeta_local", "zeta_nonlocal", "zeta_plain"))
     return publish_and_report(runner, ds, args.out, summary)
 
 

@@ -66,6 +66,11 @@ def particle_number(text: str) -> int:
     return value
 
 
+#: frames per orbit of the simulation commands and of :func:`ringsim.experiments.steady.run_steady`
+#: (bookkeeping only: the results do not depend on it; every run so far used 100)
+DEFAULT_FRAMES_PER_ORBIT = 100
+
+
 def add_common_options(
     p: argparse.ArgumentParser, orbits: bool = True, omegaz: bool = True, n: bool = True
 ) -> None:
@@ -110,7 +115,7 @@ def add_common_options(
     g.add_argument(
         "--frames-per-orbit",
         type=int,
-        default=100,
+        default=DEFAULT_FRAMES_PER_ORBIT,
         help="event-loop frames per orbit (neighbour lists are rebuilt each frame; "
         "a multiple of 20). Results do not depend on it",
     )

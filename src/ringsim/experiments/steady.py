@@ -16,6 +16,7 @@ import xarray as xr
 
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
+    DEFAULT_FRAMES_PER_ORBIT,
     HelpFormatter,
     Runner,
     add_simulation_parser,
@@ -78,7 +79,7 @@ def run_steady(
     law: str = "bridges",
     vc_ratio: float = 1.0,
     epsilon: float = 0.5,
-    frames_per_orbit: int = 100,
+    frames_per_orbit: int = DEFAULT_FRAMES_PER_ORBIT,
     block_orbits: float = DEFAULT_BLOCK_ORBITS,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
