@@ -17,6 +17,7 @@ include: "workflow/rules/overstability.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/transport_products.smk"
 include: "workflow/rules/overstability_products.smk"
+include: "workflow/rules/figures.smk"
 include: "workflow/rules/selfgravity.smk"
 include: "workflow/rules/report.smk"
 

@@ -24,10 +24,10 @@ PUBLISHED_TABLE2 = str(REPO / "src" / "ringsim" / "data" / "table2_published.csv
 
 # --------------------------------------------------------------------------- validation
 try:
-    from ringsim.workflow_config import schema_errors
+    from ringsim.workflow_config import cross_key_errors, grid_name, os_run_specs, schema_errors
 except ImportError:  # snakemake from outside the project's environment (e.g. --use-conda)
     sys.path.insert(0, str(REPO / "src"))
-    from ringsim.workflow_config import schema_errors
+    from ringsim.workflow_config import cross_key_errors, grid_name, os_run_specs, schema_errors
 
 
 def _config_error_lines(cfg):
@@ -106,132 +106,25 @@ if not _conda():
 PRODUCTS = "figures" if config["paper_quality"] else "results/figures"
 
 
-def _close(a, b):
-    return abs(float(a) - float(b)) <= 1e-9 * max(1.0, abs(float(b)))
-
-
 def _check_config(cfg):
-    """Cross-key checks the schema cannot express."""
-    lines = []
-    st = cfg["steady"]
-    block = st.get("block_orbits")
-    if block is not None and st["orbits"] < 2 * block:
-        lines.append(
-            f"config key 'steady.orbits' = {st['orbits']} must be at least two error "
-            f"blocks, 2 * 'steady.block_orbits' = {2 * block} (allowed: orbits >= 2 * "
-            "block_orbits)"
-        )
-    for key in ("omegaz", "tau"):
-        for i, value in enumerate(cfg["table1"][key]):
-            if not any(_close(value, v) for v in st[key]):
-                lines.append(
-                    f"config key 'table1.{key}[{i}]' = {value} is not in 'steady.{key}' "
-                    f"{st[key]} (allowed: values of the steady grid)"
-                )
-    tr = cfg["transport"]
-    for key in ("omegaz", "tau"):
-        for i, value in enumerate(tr[key]):
-            if not any(_close(value, v) for v in st[key]):
-                lines.append(
-                    f"config key 'transport.{key}[{i}]' = {value} is not in 'steady.{key}' "
-                    f"{st[key]} (allowed: values of the steady grid, which gives p_c(tau))"
-                )
-    for i, extra in enumerate(tr.get("extra", [])):
-        if not any(_close(extra["omegaz"], v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'transport.extra[{i}].omegaz' = {extra['omegaz']} is not in "
-                f"'transport.omegaz' {tr['omegaz']}"
-            )
-        for j, value in enumerate(extra["tau"]):
-            if not any(_close(value, v) for v in st["tau"]):
-                lines.append(
-                    f"config key 'transport.extra[{i}].tau[{j}]' = {value} is not in "
-                    f"'steady.tau' {st['tau']} (allowed: values of the steady grid)"
-                )
-    for i, value in enumerate(cfg["table1"]["omegaz"]):
-        if not any(_close(value, v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'table1.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
-                f"{tr['omegaz']} (Table I's transport columns come from those runs)"
-            )
-    t2 = cfg["table2"]
-    if not any(_close(t2["tau"], v) for v in tr["tau"]):
-        lines.append(
-            f"config key 'table2.tau' = {t2['tau']} is not in 'transport.tau' {tr['tau']}"
-        )
-    if not any(_close(t2["tau"], v) for v in t2["steady_tau"]):
-        lines.append(
-            f"config key 'table2.steady_tau' {t2['steady_tau']} must contain 'table2.tau' "
-            f"= {t2['tau']}"
-        )
-    for i, value in enumerate(t2["omegaz"]):
-        if not any(_close(value, v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'table2.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
-                f"{tr['omegaz']}"
-            )
-    for name, point in cfg["examples"].items():
-        for key in ("omegaz", "tau"):
-            if not any(_close(point[key], v) for v in tr[key]):
-                lines.append(
-                    f"config key 'examples.{name}.{key}' = {point[key]} is not in "
-                    f"'transport.{key}' {tr[key]}"
-                )
-    seen = {}
-    for i, survey in enumerate(cfg["overstability"]["surveys"]):
-        oz = fmt(survey["omegaz"])
-        if oz in seen:
-            lines.append(
-                f"config key 'overstability.surveys[{i}].omegaz' = {survey['omegaz']} repeats "
-                f"surveys[{seen[oz]}] (allowed: one survey per Omega_z/Omega)"
-            )
-        seen[oz] = i
-    kmax = cfg["overstability"]["kmax"]
-    for oz, tau, lx, _ in _os_run_specs(cfg):
-        if round(lx / 4) < 2 * kmax:
-            lines.append(
-                f"config key 'overstability.kmax' = {kmax} is too large for the run with "
-                f"L_x = {lx} r (allowed: kmax <= round(L_x / 4) / 2 = {round(lx / 4) // 2})"
-            )
-            break
-    orbits_of = {}
-    for oz, tau, lx, orbits in _os_run_specs(cfg):
-        if orbits_of.setdefault((oz, tau, lx), orbits) != orbits:
-            lines.append(
-                f"overstability run omegaz={oz}, tau={tau}, lx={lx} is asked for with "
-                f"{orbits_of[(oz, tau, lx)]} and {orbits} orbits (surveys / fig02c / fig03 / "
-                "fig04b); give them the same orbits, or a different tau or lx"
-            )
+    """Cross-key checks the schema cannot express (ringsim.workflow_config.cross_key_errors)."""
+    lines = cross_key_errors(cfg)
     if lines:
         raise WorkflowError(
             f"invalid configuration ({', '.join(_config_files())}):\n  {_NL.join(lines)}"
         )
 
 
-def _os_run_specs(cfg):
-    """(omegaz, tau, lx, orbits) of every large-box run the config asks for."""
-    os_cfg = cfg["overstability"]
-    specs = []
-    for survey in os_cfg["surveys"]:
-        for tau in survey["tau"]:
-            specs.append((fmt(survey["omegaz"]), fmt(tau), int(survey["lx"]), survey["orbits"]))
-    for key in ("fig02c", "fig03"):
-        run = os_cfg[key]
-        specs.append((fmt(run["omegaz"]), fmt(run["tau"]), int(run["lx"]), run["orbits"]))
-    run = os_cfg["fig04b"]
-    for oz in run["omegaz"]:
-        specs.append((fmt(oz), fmt(run["tau"]), int(run["lx"]), run["orbits"]))
-    return specs
-
+_os_run_specs = os_run_specs
 
 
 # --------------------------------------------------------------------------- naming
 def fmt(value):
     """Grid value as it appears in file names: 1 -> '1.0', 0.25 -> '0.25', 3.6 -> '3.6'."""
-    s = f"{float(value):g}"
-    if "e" in s:
-        raise WorkflowError(f"grid value {value} cannot be written as a plain decimal")
-    return s if "." in s else f"{s}.0"
+    try:
+        return grid_name(value)
+    except ValueError as exc:
+        raise WorkflowError(str(exc)) from None
 
 
 _check_config(config)

@@ -44,6 +44,8 @@ rule overstability_analyse:
         "../envs/ringsim.yaml"
     log:
         "logs/overstability/analyse/omegaz{oz}_tau{tau}_lx{lx}.log",
+    benchmark:
+        "logs/overstability/analyse/omegaz{oz}_tau{tau}_lx{lx}.benchmark.tsv"
     threads: res("measure", "threads")
     resources:
         mem_mb=res("measure", "mem_mb"),

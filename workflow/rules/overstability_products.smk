@@ -5,10 +5,6 @@
 
 localrules:
     coefficients,
-    fig02c,
-    fig03,
-    fig04b,
-    onset,
     betacr,
 
 
@@ -26,6 +22,8 @@ rule coefficients:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/coefficients.log",
+    benchmark:
+        "logs/paper/coefficients.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -39,116 +37,6 @@ rule coefficients:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --zeta-variant {params.zeta} --out {output.csv} {input.steady} "
         "--bulk {input.bulk} --heat {input.heat} --tderiv {input.tderiv} > {log} 2>&1"
-
-
-rule fig02c:
-    input:
-        run=os_run(**OVERSTABILITY["fig02c"]),
-        script=script("fig02c.py"),
-        helpers=script("_common.py"),
-        overstability=script("_overstability.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig02c.pdf",
-        png=report_figure(f"{PRODUCTS}/fig02c.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig02c.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.run} > {log} 2>&1"
-
-
-rule fig03:
-    input:
-        analysis=os_analysis(**OVERSTABILITY["fig03"]),
-        coefficients=COEFFICIENTS,
-        published=PUBLISHED_TABLE1,
-        script=script("fig03.py"),
-        helpers=script("_common.py"),
-        overstability=script("_overstability.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig03.pdf",
-        png=report_figure(f"{PRODUCTS}/fig03.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig03.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-        band_samples=BETACR_BAND["samples"],
-        band_seed=BETACR_BAND["seed"],
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --band-samples {params.band_samples} --band-seed {params.band_seed} "
-        "--coefficients {input.coefficients} --published {input.published} "
-        "--out {output.pdf} --out {output.png} {input.analysis} > {log} 2>&1"
-
-
-rule fig04b:
-    input:
-        analyses=fig04b_analyses(),
-        script=script("fig04b.py"),
-        helpers=script("_common.py"),
-        overstability=script("_overstability.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig04b.pdf",
-        png=report_figure(f"{PRODUCTS}/fig04b.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig04b.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
-
-
-rule onset:
-    input:
-        analyses=survey_analyses(),
-        script=script("onset.py"),
-        helpers=script("_common.py"),
-        overstability=script("_overstability.py"),
-    output:
-        pdf=f"{PRODUCTS}/onset.pdf",
-        png=report_figure(f"{PRODUCTS}/onset.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/onset.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.analyses} > {log} 2>&1"
 
 
 rule betacr:
@@ -170,6 +58,8 @@ rule betacr:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/betacr.log",
+    benchmark:
+        "logs/paper/betacr.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,

@@ -1,13 +1,11 @@
-# Paper products from the steady-state datasets: Table I (steady-state columns) with the
-# comparison to the published values, and Figs. 6, 11, 12. Each script records the config
-# file(s), run label and git commit that made the product.
+# Table I (steady-state and transport columns) with the comparison to the published
+# values. The figures of the steady datasets (Figs. 6, 11, 12) are generated with every
+# other figure rule in figures.smk. Each script records the config file(s), run label and
+# git commit that made the product.
 
 
 localrules:
     table1,
-    fig06,
-    fig11,
-    fig12,
 
 
 rule table1:
@@ -29,6 +27,8 @@ rule table1:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/table1.log",
+    benchmark:
+        "logs/paper/table1.benchmark.tsv"
     params:
         zeta=ZETA_VARIANT,
         configfile=PROVENANCE_CONFIG,
@@ -48,81 +48,3 @@ rule table1:
         "--out-csv {output.csv} --out-md {output.md} --out-tex {output.tex} "
         "--out-comparison-csv {output.cmp_csv} --out-comparison-md {output.cmp_md} "
         "{input.steady} > {log} 2>&1"
-
-
-rule fig06:
-    input:
-        steady=steady_combined(),
-        script=script("fig06.py"),
-        helpers=script("_common.py"),
-        coefficients=script("_coefficients.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig06.pdf",
-        png=report_figure(f"{PRODUCTS}/fig06.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig06.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
-
-
-rule fig11:
-    input:
-        steady=steady_combined(),
-        script=script("fig11.py"),
-        helpers=script("_common.py"),
-        coefficients=script("_coefficients.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig11.pdf",
-        png=report_figure(f"{PRODUCTS}/fig11.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig11.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"
-
-
-rule fig12:
-    input:
-        steady=steady_combined(),
-        script=script("fig12.py"),
-        helpers=script("_common.py"),
-        coefficients=script("_coefficients.py"),
-    output:
-        pdf=f"{PRODUCTS}/fig12.pdf",
-        png=report_figure(f"{PRODUCTS}/fig12.png"),
-    conda:
-        "../envs/ringsim.yaml"
-    log:
-        "logs/paper/fig12.log",
-    params:
-        configfile=PROVENANCE_CONFIG,
-        label=PROVENANCE_LABEL,
-        quality=PROVENANCE_QUALITY,
-    threads: res("paper", "threads")
-    resources:
-        mem_mb=res("paper", "mem_mb"),
-        runtime=runtime("paper"),
-    shell:
-        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
-        "{params.quality} --out {output.pdf} --out {output.png} {input.steady} > {log} 2>&1"

@@ -33,6 +33,8 @@ for _name, _section in REPORT_TABLES.items():
             "../envs/ringsim.yaml"
         log:
             f"logs/report/{_name}.log",
+        benchmark:
+            f"logs/report/{_name}.benchmark.tsv"
         localrule: True
         threads: res("paper", "threads")
         resources:
@@ -86,6 +88,8 @@ rule waves:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/waves.log",
+    benchmark:
+        "logs/paper/waves.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,

@@ -49,6 +49,8 @@ rule steady_measure:
         "../envs/ringsim.yaml"
     log:
         "logs/steady/measure/omegaz{oz}_tau{tau}_seed{seed}.log",
+    benchmark:
+        "logs/steady/measure/omegaz{oz}_tau{tau}_seed{seed}.benchmark.tsv"
     params:
         relax=STEADY["relax"],
         block=block_option(),
@@ -71,6 +73,8 @@ rule steady_combine:
         "../envs/ringsim.yaml"
     log:
         "logs/steady/combine/omegaz{oz}.log",
+    benchmark:
+        "logs/steady/combine/omegaz{oz}.benchmark.tsv"
     params:
         label=PROVENANCE_LABEL,
     threads: res("combine", "threads")

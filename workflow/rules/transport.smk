@@ -112,6 +112,8 @@ rule transport_combine:
         "../envs/ringsim.yaml"
     log:
         "logs/transport/combine/vc{vc}_{experiment}_omegaz{oz}.log",
+    benchmark:
+        "logs/transport/combine/vc{vc}_{experiment}_omegaz{oz}.benchmark.tsv"
     params:
         label=PROVENANCE_LABEL,
     threads: res("combine", "threads")
@@ -146,6 +148,8 @@ use rule steady_measure as table2_steady_measure with:
         measured=VC_STEADY_MEASURED,
     log:
         "logs/table2/steady/measure/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.log",
+    benchmark:
+        "logs/table2/steady/measure/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.benchmark.tsv",
 
 
 use rule steady_combine as table2_steady_combine with:
@@ -156,3 +160,5 @@ use rule steady_combine as table2_steady_combine with:
         raw=VC_STEADY_RAW,
     log:
         "logs/table2/steady/combine/vc{vc}_omegaz{oz}.log",
+    benchmark:
+        "logs/table2/steady/combine/vc{vc}_omegaz{oz}.benchmark.tsv",

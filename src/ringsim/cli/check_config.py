@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ringsim.workflow_config import (
     SCHEMA_RELATIVE,
+    cross_key_errors,
     find_schema,
     load_config,
     load_schema,
@@ -21,8 +22,8 @@ def register(sub) -> None:
         description=(
             "Read a workflow configuration (YAML) and check it against "
             f"{SCHEMA_RELATIVE}: syntax errors are reported with file, line and column, "
-            "and each schema violation with the key and its allowed values. The workflow "
-            "itself adds cross-key checks (see docs §8.3). Exit 0 if the file is valid."
+            "and each schema violation with the key and its allowed values; a schema-valid file "
+            "then gets the workflow's cross-key checks (docs §8.3). Exit 0 if the file is valid."
         ),
     )
     p.add_argument("config", help="YAML configuration file, e.g. config/ci.yaml")
@@ -34,6 +35,8 @@ def _main(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     schema_path = Path(args.schema) if args.schema else find_schema(Path(args.config).parent)
     lines = schema_errors(config, load_schema(schema_path))
+    if not lines:  # the cross-key checks need a schema-valid config
+        lines = cross_key_errors(config)
     if lines:
         raise ValueError(
             f"invalid configuration {args.config} (schema {schema_path}):\n  " + "\n  ".join(lines)

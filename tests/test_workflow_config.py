@@ -1,0 +1,131 @@
+"""The workflow's configuration messages (ringsim.workflow_config): each names the key,
+its value and what is allowed. The workflow (common.smk) and ``ringsim check-config``
+print exactly these lines."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+
+from ringsim.cli import main
+from ringsim.workflow_config import cross_key_errors, grid_name, load_config, os_run_specs
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def ci() -> dict:
+    return load_config(REPO / "config" / "ci.yaml")
+
+
+def errors_with(cfg: dict, change) -> list[str]:
+    cfg = copy.deepcopy(cfg)
+    change(cfg)
+    return cross_key_errors(cfg)
+
+
+@pytest.mark.parametrize("name", ["ci.yaml", "laptop.yaml", "config.yaml", "slurm-test.yaml"])
+def test_the_shipped_configs_pass(name):
+    assert cross_key_errors(load_config(REPO / "config" / name)) == []
+
+
+def test_grid_names():
+    assert [grid_name(v) for v in (1, 0.25, 3.6, 10.0)] == ["1.0", "0.25", "3.6", "10.0"]
+    with pytest.raises(ValueError, match="plain decimal"):
+        grid_name(1e-7)
+
+
+def test_block_orbits_message(ci):
+    def change(c):
+        c["steady"]["block_orbits"] = c["steady"]["orbits"]
+
+    (line,) = errors_with(ci, change)
+    assert line.startswith("config key 'steady.orbits' = ")
+    assert "2 * 'steady.block_orbits'" in line and "(allowed: orbits >= 2 * block_orbits)" in line
+
+
+def test_grid_membership_messages(ci):
+    def change(c):
+        c["table1"]["tau"] = [*c["table1"]["tau"], 0.123]
+        c["examples"]["heat"]["omegaz"] = 2.5
+
+    lines = errors_with(ci, change)
+    i = len(ci["table1"]["tau"])
+    assert f"config key 'table1.tau[{i}]' = 0.123 is not in 'steady.tau'" in lines[0]
+    assert lines[0].endswith("(allowed: values of the steady grid)")
+    assert any(ln.startswith("config key 'examples.heat.omegaz' = 2.5 is not in") for ln in lines)
+
+
+def test_overstability_messages(ci):
+    def change(c):
+        surveys = c["overstability"]["surveys"]
+        surveys.append(copy.deepcopy(surveys[0]))
+        c["overstability"]["kmax"] = 1000
+
+    lines = errors_with(ci, change)
+    assert any("repeats surveys[0] (allowed: one survey per Omega_z/Omega)" in ln for ln in lines)
+    assert any(ln.startswith("config key 'overstability.kmax' = 1000 is too large") for ln in lines)
+
+
+def test_conflicting_orbits_message(ci):
+    def change(c):
+        os_cfg = c["overstability"]
+        run = os_cfg["fig03"]
+        survey = os_cfg["surveys"][0]
+        run.update(omegaz=survey["omegaz"], tau=survey["tau"][0], lx=survey["lx"])
+        run["orbits"] = survey["orbits"] + 1
+
+    lines = errors_with(ci, change)
+    assert any("is asked for with" in ln and "give them the same orbits" in ln for ln in lines)
+
+
+def test_run_specs_name_every_large_box(ci):
+    specs = os_run_specs(ci)
+    n = sum(len(s["tau"]) for s in ci["overstability"]["surveys"])
+    assert len(specs) == n + 2 + len(ci["overstability"]["fig04b"]["omegaz"])
+    assert all(isinstance(lx, int) and "." in oz and "." in tau for oz, tau, lx, _ in specs)
+
+
+def test_check_config_runs_the_cross_key_checks(ci, tmp_path, capsys):
+    import yaml
+
+    bad = copy.deepcopy(ci)
+    bad["table2"]["tau"] = 0.321
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(bad))
+    schema = REPO / "workflow" / "schemas" / "config.schema.yaml"
+    assert main(["check-config", str(path), "--schema", str(schema)]) == 2
+    err = capsys.readouterr().err
+    assert "config key 'table2.tau' = 0.321 is not in 'transport.tau'" in err
+
+
+def _rule_blocks(text: str) -> list[str]:
+    import re
+
+    return [b for b in re.split(r"(?=^\s*rule\b|^use rule )", text, flags=re.M) if b.strip()]
+
+
+def test_every_rule_declares_a_benchmark():
+    """Every rule that runs a job records its benchmark (``rule all`` only collects, and
+    selfgravity.smk is the self-gravity work's; it has them for its simulations)."""
+    missing = []
+    for path in sorted((REPO / "workflow" / "rules").glob("*.smk")):
+        if path.name == "selfgravity.smk":
+            continue
+        for block in _rule_blocks(path.read_text()):
+            head = block.strip().splitlines()[0]
+            if head.startswith(("rule", "use rule")) and "benchmark:" not in block:
+                missing.append(f"{path.name}: {head}")
+    assert not missing, missing
+
+
+def test_figure_rules_come_from_one_mapping():
+    text = (REPO / "workflow" / "rules" / "figures.smk").read_text()
+    assert text.count("\n    rule:\n") == 1  # one generated rule, no hand-written copies
+    for path in (REPO / "workflow" / "rules").glob("*.smk"):
+        if path.name in ("figures.smk", "selfgravity.smk"):
+            continue
+        for name in ("fig06", "fig07", "fig13", "fig17", "fig02c", "fig03", "onset"):
+            assert f"rule {name}:" not in path.read_text(), (path.name, name)
