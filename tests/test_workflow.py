@@ -422,10 +422,25 @@ def check_ci_products(work: Path) -> None:
         assert float(r["Q_T"]) > 0 and int(r["dominant_k"]) >= 1
 
 
+def test_the_default_run_includes_the_slow_tests():
+    """The end-to-end tests are marked slow (``-m 'not slow'`` skips them locally), and
+    CI's plain ``pytest`` (scripts/test.sh) still runs them: nothing deselects them."""
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+
+    opts = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]
+    assert "slow" in " ".join(opts.get("markers", []))
+    assert "not slow" not in str(opts.get("addopts", ""))
+    test_sh = (REPO / "scripts" / "test.sh").read_text()
+    assert "pytest -ra" in test_sh and "not slow" not in test_sh
+    marks = [m.name for m in getattr(test_readme_main_command_in_a_fresh_clone, "pytestmark", [])]
+    assert "slow" in marks
+
+
 #: the PATH of a new user's shell: the system's, without this test run's venv
 SYSTEM_PATH = "/usr/local/bin:/usr/bin:/bin"
 
 
+@pytest.mark.slow
 def test_readme_main_command_in_a_fresh_clone(tmp_path):
     """The README's main command, verbatim, in a fresh clone, as a new user runs it.
 

@@ -65,6 +65,10 @@ def _headless(chromium: str, *args: str, timeout: float = 120) -> subprocess.Com
     )
 
 
+#: the whole reduced workflow runs once for this module (end to end)
+pytestmark = pytest.mark.slow
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory) -> dict:
     if BUILT:
