@@ -412,10 +412,44 @@ def test_fig06_normalisation(steady_files):
     np.testing.assert_allclose(terms["gamma"][0], terms["total"][0])  # synthetic balance
 
 
+#: per steady figure: dataset quantity -> how the figure plots it against tau
+PLOTTED_QUANTITIES = {
+    "fig06": {"nu": lambda ds: 2 * np.pi * 2.25 * ds["nu"]},
+    "fig11": {
+        "T": lambda ds: ds["T"],
+        "nu": lambda ds: ds["nu"],
+        "p/tau": lambda ds: ds["p"] / ds.tau,
+    },
+    "fig12": {"c1": lambda ds: ds["c1"], "c3": lambda ds: ds["c3"]},
+}
+
+
+def _plotted_series(fig) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(x, y) of every line drawn in the figure's axes (error-bar lines included)."""
+    out = []
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            x = np.asarray(line.get_xdata(), float)
+            y = np.asarray(line.get_ydata(), float)
+            if x.size and x.size == y.size:
+                out.append((x, y))
+    return out
+
+
 @pytest.mark.parametrize("name", ["fig06", "fig11", "fig12"])
-def test_figures_written_with_provenance(name, steady_files, tmp_path):
+def test_figures_written_with_provenance(name, steady_files, tmp_path, monkeypatch):
+    """The files carry the provenance, and what is plotted is the dataset's values."""
+    from matplotlib.figure import Figure
     from PIL import Image
 
+    saved = []
+    original = Figure.savefig
+
+    def capture(self, *args, **kwargs):
+        saved.append(self)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", capture)
     module = load_script(name)
     pdf, png = tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"
     rc = module.main(
@@ -439,6 +473,20 @@ def test_figures_written_with_provenance(name, steady_files, tmp_path):
         assert "config/config.yaml" in im.text["Description"]
         assert provenance.git_commit() in im.text["Description"]
     assert sorted(p.name for p in tmp_path.glob(f"*{name}*")) == [f"{name}.pdf", f"{name}.png"]
+    # the plotted data are the dataset's: each quantity of each Omega_z against tau
+    ds = load_script("_common").load_steady(list(steady_files.values()))
+    series = _plotted_series(saved[0])
+    for quantity, of in PLOTTED_QUANTITIES[name].items():
+        for oz in ds.omegaz.values:
+            want = np.asarray(of(ds).sel(omegaz=oz).values, float)
+            tau = ds.tau.values
+            found = any(
+                x.shape == tau.shape
+                and np.allclose(x, tau)
+                and np.allclose(y, want, rtol=1e-12, equal_nan=True)
+                for x, y in series
+            )
+            assert found, f"{name}: {quantity} at Omega_z/Omega = {oz} is not plotted"
 
 
 # --------------------------------------------------------------------------- transport
