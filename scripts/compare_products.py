@@ -49,20 +49,8 @@ PRODUCT_RULES = [
     "onset",
     "betacr",
 ]
-TABLES = [
-    "table1.csv",
-    "table1.md",
-    "table1.tex",
-    "table1_comparison.csv",
-    "table1_comparison.md",
-    "table2.csv",
-    "table2.md",
-    "table2.tex",
-    "betacr.csv",
-    "betacr.md",
-    "betacr.tex",
-]
-FIGURES = [*(f"fig{n:02d}" for n in range(6, 18)), "fig02c", "fig03", "fig04b", "onset", "betacr"]
+#: the text products (compared line by line)
+TEXT_SUFFIXES = (".csv", ".md", ".tex")
 #: provenance lines of the text products (commits, times, input lists)
 PROVENANCE_PREFIXES = ("#", "<!--", "%", "> ")
 
@@ -74,9 +62,6 @@ def build(tree: Path, out: Path, configfile: str) -> int:
     env["RINGSIM_FIGURE_DATA"] = "1"
     env["RINGSIM_GIT_COMMIT"] = "compare-products"
     snakemake = Path(sys.executable).with_name("snakemake")
-    targets = [f"results/figures/{name}" for name in TABLES]
-    targets += [f"results/figures/{name}.pdf" for name in FIGURES]
-    targets.append("results/stability/coefficients.csv")
     cmd = [
         str(snakemake),
         "--configfile",
@@ -88,7 +73,7 @@ def build(tree: Path, out: Path, configfile: str) -> int:
         "--rerun-triggers",
         "mtime",
         "--",
-        *targets,
+        *PRODUCT_RULES,  # the rules as targets: every file they write
     ]
     print(" ".join(cmd))
     rc = subprocess.call(cmd, cwd=tree, env=env)
@@ -121,30 +106,26 @@ def _equal(a, b, rtol: float = 1e-9) -> bool:
 
 
 def compare(old: Path, new: Path, skip: list[str]) -> int:
+    """Compare every product of the build OLD with its namesake in NEW."""
     bad = 0
-    for name in [*TABLES, "coefficients.csv"]:
+    for a in sorted(old.iterdir()):
+        name = a.name
         if any(name.startswith(s) for s in skip):
             continue
-        a, b = old / name, new / name
-        if not (a.exists() and b.exists()):
-            print(f"MISSING {name}")
-            bad += 1
-            continue
-        same = _text_lines(a) == _text_lines(b)
-        print(f"{'same' if same else 'DIFFERS'} {name} (text, provenance lines aside)")
+        b = new / name
+        if a.suffix in TEXT_SUFFIXES:
+            what, same = "text, provenance lines aside", None
+            if b.exists():
+                same = _text_lines(a) == _text_lines(b)
+        elif name.endswith(".data.json"):
+            what, same = "plotted data", None
+            if b.exists():
+                same = _equal(json.loads(a.read_text()), json.loads(b.read_text()))
+        else:
+            continue  # PDF and PNG bytes hold times and commits: their data are compared
+        label = "MISSING" if same is None else "same" if same else "DIFFERS"
+        print(f"{label} {name.removesuffix('.data.json')} ({what})")
         bad += not same
-    for stem in FIGURES:
-        if any(stem.startswith(s) for s in skip):
-            continue
-        for ext in ("pdf", "png"):
-            a, b = old / f"{stem}.{ext}.data.json", new / f"{stem}.{ext}.data.json"
-            if not (a.exists() and b.exists()):
-                print(f"MISSING {stem}.{ext} data")
-                bad += 1
-                continue
-            same = _equal(json.loads(a.read_text()), json.loads(b.read_text()))
-            print(f"{'same' if same else 'DIFFERS'} {stem}.{ext} (plotted data)")
-            bad += not same
     print(f"{bad} product(s) differ or are missing" if bad else "all products equal")
     return 1 if bad else 0
 

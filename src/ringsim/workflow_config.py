@@ -179,60 +179,48 @@ def cross_key_errors(cfg: dict) -> list[str]:
             f"blocks, 2 * 'steady.block_orbits' = {2 * block} (allowed: orbits >= 2 * "
             "block_orbits)"
         )
+    tr, t2 = cfg["transport"], cfg["table2"]
+    steady_grid = "allowed: values of the steady grid"
+
+    def check(key: str, values, grid_key: str, grid, note: str = "") -> None:
+        """A line per value of config key ``key`` (a list, or one value) not in ``grid``."""
+        items = enumerate(values) if isinstance(values, list) else [(None, values)]
+        for i, value in items:
+            if not any(_close(value, v) for v in grid):
+                name = key if i is None else f"{key}[{i}]"
+                tail = f" ({note})" if note else ""
+                lines.append(f"config key '{name}' = {value} is not in '{grid_key}' {grid}{tail}")
+
     for key in ("omegaz", "tau"):
-        for i, value in enumerate(cfg["table1"][key]):
-            if not any(_close(value, v) for v in st[key]):
-                lines.append(
-                    f"config key 'table1.{key}[{i}]' = {value} is not in 'steady.{key}' "
-                    f"{st[key]} (allowed: values of the steady grid)"
-                )
-    tr = cfg["transport"]
+        check(f"table1.{key}", cfg["table1"][key], f"steady.{key}", st[key], steady_grid)
     for key in ("omegaz", "tau"):
-        for i, value in enumerate(tr[key]):
-            if not any(_close(value, v) for v in st[key]):
-                lines.append(
-                    f"config key 'transport.{key}[{i}]' = {value} is not in 'steady.{key}' "
-                    f"{st[key]} (allowed: values of the steady grid, which gives p_c(tau))"
-                )
+        check(
+            f"transport.{key}",
+            tr[key],
+            f"steady.{key}",
+            st[key],
+            f"{steady_grid}, which gives p_c(tau)",
+        )
     for i, extra in enumerate(tr.get("extra", [])):
-        if not any(_close(extra["omegaz"], v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'transport.extra[{i}].omegaz' = {extra['omegaz']} is not in "
-                f"'transport.omegaz' {tr['omegaz']}"
-            )
-        for j, value in enumerate(extra["tau"]):
-            if not any(_close(value, v) for v in st["tau"]):
-                lines.append(
-                    f"config key 'transport.extra[{i}].tau[{j}]' = {value} is not in "
-                    f"'steady.tau' {st['tau']} (allowed: values of the steady grid)"
-                )
-    for i, value in enumerate(cfg["table1"]["omegaz"]):
-        if not any(_close(value, v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'table1.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
-                f"{tr['omegaz']} (Table I's transport columns come from those runs)"
-            )
-    t2 = cfg["table2"]
-    if not any(_close(t2["tau"], v) for v in tr["tau"]):
-        lines.append(f"config key 'table2.tau' = {t2['tau']} is not in 'transport.tau' {tr['tau']}")
+        check(f"transport.extra[{i}].omegaz", extra["omegaz"], "transport.omegaz", tr["omegaz"])
+        check(f"transport.extra[{i}].tau", extra["tau"], "steady.tau", st["tau"], steady_grid)
+    check(
+        "table1.omegaz",
+        cfg["table1"]["omegaz"],
+        "transport.omegaz",
+        tr["omegaz"],
+        "Table I's transport columns come from those runs",
+    )
+    check("table2.tau", t2["tau"], "transport.tau", tr["tau"])
     if not any(_close(t2["tau"], v) for v in t2["steady_tau"]):
         lines.append(
             f"config key 'table2.steady_tau' {t2['steady_tau']} must contain 'table2.tau' "
             f"= {t2['tau']}"
         )
-    for i, value in enumerate(t2["omegaz"]):
-        if not any(_close(value, v) for v in tr["omegaz"]):
-            lines.append(
-                f"config key 'table2.omegaz[{i}]' = {value} is not in 'transport.omegaz' "
-                f"{tr['omegaz']}"
-            )
+    check("table2.omegaz", t2["omegaz"], "transport.omegaz", tr["omegaz"])
     for name, point in cfg["examples"].items():
         for key in ("omegaz", "tau"):
-            if not any(_close(point[key], v) for v in tr[key]):
-                lines.append(
-                    f"config key 'examples.{name}.{key}' = {point[key]} is not in "
-                    f"'transport.{key}' {tr[key]}"
-                )
+            check(f"examples.{name}.{key}", point[key], f"transport.{key}", tr[key])
     seen = {}
     for i, survey in enumerate(cfg["overstability"]["surveys"]):
         oz = grid_name(survey["omegaz"])

@@ -429,6 +429,13 @@ def top_legend(fig, handles, y: float = 0.955, ncol: int = 3) -> float:
     return y - (rows * 0.15 + 0.02) / fig.get_figheight()
 
 
+def finish_below_legend(fig, prov, outputs, handles, ncol: int, y: float = 0.955) -> None:
+    """Top legend under the title, the layout below it, provenance footer, save."""
+    from _common import finish
+
+    finish(fig, prov, outputs, rect=(0, 0.055, 1, top_legend(fig, handles, y=y, ncol=ncol)))
+
+
 def concat(chunks) -> np.ndarray:
     chunks = [np.asarray(c, float).ravel() for c in chunks if np.size(c)]
     return np.concatenate(chunks) if chunks else np.array([])

@@ -26,21 +26,16 @@ from _common import Provenance, base_parser, load_steady  # noqa: E402
 from ringsim.theory import table  # noqa: E402
 from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS, zeta_variables  # noqa: E402
 
+#: the combined datasets that hold the transport columns (every other column: steady)
+TRANSPORT_GROUP = {
+    "zeta": "bulk",
+    "kappa": "heat",
+    "Dp_DT": "tderiv",
+    "Dnu_DT": "tderiv",
+    "E_T": "tderiv",
+}
 #: (CSV column, dataset group, variable) in the order of the published Table I
-COLUMNS = [
-    ("wc_over_omega", "steady", "wc_over_omega"),
-    ("T", "steady", "T"),
-    ("p", "steady", "p"),
-    ("pl_over_p", "steady", "pl_over_p"),
-    ("nu", "steady", "nu"),
-    ("zeta", "bulk", "zeta"),
-    ("kappa", "heat", "kappa"),
-    ("Dp_Dtau", "steady", "Dp_Dtau"),
-    ("beta", "steady", "beta"),
-    ("Dp_DT", "tderiv", "Dp_DT"),
-    ("Dnu_DT", "tderiv", "Dnu_DT"),
-    ("E_T", "tderiv", "E_T"),
-]
+COLUMNS = [(c, TRANSPORT_GROUP.get(c, "steady"), c) for c in table.TABLE_COLUMNS[2:]]
 
 
 def _value(ds, name: str, omegaz: float, tau: float) -> tuple[float, float]:

@@ -21,36 +21,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coefficients import (  # noqa: E402
-    PUBLISHED_LABEL,
-    TAU_LABEL,
-    ZETA_VARIANT_TEXT,
-    add_dataset_options,
-    add_inputs_to_provenance,
-    concat,
-    draw,
-    draw_published,
-    gather,
-    note,
-    parse_args,
-    published_for,
-    published_handle,
-    published_path,
-    read_published,
-    would_be_log,
-    zeta_names,
-)
-from _common import (  # noqa: E402
-    COMPONENT_STYLE,
-    Provenance,
-    base_parser,
-    finish,
-    load_steady,
-    log_axis_if_wide,
-    omegaz_label,
-    series,
-    setup_matplotlib,
-)
+import _coefficients as co  # noqa: E402
+import _common as cm  # noqa: E402
 
 #: colour, marker and symbol of each coefficient
 QUANTITY_STYLE = {
@@ -80,17 +52,21 @@ def choose_omegaz(ds, requested: float | None) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 13: transport coefficients vs tau (one Omega_z)")
-    add_dataset_options(parser, bulk=True, heat=True, published="optional")
+    parser = cm.base_parser("Fig. 13: transport coefficients vs tau (one Omega_z)")
+    co.add_dataset_options(parser, bulk=True, heat=True, published="optional")
     parser.add_argument(
         "--omegaz", type=float, default=None, help="Omega_z/Omega shown (default 3.6/largest)"
     )
-    args = parse_args(parser, argv, ("bulk", "heat"))
-    steady, bulk, heat = load_steady(args.inputs), load_steady(args.bulk), load_steady(args.heat)
-    prov = Provenance(args, [steady, bulk, heat])
-    add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = zeta_names(args.zeta_variant, bulk)
-    ds = gather(
+    args = co.parse_args(parser, argv, ("bulk", "heat"))
+    steady, bulk, heat = (
+        cm.load_steady(args.inputs),
+        cm.load_steady(args.bulk),
+        cm.load_steady(args.heat),
+    )
+    prov = cm.Provenance(args, [steady, bulk, heat])
+    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
+    zn = co.zeta_names(args.zeta_variant, bulk)
+    ds = co.gather(
         [
             (steady, ["nu", "nu_local", "nu_nonlocal"]),
             (
@@ -101,9 +77,9 @@ def main(argv: list[str] | None = None) -> int:
         ]
     )
     oz = choose_omegaz(ds, args.omegaz)
-    pub = published_for(read_published(published_path(args.published)), oz)
+    pub = co.published_for(co.read_published(co.published_path(args.published)), oz)
     fig = figure(ds, oz, pub, args.zeta_variant)
-    finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
+    cm.finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
     print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")
     return 0
 
@@ -112,34 +88,34 @@ def figure(ds, oz: float, pub: dict | None, zeta_variant: str):
     """Fig. 13 of the gathered coefficients ``ds`` at ``oz`` and the published columns
     ``pub`` there (``published_for``; None if the table has none)."""
     tau = np.asarray(ds.tau.values, float)
-    plt = setup_matplotlib()
+    plt = cm.setup_matplotlib()
 
     data = {
         q: {
-            comp: series(ds, q if comp == "total" else f"{q}_{comp}", oz)
+            comp: cm.series(ds, q if comp == "total" else f"{q}_{comp}", oz)
             for comp in ("total", "local", "nonlocal")
         }
         for q in QUANTITY_STYLE
     }
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.3), sharex=True, sharey=True)
     ax_parts, ax_tot = axes
-    parts_vals = concat(data[q][c][0] for q in data for c in ("local", "nonlocal"))
-    tot_vals = concat([data[q]["total"][0] for q in data])
+    parts_vals = co.concat(data[q][c][0] for q in data for c in ("local", "nonlocal"))
+    tot_vals = co.concat([data[q]["total"][0] for q in data])
     if pub is not None:
-        tot_vals = concat([tot_vals, *(pub[q] for q in QUANTITY_STYLE)])
-    all_vals = concat([parts_vals, tot_vals])
+        tot_vals = co.concat([tot_vals, *(pub[q] for q in QUANTITY_STYLE)])
+    all_vals = co.concat([parts_vals, tot_vals])
     # shared y: log when the (positive) values span a wide range
-    log_y = would_be_log(all_vals)
-    x_all = concat([tau] + ([pub["tau"]] if pub is not None else []))
-    log_x = would_be_log(x_all)
-    log_axis_if_wide(ax_parts, "y", all_vals)
-    log_axis_if_wide(ax_parts, "x", x_all)
+    log_y = co.would_be_log(all_vals)
+    x_all = co.concat([tau] + ([pub["tau"]] if pub is not None else []))
+    log_x = co.would_be_log(x_all)
+    cm.log_axis_if_wide(ax_parts, "y", all_vals)
+    cm.log_axis_if_wide(ax_parts, "x", x_all)
 
     hidden = 0
     for q, st in QUANTITY_STYLE.items():
         for comp in ("local", "nonlocal"):
             v, e = data[q][comp]
-            shown = draw(
+            shown = co.draw(
                 ax_parts,
                 tau,
                 v,
@@ -149,12 +125,12 @@ def figure(ds, oz: float, pub: dict | None, zeta_variant: str):
                 color=st["color"],
                 marker=st["marker"],
                 mfc="white" if comp == "local" else st["color"],
-                linestyle=COMPONENT_STYLE[comp]["linestyle"],
-                label=f"${st['tex']}$ {COMPONENT_STYLE[comp]['label']}",
+                linestyle=cm.COMPONENT_STYLE[comp]["linestyle"],
+                label=f"${st['tex']}$ {cm.COMPONENT_STYLE[comp]['label']}",
             )
             hidden += int(np.isfinite(v).sum()) - shown.size
         v, e = data[q]["total"]
-        draw(
+        co.draw(
             ax_tot,
             tau,
             v,
@@ -167,14 +143,14 @@ def figure(ds, oz: float, pub: dict | None, zeta_variant: str):
             label=QUANTITY_NAME[q],
         )
         if pub is not None:
-            draw_published(ax_tot, pub["tau"], pub[q], st["marker"], log_y=log_y, log_x=log_x)
+            co.draw_published(ax_tot, pub["tau"], pub[q], st["marker"], log_y=log_y, log_x=log_x)
 
     if not np.isfinite(parts_vals).any():
-        note(ax_parts, "no local/nonlocal data")
+        co.note(ax_parts, "no local/nonlocal data")
     if hidden:
-        note(ax_parts, f"{hidden} non-positive value(s) not shown (log axis)", loc="lower right")
+        co.note(ax_parts, f"{hidden} non-positive value(s) not shown (log axis)", loc="lower right")
     for ax in axes:
-        ax.set_xlabel(TAU_LABEL)
+        ax.set_xlabel(co.TAU_LABEL)
     ax_parts.set_ylabel(r"kinematic transport coefficients $\nu$, $\zeta$, $\kappa$  $[r^2\Omega]$")
     ax_parts.set_title("(a) local and nonlocal contributions", loc="left", fontsize=8.5)
     ax_tot.set_title("(b) total values", loc="left", fontsize=8.5)
@@ -194,15 +170,15 @@ def figure(ds, oz: float, pub: dict | None, zeta_variant: str):
         )
     tot_handles, _ = ax_tot.get_legend_handles_labels()
     if pub is not None:
-        tot_handles.append(published_handle("o", f"{PUBLISHED_LABEL} (same symbol shapes)"))
+        tot_handles.append(co.published_handle("o", f"{co.PUBLISHED_LABEL} (same symbol shapes)"))
     else:
-        note(ax_tot, f"no published values for {omegaz_label(oz)}", loc="lower right")
+        co.note(ax_tot, f"no published values for {cm.omegaz_label(oz)}", loc="lower right")
     if tot_handles:
         ax_tot.legend(handles=tot_handles, frameon=False, loc="lower right")
     fig.suptitle(
-        rf"Fig. 13: transport coefficients vs optical depth, {omegaz_label(oz)}", fontsize=9.5
+        rf"Fig. 13: transport coefficients vs optical depth, {cm.omegaz_label(oz)}", fontsize=9.5
     )
-    fig.text(0.5, 0.915, ZETA_VARIANT_TEXT[zeta_variant], fontsize=7, ha="center", color="0.3")
+    fig.text(0.5, 0.915, co.ZETA_VARIANT_TEXT[zeta_variant], fontsize=7, ha="center", color="0.3")
     return fig
 
 

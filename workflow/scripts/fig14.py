@@ -22,37 +22,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coefficients import (  # noqa: E402
-    TAU_LABEL,
-    WC_LABEL,
-    ZETA_VARIANT_TEXT,
-    add_dataset_options,
-    add_inputs_to_provenance,
-    concat,
-    draw,
-    draw_published,
-    gather,
-    note,
-    omegaz_legend_handles,
-    parse_args,
-    published_for,
-    published_path,
-    read_published,
-    top_legend,
-    would_be_log,
-    zeta_names,
-)
-from _common import (  # noqa: E402
-    Provenance,
-    base_parser,
-    finish,
-    load_steady,
-    log_axis_if_wide,
-    omegaz_style,
-    ratio_err,
-    series,
-    setup_matplotlib,
-)
+import _coefficients as co  # noqa: E402
+import _common as cm  # noqa: E402
 
 RATIOS = {
     "kappa": {"label": r"$\kappa/\nu$", "asymptote": 4.0},
@@ -62,52 +33,58 @@ RATIOS = {
 
 def ratios(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """kappa/nu and zeta/nu (totals) with errors along tau at one Omega_z."""
-    nu, nue = series(ds, "nu", oz)
-    return {q: ratio_err(*series(ds, q, oz), nu, nue) for q in RATIOS}
+    nu, nue = cm.series(ds, "nu", oz)
+    return {q: cm.ratio_err(*cm.series(ds, q, oz), nu, nue) for q in RATIOS}
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 14: kappa/nu and zeta/nu vs tau and w_c")
-    add_dataset_options(parser, bulk=True, heat=True, published="optional")
-    args = parse_args(parser, argv, ("bulk", "heat"))
-    steady, bulk, heat = load_steady(args.inputs), load_steady(args.bulk), load_steady(args.heat)
-    prov = Provenance(args, [steady, bulk, heat])
-    add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = zeta_names(args.zeta_variant, bulk)
-    ds = gather(
+    parser = cm.base_parser("Fig. 14: kappa/nu and zeta/nu vs tau and w_c")
+    co.add_dataset_options(parser, bulk=True, heat=True, published="optional")
+    args = co.parse_args(parser, argv, ("bulk", "heat"))
+    steady, bulk, heat = (
+        cm.load_steady(args.inputs),
+        cm.load_steady(args.bulk),
+        cm.load_steady(args.heat),
+    )
+    prov = cm.Provenance(args, [steady, bulk, heat])
+    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
+    zn = co.zeta_names(args.zeta_variant, bulk)
+    ds = co.gather(
         [(steady, ["nu", "wc_over_omega"]), (bulk, {"zeta": zn["total"]}), (heat, ["kappa"])]
     )
-    published = read_published(published_path(args.published))
-    plt = setup_matplotlib()
+    published = co.read_published(co.published_path(args.published))
+    plt = cm.setup_matplotlib()
     from matplotlib.lines import Line2D
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
     data = {oz: ratios(ds, oz) for oz in omegaz}
-    wc = {oz: series(ds, "wc_over_omega", oz) for oz in omegaz}
-    pubs = {oz: published_for(published, oz) for oz in omegaz}
+    wc = {oz: cm.series(ds, "wc_over_omega", oz) for oz in omegaz}
+    pubs = {oz: co.published_for(published, oz) for oz in omegaz}
     pubs = {oz: p for oz, p in pubs.items() if p is not None}
 
     def pub_ratio(p, q):
         with np.errstate(divide="ignore", invalid="ignore"):
             return p[q] / p["nu"]
 
-    x_tau = concat([tau, *(p["tau"] for p in pubs.values())])
-    x_wc = concat([w for w, _ in wc.values()] + [p["wc_over_omega"] for p in pubs.values()])
+    x_tau = co.concat([tau, *(p["tau"] for p in pubs.values())])
+    x_wc = co.concat([w for w, _ in wc.values()] + [p["wc_over_omega"] for p in pubs.values()])
     fig, axes = plt.subplots(2, 2, figsize=(8.6, 6.6))
     for i, q in enumerate(RATIOS):
-        yvals = concat([data[oz][q][0] for oz in omegaz] + [pub_ratio(p, q) for p in pubs.values()])
-        log_y = would_be_log(yvals)
+        yvals = co.concat(
+            [data[oz][q][0] for oz in omegaz] + [pub_ratio(p, q) for p in pubs.values()]
+        )
+        log_y = co.would_be_log(yvals)
         for j, (xname, xall) in enumerate((("tau", x_tau), ("wc", x_wc))):
             ax = axes[i, j]
-            log_x = would_be_log(xall)
-            log_axis_if_wide(ax, "x", xall)
-            log_axis_if_wide(ax, "y", yvals)
+            log_x = co.would_be_log(xall)
+            cm.log_axis_if_wide(ax, "x", xall)
+            cm.log_axis_if_wide(ax, "y", yvals)
             for k, oz in enumerate(omegaz):
-                st = omegaz_style(oz, k)
+                st = cm.omegaz_style(oz, k)
                 r, re = data[oz][q]
                 x, xe = (tau, None) if xname == "tau" else wc[oz]
-                draw(
+                co.draw(
                     ax,
                     x,
                     r,
@@ -122,12 +99,14 @@ def main(argv: list[str] | None = None) -> int:
                 if oz in pubs:
                     p = pubs[oz]
                     px = p["tau"] if xname == "tau" else p["wc_over_omega"]
-                    draw_published(ax, px, pub_ratio(p, q), st["marker"], log_y=log_y, log_x=log_x)
+                    co.draw_published(
+                        ax, px, pub_ratio(p, q), st["marker"], log_y=log_y, log_x=log_x
+                    )
             ax.axhline(RATIOS[q]["asymptote"], color="0.55", lw=0.8, linestyle="--", zorder=0)
-            ax.set_xlabel(TAU_LABEL if xname == "tau" else WC_LABEL)
+            ax.set_xlabel(co.TAU_LABEL if xname == "tau" else co.WC_LABEL)
             ax.set_ylabel(f"{RATIOS[q]['label']}  (total coefficients)")
-            if not np.isfinite(concat([data[oz][q][0] for oz in omegaz])).any():
-                note(ax, "no simulation ratios (missing coefficients)")
+            if not np.isfinite(co.concat([data[oz][q][0] for oz in omegaz])).any():
+                co.note(ax, "no simulation ratios (missing coefficients)")
     asymptote = Line2D(
         [],
         [],
@@ -136,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
         linestyle="--",
         label=r"SSS01 text: large-$\tau$ values $\kappa/\nu\approx 4$, $\zeta/\nu\approx 2$",
     )
-    handles, ncol = omegaz_legend_handles(omegaz, pubs, [asymptote])
+    handles, ncol = co.omegaz_legend_handles(omegaz, pubs, [asymptote])
     for ax, letter in zip(axes.flat, "abcd", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     axes[0, 0].set_title("vs optical depth", fontsize=8.5)
@@ -144,9 +123,10 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         r"Fig. 14: ratios of the transport coefficients $\kappa/\nu$ and $\zeta/\nu$", fontsize=9.5
     )
-    fig.text(0.5, 0.94, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
-    top = top_legend(fig, handles, y=0.925, ncol=ncol)
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
+    fig.text(
+        0.5, 0.94, co.ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
+    )
+    co.finish_below_legend(fig, prov, args.out, handles, ncol, y=0.925)
     print(f"fig14: zeta {args.zeta_variant}: {', '.join(args.out)}")
     return 0
 

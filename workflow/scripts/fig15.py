@@ -28,35 +28,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coefficients import (  # noqa: E402
-    TAU_LABEL,
-    WC_LABEL,
-    add_dataset_options,
-    add_inputs_to_provenance,
-    concat,
-    draw,
-    draw_published,
-    log_derivative,
-    note,
-    omegaz_legend_handles,
-    parse_args,
-    published_for,
-    read_published,
-    top_legend,
-    would_be_log,
-)
-from _common import (  # noqa: E402
-    COMPONENT_STYLE,
-    Provenance,
-    base_parser,
-    component_handles,
-    finish,
-    load_steady,
-    log_axis_if_wide,
-    omegaz_style,
-    series,
-    setup_matplotlib,
-)
+import _coefficients as co  # noqa: E402
+import _common as cm  # noqa: E402
 
 MIN_TAU = 3
 UPPER = {
@@ -78,44 +51,44 @@ def component_derivatives(ds, oz: float) -> dict[tuple[str, str], tuple[np.ndarr
     out = {}
     for base in LOWER:
         for comp in ("local", "nonlocal"):
-            v, e = series(ds, f"{base}_{comp}", oz)
-            out[(base, comp)] = log_derivative(tau, v, e, min_points=MIN_TAU)
+            v, e = cm.series(ds, f"{base}_{comp}", oz)
+            out[(base, comp)] = co.log_derivative(tau, v, e, min_points=MIN_TAU)
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 15: density derivatives of nu and p")
-    add_dataset_options(parser, published="required")
-    args = parse_args(parser, argv)
-    ds = load_steady(args.inputs)
-    prov = Provenance(args, [ds])
-    add_inputs_to_provenance(prov, args.published)
-    published = read_published(args.published)
-    plt = setup_matplotlib()
+    parser = cm.base_parser("Fig. 15: density derivatives of nu and p")
+    co.add_dataset_options(parser, published="required")
+    args = co.parse_args(parser, argv)
+    ds = cm.load_steady(args.inputs)
+    prov = cm.Provenance(args, [ds])
+    co.add_inputs_to_provenance(prov, args.published)
+    published = co.read_published(args.published)
+    plt = cm.setup_matplotlib()
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
     ntau = int(np.isfinite(tau).sum())
-    pubs = {oz: published_for(published, oz) for oz in omegaz}
+    pubs = {oz: co.published_for(published, oz) for oz in omegaz}
     pubs = {oz: p for oz, p in pubs.items() if p is not None}
     fig, axes = plt.subplots(2, 2, figsize=(8.6, 6.6))
 
     # upper frames: totals vs tau
-    x_tau = concat([tau, *(p["tau"] for p in pubs.values())])
+    x_tau = co.concat([tau, *(p["tau"] for p in pubs.values())])
     for j, q in enumerate(UPPER):
         ax = axes[0, j]
-        log_axis_if_wide(ax, "x", x_tau)
-        log_x = would_be_log(x_tau)
+        cm.log_axis_if_wide(ax, "x", x_tau)
+        log_x = co.would_be_log(x_tau)
         have = False
         for k, oz in enumerate(omegaz):
-            st = omegaz_style(oz, k)
-            v, e = series(ds, q, oz)
-            shown = draw(
+            st = cm.omegaz_style(oz, k)
+            v, e = cm.series(ds, q, oz)
+            shown = co.draw(
                 ax, tau, v, e, log_x=log_x, color=st["color"], marker=st["marker"], linestyle="-"
             )
             have |= shown.size > 0
             if oz in pubs:
-                draw_published(ax, pubs[oz]["tau"], pubs[oz][q], st["marker"], log_x=log_x)
+                co.draw_published(ax, pubs[oz]["tau"], pubs[oz][q], st["marker"], log_x=log_x)
         if not have:
             why = (
                 f"simulation: needs $\\geq$ {MIN_TAU} $\\tau$ values (data have {ntau})"
@@ -124,24 +97,24 @@ def main(argv: list[str] | None = None) -> int:
             )
             ax.set_title(why, loc="right", fontsize=7, color="#a04000")
         ax.axhline(1.0, color="0.6", lw=0.7, linestyle=":", zorder=0)
-        ax.set_xlabel(TAU_LABEL)
+        ax.set_xlabel(co.TAU_LABEL)
         ax.set_ylabel(UPPER[q])
 
     # lower frames: local and nonlocal parts vs w_c
-    wcs = {oz: series(ds, "wc_over_omega", oz) for oz in omegaz}
-    x_wc = concat([w for w, _ in wcs.values()])
+    wcs = {oz: cm.series(ds, "wc_over_omega", oz) for oz in omegaz}
+    x_wc = co.concat([w for w, _ in wcs.values()])
     derivs = {oz: component_derivatives(ds, oz) for oz in omegaz}
     for j, base in enumerate(LOWER):
         ax = axes[1, j]
-        log_axis_if_wide(ax, "x", x_wc)
-        log_x = would_be_log(x_wc)
+        cm.log_axis_if_wide(ax, "x", x_wc)
+        log_x = co.would_be_log(x_wc)
         have = False
         for k, oz in enumerate(omegaz):
-            st = omegaz_style(oz, k)
+            st = cm.omegaz_style(oz, k)
             wc, wce = wcs[oz]
             for comp in ("local", "nonlocal"):
                 v, e = derivs[oz][(base, comp)]
-                shown = draw(
+                shown = co.draw(
                     ax,
                     wc,
                     v,
@@ -151,18 +124,18 @@ def main(argv: list[str] | None = None) -> int:
                     color=st["color"],
                     marker=st["marker"],
                     mfc="white" if comp == "local" else st["color"],
-                    linestyle=COMPONENT_STYLE[comp]["linestyle"],
+                    linestyle=cm.COMPONENT_STYLE[comp]["linestyle"],
                 )
                 have |= shown.size > 0
         if not have:
-            note(ax, f"needs $\\geq$ {MIN_TAU} $\\tau$ values (data have {ntau})")
+            co.note(ax, f"needs $\\geq$ {MIN_TAU} $\\tau$ values (data have {ntau})")
         ax.axhline(1.0, color="0.6", lw=0.7, linestyle=":", zorder=0)
         ax.axhline(0.0, color="0.6", lw=0.7, zorder=0)
-        ax.set_xlabel(WC_LABEL)
+        ax.set_xlabel(co.WC_LABEL)
         ax.set_ylabel(f"{LOWER[base][0]} (local), {LOWER[base][1]} (nonlocal)", fontsize=8)
 
-    oz_handles, ncol = omegaz_legend_handles(omegaz, pubs)
-    comp_handles = component_handles(("local", "nonlocal"), suffix=" part", markers=True)
+    oz_handles, ncol = co.omegaz_legend_handles(omegaz, pubs)
+    comp_handles = cm.component_handles(("local", "nonlocal"), suffix=" part", markers=True)
     axes[1, 0].legend(handles=comp_handles, frameon=False, loc="best", handlelength=3.2)
     for ax, letter, what in zip(
         axes.flat,
@@ -172,8 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     ):
         ax.set_title(f"({letter}) {what}", loc="left", fontsize=8.5)
     fig.suptitle(r"Fig. 15: density derivatives of shear viscosity and pressure", fontsize=9.5)
-    top = top_legend(fig, oz_handles, y=0.955, ncol=ncol)
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
+    co.finish_below_legend(fig, prov, args.out, oz_handles, ncol, y=0.955)
     print(f"fig15: {', '.join(args.out)}")
     return 0
 

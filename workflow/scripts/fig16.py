@@ -21,33 +21,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coefficients import (  # noqa: E402
-    TAU_LABEL,
-    WC_LABEL,
-    add_dataset_options,
-    add_inputs_to_provenance,
-    concat,
-    draw,
-    draw_published,
-    gather,
-    note,
-    omegaz_legend_handles,
-    parse_args,
-    published_for,
-    read_published,
-    top_legend,
-    would_be_log,
-)
-from _common import (  # noqa: E402
-    Provenance,
-    base_parser,
-    finish,
-    load_steady,
-    log_axis_if_wide,
-    omegaz_style,
-    series,
-    setup_matplotlib,
-)
+import _coefficients as co  # noqa: E402
+import _common as cm  # noqa: E402
 
 QUANTITIES = {
     "Dp_DT": r"$\partial\ln p/\partial\ln T$",
@@ -58,36 +33,36 @@ QUANTITIES = {
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 16: temperature derivatives of p, nu and the net cooling")
-    add_dataset_options(parser, tderiv=True, published="required")
-    args = parse_args(parser, argv, ("tderiv",))
-    steady, tderiv = load_steady(args.inputs), load_steady(args.tderiv)
-    prov = Provenance(args, [steady, tderiv])
-    add_inputs_to_provenance(prov, args.tderiv, args.published)
-    ds = gather([(steady, ["wc_over_omega"]), (tderiv, list(QUANTITIES))])
-    published = read_published(args.published)
-    plt = setup_matplotlib()
+    parser = cm.base_parser("Fig. 16: temperature derivatives of p, nu and the net cooling")
+    co.add_dataset_options(parser, tderiv=True, published="required")
+    args = co.parse_args(parser, argv, ("tderiv",))
+    steady, tderiv = cm.load_steady(args.inputs), cm.load_steady(args.tderiv)
+    prov = cm.Provenance(args, [steady, tderiv])
+    co.add_inputs_to_provenance(prov, args.tderiv, args.published)
+    ds = co.gather([(steady, ["wc_over_omega"]), (tderiv, list(QUANTITIES))])
+    published = co.read_published(args.published)
+    plt = cm.setup_matplotlib()
 
     omegaz = [float(v) for v in ds.omegaz.values]
     tau = np.asarray(ds.tau.values, float)
-    pubs = {oz: published_for(published, oz) for oz in omegaz}
+    pubs = {oz: co.published_for(published, oz) for oz in omegaz}
     pubs = {oz: p for oz, p in pubs.items() if p is not None}
-    wcs = {oz: series(ds, "wc_over_omega", oz) for oz in omegaz}
-    x_tau = concat([tau, *(p["tau"] for p in pubs.values())])
-    x_wc = concat([w for w, _ in wcs.values()] + [p["wc_over_omega"] for p in pubs.values()])
+    wcs = {oz: cm.series(ds, "wc_over_omega", oz) for oz in omegaz}
+    x_tau = co.concat([tau, *(p["tau"] for p in pubs.values())])
+    x_wc = co.concat([w for w, _ in wcs.values()] + [p["wc_over_omega"] for p in pubs.values()])
 
     fig, axes = plt.subplots(2, 3, figsize=(10.4, 6.6))
     for j, q in enumerate(QUANTITIES):
         for row, (xname, xall) in enumerate((("tau", x_tau), ("wc", x_wc))):
             ax = axes[row, j]
-            log_axis_if_wide(ax, "x", xall)
-            log_x = would_be_log(xall)
+            cm.log_axis_if_wide(ax, "x", xall)
+            log_x = co.would_be_log(xall)
             have = False
             for k, oz in enumerate(omegaz):
-                st = omegaz_style(oz, k)
-                v, e = series(ds, q, oz)
+                st = cm.omegaz_style(oz, k)
+                v, e = cm.series(ds, q, oz)
                 x, xe = (tau, None) if xname == "tau" else wcs[oz]
-                shown = draw(
+                shown = co.draw(
                     ax,
                     x,
                     v,
@@ -102,15 +77,15 @@ def main(argv: list[str] | None = None) -> int:
                 if oz in pubs:
                     p = pubs[oz]
                     px = p["tau"] if xname == "tau" else p["wc_over_omega"]
-                    draw_published(ax, px, p[q], st["marker"], log_x=log_x)
+                    co.draw_published(ax, px, p[q], st["marker"], log_x=log_x)
             if not have:
-                note(ax, "no simulation values", loc="lower right")
+                co.note(ax, "no simulation values", loc="lower right")
             if q != "Dp_DT":
                 ax.axhline(0.0, color="0.6", lw=0.7, zorder=0)
-            ax.set_xlabel(TAU_LABEL if xname == "tau" else WC_LABEL)
+            ax.set_xlabel(co.TAU_LABEL if xname == "tau" else co.WC_LABEL)
             ax.set_ylabel(QUANTITIES[q])
 
-    handles, ncol = omegaz_legend_handles(omegaz, pubs)
+    handles, ncol = co.omegaz_legend_handles(omegaz, pubs)
     for ax, letter in zip(axes.flat, "abcdef", strict=True):
         ax.set_title(f"({letter})", loc="left", fontsize=8.5)
     axes[0, 1].set_title("vs optical depth", fontsize=8.5)
@@ -119,8 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         "Fig. 16: temperature derivatives of pressure, shear viscosity and net energy loss",
         fontsize=9.5,
     )
-    top = top_legend(fig, handles, y=0.955, ncol=ncol)
-    finish(fig, prov, args.out, rect=(0, 0.055, 1, top))
+    co.finish_below_legend(fig, prov, args.out, handles, ncol, y=0.955)
     print(f"fig16: {', '.join(args.out)}")
     return 0
 

@@ -42,37 +42,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _coefficients import (  # noqa: E402
-    WC_LABEL,
-    ZETA_VARIANT_TEXT,
-    add_dataset_options,
-    add_inputs_to_provenance,
-    concat,
-    draw,
-    draw_published,
-    gather,
-    note,
-    omegaz_legend_handles,
-    parse_args,
-    published_for,
-    published_path,
-    read_published,
-    top_legend,
-    would_be_log,
-    zeta_names,
-)
-from _common import (  # noqa: E402
-    Provenance,
-    base_parser,
-    load_steady,
-    log_axis_if_wide,
-    omegaz_style,
-    ratio_err,
-    save,
-    series,
-    setup_matplotlib,
-    stamp,
-)
+import _coefficients as co  # noqa: E402
+import _common as cm  # noqa: E402
 
 from ringsim.theory.kinetic import (  # noqa: E402
     DISSIPATIVE_THEORIES,
@@ -91,8 +62,8 @@ WC_ASYMPTOTIC = 10.0
 
 
 def sim_ratios(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    nu, nue = series(ds, "nu", oz)
-    return {q: ratio_err(*series(ds, q, oz), nu, nue) for q in RATIOS}
+    nu, nue = cm.series(ds, "nu", oz)
+    return {q: cm.ratio_err(*cm.series(ds, q, oz), nu, nue) for q in RATIOS}
 
 
 def theory_label(key: str, e: float) -> str:
@@ -102,8 +73,8 @@ def theory_label(key: str, e: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = base_parser("Fig. 17: kappa/nu and zeta/nu vs dense-gas kinetic theory")
-    add_dataset_options(parser, bulk=True, heat=True, published="optional")
+    parser = cm.base_parser("Fig. 17: kappa/nu and zeta/nu vs dense-gas kinetic theory")
+    co.add_dataset_options(parser, bulk=True, heat=True, published="optional")
     parser.add_argument(
         "--restitution",
         type=float,
@@ -118,29 +89,33 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="dissipative theory of the lowest row (repeatable; default gd99 and jr85)",
     )
-    args = parse_args(parser, argv, ("bulk", "heat"))
+    args = co.parse_args(parser, argv, ("bulk", "heat"))
     theories = args.dissipative or ["gd99", "jr85"]
-    steady, bulk, heat = load_steady(args.inputs), load_steady(args.bulk), load_steady(args.heat)
-    prov = Provenance(args, [steady, bulk, heat])
-    add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = zeta_names(args.zeta_variant, bulk)
-    ds = gather(
+    steady, bulk, heat = (
+        cm.load_steady(args.inputs),
+        cm.load_steady(args.bulk),
+        cm.load_steady(args.heat),
+    )
+    prov = cm.Provenance(args, [steady, bulk, heat])
+    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
+    zn = co.zeta_names(args.zeta_variant, bulk)
+    ds = co.gather(
         [
             (steady, ["nu", "wc_over_omega", "filling_factor"]),
             (bulk, {"zeta": zn["total"]}),
             (heat, ["kappa"]),
         ]
     )
-    published = read_published(published_path(args.published))
-    plt = setup_matplotlib()
+    published = co.read_published(co.published_path(args.published))
+    plt = cm.setup_matplotlib()
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     omegaz = [float(v) for v in ds.omegaz.values]
     data = {oz: sim_ratios(ds, oz) for oz in omegaz}
-    wcs = {oz: series(ds, "wc_over_omega", oz) for oz in omegaz}
-    phis = {oz: series(ds, "filling_factor", oz) for oz in omegaz}
-    pubs = {oz: published_for(published, oz) for oz in omegaz}
+    wcs = {oz: cm.series(ds, "wc_over_omega", oz) for oz in omegaz}
+    phis = {oz: cm.series(ds, "filling_factor", oz) for oz in omegaz}
+    pubs = {oz: co.published_for(published, oz) for oz in omegaz}
     pubs = {oz: p for oz, p in pubs.items() if p is not None}
 
     # filling-factor range of the simulations (points with at least one finite ratio)
@@ -150,7 +125,7 @@ def main(argv: list[str] | None = None) -> int:
         phi = phis[oz][0]
         phi_all.append(phi[finite & np.isfinite(phi)])
         phi_fast.append(phi[finite & np.isfinite(phi) & (wcs[oz][0] > WC_ASYMPTOTIC)])
-    phi_all, phi_fast = concat(phi_all), concat(phi_fast)
+    phi_all, phi_fast = co.concat(phi_all), co.concat(phi_fast)
     phi_max = max(0.55, float(np.max(phi_all)) * 1.08 if phi_all.size else 0.0)
     phi_max = min(phi_max, 0.62)
     phi = np.linspace(1e-4, phi_max, 400)
@@ -164,18 +139,18 @@ def main(argv: list[str] | None = None) -> int:
             sharex = axes[1, j] if i > 1 else None
             axes[i, j] = fig.add_subplot(gs[i, j], sharex=sharex)
 
-    x_wc = concat([w for w, _ in wcs.values()] + [p["wc_over_omega"] for p in pubs.values()])
+    x_wc = co.concat([w for w, _ in wcs.values()] + [p["wc_over_omega"] for p in pubs.values()])
     for j, q in enumerate(RATIOS):
         # (a, b): vs w_c
         ax = axes[0, j]
         pub_r = {oz: p[q] / p["nu"] for oz, p in pubs.items()}
-        yv = concat([data[oz][q][0] for oz in omegaz] + list(pub_r.values()))
-        log_axis_if_wide(ax, "x", x_wc)
-        log_axis_if_wide(ax, "y", yv)
-        log_x, log_y = would_be_log(x_wc), would_be_log(yv)
+        yv = co.concat([data[oz][q][0] for oz in omegaz] + list(pub_r.values()))
+        cm.log_axis_if_wide(ax, "x", x_wc)
+        cm.log_axis_if_wide(ax, "y", yv)
+        log_x, log_y = co.would_be_log(x_wc), co.would_be_log(yv)
         for k, oz in enumerate(omegaz):
-            st = omegaz_style(oz, k)
-            draw(
+            st = cm.omegaz_style(oz, k)
+            co.draw(
                 ax,
                 wcs[oz][0],
                 *data[oz][q],
@@ -187,23 +162,23 @@ def main(argv: list[str] | None = None) -> int:
                 lw=0.9,
             )
             if oz in pubs:
-                draw_published(
+                co.draw_published(
                     ax, pubs[oz]["wc_over_omega"], pub_r[oz], st["marker"], log_x=log_x, log_y=log_y
                 )
         ax.axvline(WC_ASYMPTOTIC, color="0.5", lw=0.8, linestyle=":", zorder=0)
-        ax.set_xlabel(WC_LABEL)
+        ax.set_xlabel(co.WC_LABEL)
         ax.set_ylabel(f"{RATIOS[q]}  (simulation)")
-        if not np.isfinite(concat([data[oz][q][0] for oz in omegaz])).any():
-            note(ax, "no simulation ratios")
+        if not np.isfinite(co.concat([data[oz][q][0] for oz in omegaz])).any():
+            co.note(ax, "no simulation ratios")
 
         # (c, d): vs filling factor, with Enskog for reference
         ax = axes[1, j]
-        yv = concat([data[oz][q][0] for oz in omegaz])  # the scale follows the simulations
-        log_axis_if_wide(ax, "y", yv)
-        log_y = would_be_log(yv)
+        yv = co.concat([data[oz][q][0] for oz in omegaz])  # the scale follows the simulations
+        cm.log_axis_if_wide(ax, "y", yv)
+        log_y = co.would_be_log(yv)
         for k, oz in enumerate(omegaz):
-            st = omegaz_style(oz, k)
-            draw(
+            st = cm.omegaz_style(oz, k)
+            co.draw(
                 ax,
                 phis[oz][0],
                 *data[oz][q],
@@ -222,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
         ax.set_xlabel(PHI_SIM_LABEL)
         ax.set_ylabel(f"{RATIOS[q]}  (simulation)")
         if not phi_all.size:
-            note(ax, "no filling factor in the steady data")
+            co.note(ax, "no filling factor in the steady data")
 
         # (e, f): Enskog; (g, h): dissipative theories
         ax_e, ax_d = axes[2, j], axes[3, j]
@@ -261,8 +236,8 @@ def main(argv: list[str] | None = None) -> int:
         ax_d.set_ylim(bottom=0.0 if q == "zeta" else None)
 
     # legends
-    oz_handles, ncol = omegaz_legend_handles(omegaz, pubs)
-    top = top_legend(fig, oz_handles, y=0.958, ncol=ncol)
+    oz_handles, ncol = co.omegaz_legend_handles(omegaz, pubs)
+    top = co.top_legend(fig, oz_handles, y=0.958, ncol=ncol)
     axes[0, 1].annotate(
         rf"$w_c/\Omega = {WC_ASYMPTOTIC:g}$",
         xy=(WC_ASYMPTOTIC, 0.96),
@@ -286,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         fontsize=6.5,
     )
     axes[2, 0].legend(frameon=False, loc="lower right", fontsize=6.5)
-    note(
+    co.note(
         axes[2, 1],
         "converged dilute $\\eta_0$, $\\lambda_0$ ($\\lambda_0/\\eta_0 = 3.784$)\n"
         "$y = 4\\phi g_0$, $g_0$: Carnahan–Starling\n"
@@ -318,7 +293,9 @@ def main(argv: list[str] | None = None) -> int:
         fontsize=9.5,
         y=0.99,
     )
-    fig.text(0.5, 0.966, ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3")
+    fig.text(
+        0.5, 0.966, co.ZETA_VARIANT_TEXT[args.zeta_variant], fontsize=7, ha="center", color="0.3"
+    )
     nleg = (len(labels) + 1) // 2
     fig.subplots_adjust(left=0.1, right=0.98, top=top - 0.048, bottom=0.1 + 0.012 * nleg)
     for i, title in enumerate(titles):  # row titles, centred over each row
@@ -333,8 +310,8 @@ def main(argv: list[str] | None = None) -> int:
             fontweight="bold",
             color="0.25",
         )
-    stamp(fig, prov)
-    save(fig, args.out, prov)
+    cm.stamp(fig, prov)
+    cm.save(fig, args.out, prov)
     print(
         f"fig17: zeta {args.zeta_variant}, theories {', '.join(theories)}, "
         f"e = {args.restitution}: {', '.join(args.out)}"

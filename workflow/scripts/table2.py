@@ -32,7 +32,8 @@ import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, ratio_err  # noqa: E402
-from table1 import (  # noqa: E402
+from table1 import COLUMNS as TABLE1_COLUMNS  # noqa: E402
+from table1 import (
     MISSING,
     TEX_MISSING,
     TableInfo,
@@ -54,15 +55,17 @@ from table1 import (  # noqa: E402
     zeta_variant_note,
 )
 
+#: Table I's columns by name (the labels and units of the shared quantities, defined once)
+_TABLE1 = {c[0]: c for c in TABLE1_COLUMNS}
 #: (column, Markdown header, LaTeX header, units), in the order of the paper's table
 COLUMNS = [
     ("sqrt_T", "√T [rΩ]", r"$\sqrt{T}$", "r Omega"),
-    ("nu", "ν [r²Ω]", r"$\nu$", "r^2 Omega"),
-    ("zeta", "ζ [r²Ω]", r"$\zeta$", "r^2 Omega"),
-    ("kappa", "κ [r²Ω]", r"$\kappa$", "r^2 Omega"),
+    _TABLE1["nu"],
+    _TABLE1["zeta"],
+    _TABLE1["kappa"],
     ("kappa_over_nu", "κ/ν", r"$\kappa/\nu$", "1"),
     ("zeta_over_nu", "ζ/ν", r"$\zeta/\nu$", "1"),
-    ("beta", "β", r"$\beta$", "1"),
+    _TABLE1["beta"],
 ]
 QUANTITIES = [c[0] for c in COLUMNS]
 #: kind of input dataset -> the variable that identifies it

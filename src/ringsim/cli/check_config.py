@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ringsim.cli.formatting import add_command
 from ringsim.workflow_config import (
     SCHEMA_RELATIVE,
     cross_key_errors,
@@ -14,21 +15,19 @@ from ringsim.workflow_config import (
     schema_errors,
 )
 
+SUMMARY = "check a workflow configuration file against the schema"
+DESCRIPTION = (
+    "Read a workflow configuration (YAML) and check it against "
+    f"{SCHEMA_RELATIVE}: syntax errors are reported with file, line and column, "
+    "and each schema violation with the key and its allowed values; a schema-valid file "
+    "then gets the workflow's cross-key checks (docs §8.3). Exit 0 if the file is valid."
+)
+
 
 def register(sub) -> None:
-    p = sub.add_parser(
-        "check-config",
-        help="check a workflow configuration file against the schema",
-        description=(
-            "Read a workflow configuration (YAML) and check it against "
-            f"{SCHEMA_RELATIVE}: syntax errors are reported with file, line and column, "
-            "and each schema violation with the key and its allowed values; a schema-valid file "
-            "then gets the workflow's cross-key checks (docs §8.3). Exit 0 if the file is valid."
-        ),
-    )
+    p = add_command(sub, "check-config", SUMMARY, DESCRIPTION, _main)
     p.add_argument("config", help="YAML configuration file, e.g. config/ci.yaml")
     p.add_argument("--schema", default=None, help="schema file (default: the repository's)")
-    p.set_defaults(func=_main)
 
 
 def _main(args: argparse.Namespace) -> int:

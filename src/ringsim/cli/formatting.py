@@ -1,4 +1,5 @@
-"""The help formatter of every ``ringsim`` subcommand: one source of defaults."""
+"""The help formatter of every ``ringsim`` subcommand (one source of defaults), and
+:func:`add_command`, the one way the commands of :mod:`ringsim.cli` add themselves."""
 
 from __future__ import annotations
 
@@ -22,3 +23,13 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
         ):
             return text
         return text + " (default: %(default)s)"
+
+
+def add_command(sub, name: str, summary: str, description: str, func) -> argparse.ArgumentParser:
+    """Add subcommand ``name`` (``summary`` in ``ringsim --help``, ``description`` in its
+    own help) that runs ``func(args)``, with :class:`HelpFormatter`."""
+    parser = sub.add_parser(
+        name, help=summary, description=description, formatter_class=HelpFormatter
+    )
+    parser.set_defaults(func=func)
+    return parser

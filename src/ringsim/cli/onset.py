@@ -4,31 +4,27 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ringsim.cli.formatting import HelpFormatter
+from ringsim.cli.formatting import add_command
 from ringsim.io import read_netcdf, write_netcdf
 from ringsim.overstability_analysis import analysis_dataset
 from ringsim.provenance import provenance
 
+SUMMARY = "analyse a large-box overstability run: growth rates, frequencies, onset"
+DESCRIPTION = (
+    "Read a ringsim overstability file and write a small netCDF summary: growth "
+    "rate and e-folding time of |A_k| per k in an early window (5-50 orbits after "
+    "the seed) and over the second half of the run, the Lomb peak frequency per k "
+    "(first 20 orbits), orbit means of |A_k| and rms v_x, the dominant k per orbit "
+    "and the onset decision (rms v_x growing by more than 3 standard errors over the "
+    "second half)."
+)
+
 
 def register(sub) -> None:
-
-    p = sub.add_parser(
-        "onset",
-        help="analyse a large-box overstability run: growth rates, frequencies, onset",
-        description=(
-            "Read a ringsim overstability file and write a small netCDF summary: growth "
-            "rate and e-folding time of |A_k| per k in an early window (5-50 orbits after "
-            "the seed) and over the second half of the run, the Lomb peak frequency per k "
-            "(first 20 orbits), orbit means of |A_k| and rms v_x, the dominant k per orbit "
-            "and the onset decision (rms v_x growing by more than 3 standard errors over the "
-            "second half)."
-        ),
-        formatter_class=HelpFormatter,
-    )
+    p = add_command(sub, "onset", SUMMARY, DESCRIPTION, _main)
     p.add_argument("run", help="ringsim overstability output (netCDF)")
     p.add_argument("--out", required=True, help="analysis netCDF (written atomically)")
     p.add_argument("--lomb-orbits", type=float, default=20.0, help="orbits for the Lomb fit")
-    p.set_defaults(func=_main)
 
 
 def _main(args) -> int:
