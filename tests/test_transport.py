@@ -4,6 +4,7 @@ answers, and the zone profiles of a real tiny run against the box quantities."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -427,6 +428,8 @@ def test_bulk_experiment(tmp_path):
     assert 2.0 < float(ds["zeta"]) < 13.0
     assert 0.5 < float(ds["zeta_plain"]) < float(ds["zeta"])
     assert "zeta_smoothed" not in ds and float(ds["zeta_local_plain_err"]) > 0
+    # what Fig. 7 plots is stored: the compression of the estimate and its harmonics
+    assert ds["compression_smoothed"].dims == ("interval", "zone") and int(ds["smooth_modes"]) == 1
     assert tr.zeta_variables(ds, "smoothed")["total"] == "zeta"
     assert tr.zeta_variables(ds, "plain")["nonlocal"] == "zeta_nonlocal_plain"
     assert int(ds["overlap_count"]) == 0
@@ -628,3 +631,47 @@ def test_heat_balance_closes_in_a_dense_confined_layer():
     # two seeds gave 37.8 +- 1.6 and 41.6 +- 1.9
     assert abs(float(ds["kappa"]) / 38.9 - 1.0) < 0.2
     assert float(ds["kappa_nonlocal"]) > 0.9 * float(ds["kappa"])
+
+
+def test_fig07_plots_the_stored_fits(tmp_path, monkeypatch):
+    """Fig. 7 of a (tiny) bulk run: the solid fit lines have the slope of the plain fit
+    and the dashed ones that of the estimate zeta*, both as stored in the run file."""
+    import importlib.util
+    import sys
+
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from ringsim.experiments import bulk
+
+    out = tmp_path / "bulk.nc"
+    args = _parse(
+        bulk,
+        ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
+        + ["--aux-orbits", "4", "--out", str(out)],
+    )
+    assert args.func(args) == 0
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    monkeypatch.syspath_prepend(str(scripts))
+    spec = importlib.util.spec_from_file_location("fig07_test", scripts / "fig07.py")
+    fig07 = importlib.util.module_from_spec(spec)
+    sys.modules["fig07_test"] = fig07
+    spec.loader.exec_module(fig07)
+    saved = []
+    original = Figure.savefig
+    monkeypatch.setattr(
+        Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
+    )
+    png = tmp_path / "fig07.png"
+    assert fig07.main(["--out", str(png), str(out)]) == 0
+    ds = xr.open_dataset(out)
+    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
+    assert len(fit_axes) == 2
+    for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
+        slopes = {}
+        for line in ax.get_lines():
+            x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+            if x.size == 20:  # the fit lines
+                slopes[line.get_linestyle()] = (y[-1] - y[0]) / (x[-1] - x[0])
+        assert slopes["-"] == pytest.approx(float(ds[f"zeta_{comp}_plain"]), rel=1e-9)
+        assert slopes["--"] == pytest.approx(float(ds[f"zeta_{comp}"]), rel=1e-9)

@@ -53,7 +53,7 @@ from ringsim.transport import zeta_variables  # noqa: E402
 
 COMPONENTS = ("local", "nonlocal")
 COLOURS = {"local": "#1f77b4", "nonlocal": "#d62728"}
-#: harmonics kept by ringsim bulk in the smoothed fit (its ``zeta*``)
+#: harmonics ringsim bulk kept in the smoothed fit, for files that do not say (``smooth_modes``)
 SMOOTH_MODES = 1
 
 
@@ -84,14 +84,19 @@ def example_interval(ds, used: np.ndarray) -> int:
 
 
 def smoothed_regressor(ds) -> np.ndarray | None:
-    """-tau Delta with du_x low-passed as in the smoothed ``zeta*`` fit, or None."""
-    try:
-        from ringsim.reduce import lowpass_profile, periodic_derivative
-    except ImportError:  # pragma: no cover
-        return None
+    """-tau Delta of the smoothed ``zeta*`` fit: ringsim bulk stores its compression
+    (``compression_smoothed``); for files written before it did, it is rebuilt from the
+    zone velocities the same way (low-pass to ``smooth_modes`` harmonics, centred
+    difference)."""
+    tau = np.asarray(ds.tau_zone.values, float)
+    if "compression_smoothed" in ds:
+        return -tau * np.asarray(ds.compression_smoothed.values, float)
+    from ringsim.reduce import lowpass_profile, periodic_derivative
+
+    modes = int(ds["smooth_modes"]) if "smooth_modes" in ds else SMOOTH_MODES
     dx = float(ds.attrs["lx"]) / ds.sizes["zone"]
-    du = lowpass_profile(np.asarray(ds.du_x_zone.values, float), SMOOTH_MODES)
-    return -np.asarray(ds.tau_zone.values, float) * periodic_derivative(du, dx)
+    du = lowpass_profile(np.asarray(ds.du_x_zone.values, float), modes)
+    return -tau * periodic_derivative(du, dx)
 
 
 def binned_means(x, y, nbins: int = 15):

@@ -252,6 +252,7 @@ def run_bulk(
             "zeta_nonlocal": (units, f"nonlocal kinematic bulk viscosity ({low_passed})"),
         },
     )
+    ds["smooth_modes"] = ((), SMOOTH_MODES, {"units": "1", "long_name": "harmonics kept in zeta*"})
     for name in ("offset_local", "offset_nonlocal"):
         ds[name] = (
             (),
@@ -269,6 +270,11 @@ def run_bulk(
             np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), plain["compression"]]),
             "Omega",
             "compression d du_x / dx (periodic centred differences)",
+        ),
+        "compression_smoothed": (
+            np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), smoothed["compression"]]),
+            "Omega",
+            f"compression of the estimate zeta*: du_x low-passed to harmonics <= {SMOOTH_MODES}",
         ),
         "p_c_local_zone": (pcl(prof["tau"]), "(r Omega)^2", "steady p_local at zone tau"),
         "p_c_nonlocal_zone": (pcnl(prof["tau"]), "(r Omega)^2", "steady p_nonlocal at zone tau"),
