@@ -473,6 +473,34 @@ def test_heat_experiment(tmp_path):
     # hotter where v_c is larger (more elastic impacts): the middle of the box
     x = ds["x_zone"].values
     assert np.corrcoef(ds["T_zone"].values, np.cos(2 * np.pi * x / float(ds.lx)))[0, 1] > 0.8
+    # what Figs. 8 and 9 plot is stored: the block profiles equal the raw sums' reduction
+    import importlib.util
+    import json
+
+    from ringsim.reduce import time_averaged_profiles
+
+    cfg = json.loads(ds.attrs["config"])
+    ipo = cfg["run"]["intervals_per_orbit"]
+    prof = time_averaged_profiles(
+        ds["loc_sums"].values,
+        ds["coll_sums"].values,
+        ds["samples"].values,
+        int(ds["n"]),
+        float(ds.lx),
+        float(ds.ly),
+        2 * np.pi / ipo,
+        start=int(round(cfg["relax"] * ipo)),
+        block_intervals=int(round(cfg["block_orbits"] * ipo)),
+        tau_box=float(ds["tau"]),
+    )
+    for key in ("tau", "T", "q", "q_nonlocal", "gamma"):
+        np.testing.assert_allclose(ds[f"{key}_zone_blocks"].values, prof[key], rtol=1e-12)
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    spec = importlib.util.spec_from_file_location("_examples_test", scripts / "_examples.py")
+    examples = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(examples)
+    loaded = examples.heat_profiles(ds.load())
+    np.testing.assert_array_equal(loaded["dTdx"], ds["dTdx_zone_blocks"].values)
     # per-zone energy balance: gain ~ Gamma, residual small compared to either
     gain = ds["balance_gain"].values
     assert np.all(np.abs(ds["balance_residual"].values) < 0.1 * gain)

@@ -104,13 +104,25 @@ def panel_label(ax, text: str, loc: str = "upper left") -> None:
 
 
 def heat_profiles(ds: xr.Dataset) -> dict[str, np.ndarray] | None:
-    """Per-block zone profiles of a heat run, recomputed from its raw sums.
+    """Per-block zone profiles of a heat run (stored as ``<name>_zone_blocks``; recomputed
+    from the raw sums for files written before).
 
     The blocks are the run's error blocks (``block_orbits`` after the relaxation, as in
     ``ringsim heat``). Returns the :func:`ringsim.reduce.time_averaged_profiles`
     dict (arrays (n_blocks, n_zones)) plus ``dTdx``, or None when the file has no raw
     sums or fewer than two blocks.
     """
+    stored = [
+        str(v)[: -len("_zone_blocks")] for v in ds.data_vars if str(v).endswith("_zone_blocks")
+    ]
+    if {"tau", "T", "du_y", "pxy", "gamma", "q", "q_local", "q_nonlocal", "dTdx"} <= set(stored):
+        # ringsim heat stores them: load
+        prof = {key: np.asarray(ds[f"{key}_zone_blocks"].values, float) for key in stored}
+        if prof["T"].shape[0] < 2:
+            return None
+        prof["dx"] = float(ds.attrs["lx"]) / prof["T"].shape[-1]
+        return prof
+    # files written before ringsim heat stored them: the same reduction of the raw sums
     from ringsim.reduce import periodic_derivative, time_averaged_profiles
 
     cfg = run_config(ds)

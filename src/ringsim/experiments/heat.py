@@ -49,6 +49,19 @@ DEFAULT_AMPLITUDE = 0.2
 DEFAULT_BLOCK_ORBITS = 2.0
 
 
+#: zone profiles stored per error block (``<name>_zone_blocks``): name -> (units, meaning)
+BLOCK_PROFILES = {
+    "tau": ("1", "zone optical depth"),
+    "T": ("(r Omega)^2", "zone temperature"),
+    "du_y": ("r Omega", "zone mean azimuthal velocity minus shear"),
+    "pxy": ("(r Omega)^2", "zone P_xy"),
+    "gamma": ("r^2 Omega^3", "zone collisional dissipation"),
+    "q": ("(r Omega)^3", "zone radial heat flux"),
+    "q_local": ("(r Omega)^3", "zone local radial heat flux"),
+    "q_nonlocal": ("(r Omega)^3", "zone nonlocal radial heat flux"),
+}
+
+
 def potential_energy_terms(
     loc: np.ndarray, tau_zone: np.ndarray, omegaz: float, dx: float
 ) -> dict[str, np.ndarray]:
@@ -219,10 +232,17 @@ def run_heat(
         ),
     }
     add_variables(ds, zone_vars, ("zone",))
-    ds["T_zone_blocks"] = (
+    # the zone profiles per error block, as the example figures (Figs. 8, 9) plot them
+    for key, (units, what) in BLOCK_PROFILES.items():
+        ds[f"{key}_zone_blocks"] = (
+            ("block", "zone"),
+            blocks[key],
+            {"units": units, "long_name": f"{what} per error block"},
+        )
+    ds["dTdx_zone_blocks"] = (
         ("block", "zone"),
-        blocks["T"],
-        {"units": "(r Omega)^2", "long_name": "zone temperature per error block"},
+        periodic_derivative(blocks["T"], dx),
+        {"units": "r Omega^2", "long_name": "d_x T per error block (periodic centred)"},
     )
     ds = ds.assign_coords(block=np.arange(blocks["T"].shape[0]))
     scalars = {
