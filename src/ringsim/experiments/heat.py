@@ -49,17 +49,15 @@ DEFAULT_AMPLITUDE = 0.2
 DEFAULT_BLOCK_ORBITS = 2.0
 
 
-#: zone profiles stored per error block (``<name>_zone_blocks``): name -> (units, meaning)
-BLOCK_PROFILES = {
-    "tau": ("1", "zone optical depth"),
-    "T": ("(r Omega)^2", "zone temperature"),
-    "du_y": ("r Omega", "zone mean azimuthal velocity minus shear"),
-    "pxy": ("(r Omega)^2", "zone P_xy"),
-    "gamma": ("r^2 Omega^3", "zone collisional dissipation"),
-    "q": ("(r Omega)^3", "zone radial heat flux"),
-    "q_local": ("(r Omega)^3", "zone local radial heat flux"),
-    "q_nonlocal": ("(r Omega)^3", "zone nonlocal radial heat flux"),
-}
+#: zone profiles stored per error block as ``<name>_zone_blocks`` (names of
+#: :func:`ringsim.reduce.zone_profiles`) and their units
+BLOCK_PROFILES = dict(
+    zip(
+        ("tau", "T", "du_y", "pxy", "gamma", "q", "q_local", "q_nonlocal"),
+        ("1", "(r Omega)^2", "r Omega", "(r Omega)^2", "r^2 Omega^3", *["(r Omega)^3"] * 3),
+        strict=True,
+    )
+)
 
 
 def potential_energy_terms(
@@ -233,11 +231,11 @@ def run_heat(
     }
     add_variables(ds, zone_vars, ("zone",))
     # the zone profiles per error block, as the example figures (Figs. 8, 9) plot them
-    for key, (units, what) in BLOCK_PROFILES.items():
+    for key, units in BLOCK_PROFILES.items():
         ds[f"{key}_zone_blocks"] = (
             ("block", "zone"),
             blocks[key],
-            {"units": units, "long_name": f"{what} per error block"},
+            {"units": units, "long_name": f"zone profile {key} per error block"},
         )
     ds["dTdx_zone_blocks"] = (
         ("block", "zone"),
