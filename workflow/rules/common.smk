@@ -269,24 +269,17 @@ PAPER_PRODUCTS = {
         f"{PRODUCTS}/table1_comparison.csv",
         f"{PRODUCTS}/table1_comparison.md",
     ],
-    "fig06": [f"{PRODUCTS}/fig06.pdf", f"{PRODUCTS}/fig06.png"],
-    "fig11": [f"{PRODUCTS}/fig11.pdf", f"{PRODUCTS}/fig11.png"],
-    "fig12": [f"{PRODUCTS}/fig12.pdf", f"{PRODUCTS}/fig12.png"],
     "table2": [f"{PRODUCTS}/table2.csv", f"{PRODUCTS}/table2.md", f"{PRODUCTS}/table2.tex"],
+    # every figure: PDF and PNG (the figure rules take their outputs from here)
     **{
         name: [f"{PRODUCTS}/{name}.pdf", f"{PRODUCTS}/{name}.png"]
-        for name in ("fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16")
+        for name in (
+            *("fig06", "fig11", "fig12"),
+            *("fig07", "fig08", "fig09", "fig10", "fig13", "fig14", "fig15", "fig16", "fig17"),
+            *("fig02c", "fig03", "fig04b", "onset"),
+            *("fig01", "fig04a", "fig02ab", "fig03sg", "fig05"),
+        )
     },
-    "fig17": [f"{PRODUCTS}/fig17.pdf", f"{PRODUCTS}/fig17.png"],
-    "fig02c": [f"{PRODUCTS}/fig02c.pdf", f"{PRODUCTS}/fig02c.png"],
-    "fig03": [f"{PRODUCTS}/fig03.pdf", f"{PRODUCTS}/fig03.png"],
-    "fig04b": [f"{PRODUCTS}/fig04b.pdf", f"{PRODUCTS}/fig04b.png"],
-    "onset": [f"{PRODUCTS}/onset.pdf", f"{PRODUCTS}/onset.png"],
-    "fig01": [f"{PRODUCTS}/fig01.pdf", f"{PRODUCTS}/fig01.png"],
-    "fig04a": [f"{PRODUCTS}/fig04a.pdf", f"{PRODUCTS}/fig04a.png"],
-    "fig02ab": [f"{PRODUCTS}/fig02ab.pdf", f"{PRODUCTS}/fig02ab.png"],
-    "fig03sg": [f"{PRODUCTS}/fig03sg.pdf", f"{PRODUCTS}/fig03sg.png"],
-    "fig05": [f"{PRODUCTS}/fig05.pdf", f"{PRODUCTS}/fig05.png"],
     "selfgravity_summary": [f"{PRODUCTS}/selfgravity_summary.csv"],
     "betacr": [
         f"{PRODUCTS}/betacr.csv",

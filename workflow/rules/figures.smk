@@ -1,9 +1,9 @@
 # Every figure rule of the steady, transport and overstability experiments, generated
 # from one mapping: figure -> its inputs, the helper scripts it imports and the arguments
 # that follow `--out PDF --out PNG`. Each rule runs workflow/scripts/{figure}.py with the
-# provenance options (config, label, quality), writes {PRODUCTS}/{figure}.pdf and .png
-# (the PNG marked for the report) and logs to logs/paper/{figure}.log. The tables
-# (Table I, Table II, the coefficient table, beta_cr) have rules of their own
+# provenance options (config, label, quality), writes the PDF and PNG that PAPER_PRODUCTS
+# (common.smk) names (the PNG marked for the report) and logs to logs/paper/{figure}.log.
+# The tables (Table I, Table II, the coefficient table, beta_cr) have rules of their own
 # (paper.smk, transport_products.smk, overstability_products.smk); the self-gravity
 # figures are in selfgravity.smk.
 
@@ -83,8 +83,8 @@ for _figure, (_inputs, _helpers, _args) in FIGURES.items():
             script=script(f"{_figure}.py"),
             helpers=[script(h) for h in ("_common.py", *_helpers)],
         output:
-            pdf=f"{PRODUCTS}/{_figure}.pdf",
-            png=report_figure(f"{PRODUCTS}/{_figure}.png"),
+            pdf=PAPER_PRODUCTS[_figure][0],
+            png=report_figure(PAPER_PRODUCTS[_figure][1]),
         conda:
             "../envs/ringsim.yaml"
         log:
