@@ -28,6 +28,7 @@ try:
 except ImportError:  # snakemake from outside the project's environment (e.g. --use-conda)
     sys.path.insert(0, str(REPO / "src"))
     from ringsim.workflow_config import cross_key_errors, grid_name, os_run_specs, schema_errors
+from ringsim.selfgravity_runs import SelfGravityRun, fig05_runs as fig05_run_specs, selfgravity_runs
 
 
 def _config_error_lines(cfg):
@@ -134,6 +135,8 @@ wildcard_constraints:
     rho=r"\d+\.\d+",
     lxl=r"\d+\.\d+",
     gravity=r"full|vertical|cut",
+    law=r"(vc|eps)\d+\.\d+",
+    sizes=r"mono|powerlaw",
     oz=r"\d+\.\d+",
     tau=r"\d+\.\d+",
     vc=r"\d+\.\d+",
@@ -191,60 +194,81 @@ OS_SURVEYS = [
 ]
 
 SELFGRAVITY = config["selfgravity"]
-SG_RUN = "results/selfgravity/runs/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
-SG_ANALYSIS = "results/selfgravity/analysis/rho{rho}_tau{tau}_vc{vc}_{gravity}_lx{lxl}.nc"
+#: a run: internal density, tau, impact law (vc{v_c/v_B}: Bridges; eps{e}: constant
+#: eps_n), sizes (mono: identical r = r_rho / rho; powerlaw: selfgravity.sizes), gravity
+#: variant (full | vertical | cut), radial box in lambda_cr
+SG_NAME = "rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}"
+SG_RUN = f"results/selfgravity/runs/{SG_NAME}.nc"
+SG_ANALYSIS = f"results/selfgravity/analysis/{SG_NAME}.nc"
 
 
-def _sg_specs(cfg):
-    """((rho, tau, vc, gravity, lx_lambda), orbits) of every self-gravity run asked for."""
-    sg = cfg["selfgravity"]
-    base = (fmt(sg["tau"]), "1.0")
-    lx = fmt(sg["lx_lambda"])
-    specs = []
-    for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
-        specs.append(((fmt(rho), *base, "full", lx), sg["orbits"]))
-    for gravity in ("full", "vertical"):
-        specs.append(((fmt(sg["fig02ab"]["rho"]), *base, gravity, lx), sg["orbits"]))
-    f3 = sg["fig03"]
-    specs.append(((fmt(f3["rho"]), *base, "full", fmt(f3["lx_lambda"])), f3["orbits"]))
-    f5 = sg["fig05"]
-    for tau in f5["tau"]:
-        for vc in f5["vc_ratio"]:
-            key = (fmt(f5["rho"]), fmt(tau), fmt(vc), "full", fmt(f5["lx_lambda"]))
-            specs.append((key, f5["orbits"]))
-    return specs
+SG_KEY_NAMES = ("rho", "tau", "law", "sizes", "gravity", "lxl")
+
+
+def sg_run_key(run):
+    """The wildcards (rho, tau, law, sizes, gravity, lxl) of a SelfGravityRun."""
+    return (fmt(run.rho), fmt(run.tau), run.law, run.sizes, run.gravity, fmt(run.lx_lambda))
+
+
+def sg_key(rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
+    """The wildcards of one self-gravity run (defaults from the config)."""
+    sg = SELFGRAVITY
+    tau = sg["tau"] if tau is None else tau
+    lx_lambda = sg["lx_lambda"] if lx_lambda is None else lx_lambda
+    return (fmt(rho), fmt(tau), law, sizes, gravity, fmt(lx_lambda))
+
+
+def fig05_keys(cfg=config):
+    """Fig. 5's runs (ringsim.selfgravity_runs.fig05_runs) as wildcards."""
+    return [sg_run_key(run) for run in fig05_run_specs(cfg)]
 
 
 #: orbits of each self-gravity run: the longest any product asks for
-SG_ORBITS = {}
-for _key, _orbits in _sg_specs(config):
-    SG_ORBITS[_key] = max(_orbits, SG_ORBITS.get(_key, 0))
+SG_ORBITS = {sg_run_key(run): orbits for run, orbits in selfgravity_runs(config).items()}
 
 
-def sg_file(pattern, rho, tau=None, vc=1.0, gravity="full", lx_lambda=None):
-    return pattern.format(
-        rho=fmt(rho),
-        tau=fmt(SELFGRAVITY["tau"] if tau is None else tau),
-        vc=fmt(vc),
-        gravity=gravity,
-        lxl=fmt(SELFGRAVITY["lx_lambda"] if lx_lambda is None else lx_lambda),
-    )
+def sg_file(pattern, *args, **kwargs):
+    """``pattern`` (SG_RUN or SG_ANALYSIS) for the run ``sg_key(*args, **kwargs)``."""
+    return sg_path(pattern, sg_key(*args, **kwargs))
+
+
+def sg_path(pattern, key):
+    return pattern.format(**dict(zip(SG_KEY_NAMES, key)))
+
+
+def sg_wildcard_key(wildcards):
+    return tuple(getattr(wildcards, name) for name in SG_KEY_NAMES)
 
 
 def sg_orbits(wildcards):
-    key = (wildcards.rho, wildcards.tau, wildcards.vc, wildcards.gravity, wildcards.lxl)
+    key = sg_wildcard_key(wildcards)
     if key not in SG_ORBITS:
         raise WorkflowError(
-            f"no self-gravity run rho={key[0]}, tau={key[1]}, vc={key[2]}, gravity={key[3]}, "
-            f"lx={key[4]} lambda_cr in the config (selfgravity.fig01 ... fig05)"
+            "no self-gravity run "
+            + ", ".join(f"{n}={v}" for n, v in zip(SG_KEY_NAMES, key))
+            + " in the config (selfgravity.fig01 ... fig05, gravity_cut)"
         )
     return SG_ORBITS[key]
 
 
+def sg_law_options(wildcards):
+    """ringsim selfgravity options of the law and sizes wildcards."""
+    law = wildcards.law
+    if law.startswith("vc"):
+        opts = f"--law bridges --vc-ratio {law[2:]}"
+    else:
+        opts = f"--law constant --epsilon {law[3:]} --elastic-below {SELFGRAVITY['elastic_below']}"
+    if wildcards.gravity == "cut":
+        opts += f" --rcut-lambda {SELFGRAVITY['gravity_cut']['rcut_lambda']}"
+    if wildcards.sizes == "powerlaw":
+        sd = SELFGRAVITY["sizes"]
+        opts += f" --r-min {sd['r_min']} --r-max {sd['r_max']} --size-exponent {sd['q']}"
+    return opts
+
+
 def sg_all_analyses(pattern=SG_ANALYSIS):
     """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
-    keys = sorted(SG_ORBITS)
-    return [pattern.format(rho=r, tau=t, vc=v, gravity=g, lxl=lx) for r, t, v, g, lx in keys]
+    return [sg_path(pattern, key) for key in sorted(SG_ORBITS)]
 
 
 def sg_all_runs():
@@ -253,12 +277,11 @@ def sg_all_runs():
 
 
 def fig05_analyses():
-    f5 = SELFGRAVITY["fig05"]
-    return [
-        sg_file(SG_ANALYSIS, f5["rho"], tau, vc, "full", f5["lx_lambda"])
-        for vc in f5["vc_ratio"]
-        for tau in f5["tau"]
-    ]
+    return [sg_path(SG_ANALYSIS, key) for key in fig05_keys()]
+
+
+def fig05_runs():
+    return [sg_path(SG_RUN, key) for key in fig05_keys()]
 
 
 PAPER_PRODUCTS = {
@@ -469,7 +492,8 @@ _COST_MODEL = None
 def job_cost_seconds(kind, experiment, wildcards):
     """CPU seconds of one simulation job by the cost model (benchmarks/workflow_cost.py)."""
     model = _cost_model()
-    oz, tau = float(wildcards.oz), float(wildcards.tau)
+    if kind != "selfgravity":
+        oz, tau = float(wildcards.oz), float(wildcards.tau)
     if kind == "simulate":  # steady runs (main grid and Table II's v_c/v_B)
         orbits = STEADY["orbits"] + STEADY["relax"]
         return model.orbit_cost(tau, STEADY["n"], oz) * orbits
@@ -482,6 +506,16 @@ def job_cost_seconds(kind, experiment, wildcards):
         else:
             orbits = t["relax"] + t["orbits"]
         return model.orbit_cost(tau, TRANSPORT["n"], oz) * orbits
+    if kind == "selfgravity":
+        run = SelfGravityRun(
+            float(wildcards.rho),
+            float(wildcards.tau),
+            wildcards.law,
+            wildcards.sizes,
+            wildcards.gravity,
+            float(wildcards.lxl),
+        )
+        return model.selfgravity_cost(config, run, sg_orbits(wildcards))
     if kind == "overstability":
         lx = int(wildcards.lx)
         n = round(tau * lx * OVERSTABILITY["ly"] / math.pi)
@@ -496,7 +530,8 @@ def runtime(kind, experiment=None):
     A number in the config's ``resources.<kind>.runtime`` is taken as it is (times the
     attempt), a list as the minutes of attempt 1, 2, ... (its last entry for any later
     attempt); ``auto``
-    (simulation rules: simulate, transport, overstability) is the cost model's estimate
+    (simulation rules: simulate, transport, overstability, selfgravity) is the cost
+    model's estimate
     of this job (benchmarks/workflow_cost.py) times RUNTIME_SAFETY, at least
     RUNTIME_FLOOR_MIN minutes.
     """

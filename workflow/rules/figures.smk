@@ -68,7 +68,14 @@ FIGURES = {
         ["_overstability.py"],
         "--coefficients {input.coefficients} --published {input.published} {input.analysis}",
     ),
-    "fig04b": ({"analyses": fig04b_analyses()}, ["_overstability.py"], "{input.analyses}"),
+    "fig04b": (
+        {
+            "analyses": fig04b_analyses(),
+            "selfgravity": sg_file(SG_ANALYSIS, SELFGRAVITY["fig04b"]["rho"], gravity="vertical"),
+        },
+        ["_overstability.py"],
+        "--selfgravity {input.selfgravity} {input.analyses}",
+    ),
     "onset": ({"analyses": survey_analyses()}, ["_overstability.py"], "{input.analyses}"),
 }
 

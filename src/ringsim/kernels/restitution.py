@@ -4,7 +4,13 @@ Laws (``LAWS`` maps names to integer ids used inside kernels):
 
 - ``bridges``   : eps_n = min(1, (v_n / v_c)^-0.234), v_c = vc_ratio * v_B
                   (Bridges et al. 1984; v_B = 0.077 mm/s = 0.3959 r Omega).
-- ``constant``  : eps_n = const.
+- ``constant``  : eps_n = const for v_n >= v_elastic, 1 below (v_elastic = 0 by
+                  default). A small v_elastic prevents inelastic collapse: with a
+                  constant eps_n << 1 three particles in a row can collide infinitely
+                  often in a finite time (each impact slower by eps_n), which an
+                  event-driven engine cannot pass; the self-gravity runs use
+                  v_elastic = 0.1 v_B (0.01 v_B still stalls in their dense clumps;
+                  0.1, 0.3 and 1 v_B give the same rms v_x within 2 %).
 - ``bridges_x`` : Bridges with a position-dependent scale
                   v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] (heat-conductivity runs).
 """
@@ -16,8 +22,12 @@ import math
 import numpy as np
 from numba import njit
 
-#: v_B of Bridges et al. (1984) in units of r Omega for r = 1 m, Omega = 1.945e-4 1/s
-V_BRIDGES = 0.077e-3 / (1.0 * 1.945e-4)
+#: v_B of Bridges et al. (1984) [m/s]
+V_BRIDGES_SI = 0.077e-3
+#: the orbital frequency of the paper's runs (100,000 km from Saturn) [1/s]
+OMEGA_REFERENCE = 1.945e-4
+#: v_B in units of r Omega for r = 1 m, Omega = 1.945e-4 1/s (the non-gravitating runs)
+V_BRIDGES = V_BRIDGES_SI / (1.0 * OMEGA_REFERENCE)
 BRIDGES_EXPONENT = -0.234
 
 LAW_BRIDGES = 0
@@ -27,7 +37,12 @@ LAWS = {"bridges": LAW_BRIDGES, "constant": LAW_CONSTANT, "bridges_x": LAW_BRIDG
 
 
 def law_parameters(
-    law: str, vc_ratio: float = 1.0, epsilon: float = 0.5, amplitude: float = 0.0, lx: float = 1.0
+    law: str,
+    vc_ratio: float = 1.0,
+    epsilon: float = 0.5,
+    amplitude: float = 0.0,
+    lx: float = 1.0,
+    v_elastic: float = 0.0,
 ) -> tuple[int, np.ndarray]:
     """Translate a law name and its parameters into (law_id, params) for the kernels.
 
@@ -44,8 +59,28 @@ def law_parameters(
         raise ValueError(f"constant epsilon must be in [0, 1], got {epsilon}")
     if law == "bridges_x" and not 0.0 <= amplitude < 1.0:
         raise ValueError(f"bridges_x amplitude must be in [0, 1), got {amplitude}")
-    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx], dtype=np.float64)
+    if not v_elastic >= 0.0:
+        raise ValueError(f"v_elastic must be >= 0, got {v_elastic}")
+    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx, v_elastic], dtype=np.float64)
     return LAWS[law], params
+
+
+def engine_vc_ratio(vc_ratio: float, length_m: float, omega: float = OMEGA_REFERENCE) -> float:
+    """The ``vc_ratio`` to give the engine for a physical v_c = vc_ratio v_B.
+
+    The engine's Bridges law uses v_c = vc_ratio V_BRIDGES in its own units; V_BRIDGES is
+    v_B for a length unit of 1 m at Omega = 1.945e-4 1/s. A run whose length unit is
+    ``length_m`` metres at ``omega`` must scale the ratio by 1 m Omega_ref /
+    (length_m omega) to keep the physical v_c (2 m particles: half the ratio).
+    """
+    return vc_ratio * (1.0 * OMEGA_REFERENCE) / (length_m * omega)
+
+
+def engine_to_physical_vc(
+    engine_ratio: float, length_m: float, omega: float = OMEGA_REFERENCE
+) -> float:
+    """Inverse of :func:`engine_vc_ratio`: the physical v_c / v_B of an engine ratio."""
+    return engine_ratio * (length_m * omega) / (1.0 * OMEGA_REFERENCE)
 
 
 @njit(cache=True, inline="always")
@@ -64,8 +99,9 @@ def restitution_coefficient(law_id, params, vn, x):
     ----------
     law_id : int
         One of ``LAWS.values()``.
-    params : ndarray, shape (4,)
-        (v_c [r Omega], constant eps, A_eps, L_x [r]) from :func:`law_parameters`.
+    params : ndarray, shape (5,)
+        (v_c [r Omega], constant eps, A_eps, L_x [r], v_elastic [r Omega]) from
+        :func:`law_parameters`.
     vn : float
         Normal impact speed |g . n| [r Omega].
     x : float
@@ -74,7 +110,7 @@ def restitution_coefficient(law_id, params, vn, x):
     if law_id == LAW_BRIDGES:
         return bridges(vn, params[0])
     if law_id == LAW_CONSTANT:
-        return params[1]
+        return params[1] if vn >= params[4] else 1.0
     # LAW_BRIDGES_X
     vc = params[0] * (1.0 + params[2] * math.cos(2.0 * math.pi * x / params[3]))
     return bridges(vn, vc)
