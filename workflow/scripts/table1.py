@@ -10,8 +10,9 @@ a summary counts the points that do per quantity.
 The steady-state datasets (positional inputs) give T, p, pl_over_p, nu, w_c and, when
 their tau grid has >= 3 points, Dp_Dtau and beta.  The combined transport datasets (one
 per Omega_z, ``--bulk``, ``--heat``, ``--tderiv``) add zeta, kappa and Dp_DT, Dnu_DT,
-E_T; ``--zeta-variant`` picks the plain zeta fit or the fit with the compression
-low-passed to the fundamental mode (``zeta_smoothed``, the default).  Columns without
+E_T; ``--zeta-variant`` picks the fit with the compression low-passed to the
+fundamental mode (``smoothed``, the estimate and the default) or the plain zeta fit
+(names: :func:`ringsim.transport.zeta_variables`).  Columns without
 an input stay empty; missing points show as '—'.
 
     python workflow/scripts/table1.py --config config/ci.yaml --label ci \
