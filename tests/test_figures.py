@@ -24,7 +24,7 @@ import xarray as xr  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from test_products import PUBLISHED, load_script, steady_files  # noqa: E402, F401
 
-from ringsim import stability  # noqa: E402
+from ringsim.theory import linear  # noqa: E402
 
 SALO = "Salo et al. (2001)"
 
@@ -217,7 +217,7 @@ def betacr_figure():
     betacr = load_script("betacr")
     ov = load_script("_overstability")
     runs = survey_runs()
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     groups = {3.6: runs}
     results = {3.6: {"lx": LX, "kmax": KMAX, "bracket": ov.onset_bracket(runs)}}
     tables = {3.6: {"own": table, "published": table}}
@@ -306,7 +306,7 @@ def test_onset_figure_title_and_mathtext_legends():
 
 def test_smooth_interpolation_has_no_kinks_at_the_table_rows():
     ov = load_script("_overstability")
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     taus = [r.tau for r in table]
     for r in table:  # reproduces the rows
         c = ov.smooth_interpolate(table, r.tau)
@@ -323,7 +323,7 @@ def test_smooth_interpolation_has_no_kinks_at_the_table_rows():
             right = (f(t + h) - f(t)) / h
             assert left == pytest.approx(right, rel=2e-2, abs=1e-3), (name, t)
     # the linear interpolation of the tables does have a kink there
-    lin = [stability.interpolate(table, x).kappa for x in (0.5 - h, 0.5, 0.5 + h)]
+    lin = [linear.interpolate(table, x).kappa for x in (0.5 - h, 0.5, 0.5 + h)]
     assert not math.isclose((lin[1] - lin[0]) / h, (lin[2] - lin[1]) / h, rel_tol=0.1)
     with pytest.raises(ValueError):
         ov.smooth_interpolate(table, 3.0)
@@ -389,7 +389,7 @@ def test_fig03_units_and_symbols_in_mathtext(covered):
         },
         coords={"k": k},
     )
-    table = stability.load_coefficients(PUBLISHED, 3.6)
+    table = linear.load_coefficients(PUBLISHED, 3.6)
     fig = fig03.figure(d, [("ringsim", table, "-"), ("SSS01", None, "--")])
     ax = fig.axes[0]
     assert ax.get_xlabel() == r"wavelength $\lambda = L_x/k$  [$r$]"
@@ -418,3 +418,33 @@ def test_fig04b_units_and_symbols_in_mathtext():
 def test_onset_and_betacr_symbols_in_mathtext(betacr_fig):
     assert_symbols_in_mathtext(betacr_fig[0])
     assert_symbols_in_mathtext(load_script("onset").figure({3.6: survey_runs()}))
+
+
+def test_betacr_bands_are_drawn_around_the_own_theory_curves():
+    """With sampled own coefficients the tau panel shades a band per theory variant; the
+    band's data are the sampled predictions' 16th-84th percentiles, and with the errors
+    of the published table taken as 5 % the central curve lies inside the band."""
+    from dataclasses import replace
+
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    from ringsim.theory import uncertainty
+
+    betacr = load_script("betacr")
+    ov = load_script("_overstability")
+    runs = survey_runs()
+    table = linear.load_coefficients(PUBLISHED, 3.6)
+    names = ("p", "T", "nu", "zeta", "kappa", "Dp_Dtau", "beta", "Dp_DT", "Dnu_DT", "E_T")
+    errors = [replace(r, **{f: 0.05 * abs(getattr(r, f)) for f in names}) for r in table]
+    samples = uncertainty.sample_tables(table, errors, 12, seed=4)
+    info = {"lx": LX, "kmax": KMAX, "bracket": ov.onset_bracket(runs), "samples": samples}
+    fig, _ = betacr.figure({3.6: runs}, {3.6: info}, {3.6: {"own": table, "published": table}})
+    ax = fig.axes[1]
+    bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    assert len(bands) >= 3  # (i)-(iii); the runs' bracket is a patch, not a collection
+    grid, lo, hi = betacr.tau_curve_band(samples, LX, KMAX, False, False)
+    central = betacr.theory_vs_tau(table, LX, KMAX, False, False, n=grid.size)[1]
+    inside = np.isfinite(lo) & (lo <= central + 1e-12) & (central <= hi + 1e-12)
+    assert inside.mean() > 0.8
+    plt.close(fig)

@@ -8,13 +8,16 @@ import importlib.util
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from ringsim import combine, stability
+from ringsim import combine, provenance
+from ringsim.cli import combine as cli_combine
+from ringsim.theory import linear
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPTS = REPO / "workflow" / "scripts"
@@ -223,7 +226,7 @@ def test_duplicate_and_inconsistent_runs_rejected(tmp_path):
 def test_cli_writes_atomically(tmp_path):
     paths = [write(make_measured(3.6, tau, 1), tmp_path / f"{tau}.nc") for tau in (0.25, 1.0)]
     parser = argparse.ArgumentParser()
-    combine.register(parser.add_subparsers())
+    cli_combine.register(parser.add_subparsers())
     out, raw = tmp_path / "out" / "steady.nc", tmp_path / "out" / "raw.nc"
     args = parser.parse_args(
         ["combine", "--out", str(out), "--raw-out", str(raw), "--label", "x", *paths]
@@ -237,9 +240,33 @@ def test_cli_writes_atomically(tmp_path):
     assert sorted(p.name for p in out.parent.iterdir()) == ["raw.nc", "steady.nc"]
 
 
-def test_git_commit_string():
-    commit = combine.git_commit()
-    assert commit == "unknown" or len(commit.split("+")[0].split("-")[0]) == 40
+def test_git_commit_string(monkeypatch):
+    """The tests run in a checkout: the commit is a real one, never "unknown"."""
+    monkeypatch.delenv("RINGSIM_GIT_COMMIT", raising=False)
+    commit = provenance.require_known(provenance.git_commit(), "the test checkout")
+    assert re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
+
+
+@pytest.mark.parametrize("commit", ["unknown", "", "unknown+dirty"])
+def test_an_unknown_commit_is_refused(commit):
+    with pytest.raises(ValueError, match="unknown git commit"):
+        provenance.require_known(commit)
+
+
+def assert_known_commit_in(head: list[str], name: str = "") -> None:
+    """The provenance lines name the checkout's commit, and it is a known one."""
+    commits = re.findall(r"git commit (\S+?),", "\n".join(head))
+    assert commits, f"{name}: no 'git commit' in the provenance lines"
+    for commit in commits:
+        assert commit != provenance.UNKNOWN and "unknown" not in commit, name
+        assert commit == provenance.git_commit(), name
+
+
+def test_the_provenance_check_fails_on_an_unknown_commit():
+    with pytest.raises(AssertionError):
+        assert_known_commit_in(["# made by ringsim 0.1.0, git commit unknown, 2026-12-15"])
+    with pytest.raises(AssertionError):
+        assert_known_commit_in(["# no commit here"])
 
 
 # --------------------------------------------------------------------------- table 1
@@ -303,7 +330,7 @@ def run_table1_script(
 def test_table1_products(steady_files, tmp_path):
     f = run_table1_script(tmp_path / "figures", list(steady_files.values()))
     # provenance in every format
-    commit = combine.git_commit()
+    commit = provenance.require_known(provenance.git_commit())
     for name, mark in (
         ("table1.csv", "#"),
         ("cmp.csv", "#"),
@@ -315,6 +342,7 @@ def test_table1_products(steady_files, tmp_path):
         head = [ln for ln in text.splitlines() if ln.startswith(mark)]
         assert any("config/ci.yaml" in ln for ln in head), name
         assert any(commit in ln for ln in head), name
+        assert_known_commit_in(head, name)
         assert any("NOT paper quality" in ln for ln in head), name
 
     comments, rows = _read_csv(f["table1.csv"])
@@ -384,10 +412,44 @@ def test_fig06_normalisation(steady_files):
     np.testing.assert_allclose(terms["gamma"][0], terms["total"][0])  # synthetic balance
 
 
+#: per steady figure: dataset quantity -> how the figure plots it against tau
+PLOTTED_QUANTITIES = {
+    "fig06": {"nu": lambda ds: 2 * np.pi * 2.25 * ds["nu"]},
+    "fig11": {
+        "T": lambda ds: ds["T"],
+        "nu": lambda ds: ds["nu"],
+        "p/tau": lambda ds: ds["p"] / ds.tau,
+    },
+    "fig12": {"c1": lambda ds: ds["c1"], "c3": lambda ds: ds["c3"]},
+}
+
+
+def _plotted_series(fig) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(x, y) of every line drawn in the figure's axes (error-bar lines included)."""
+    out = []
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            x = np.asarray(line.get_xdata(), float)
+            y = np.asarray(line.get_ydata(), float)
+            if x.size and x.size == y.size:
+                out.append((x, y))
+    return out
+
+
 @pytest.mark.parametrize("name", ["fig06", "fig11", "fig12"])
-def test_figures_written_with_provenance(name, steady_files, tmp_path):
+def test_figures_written_with_provenance(name, steady_files, tmp_path, monkeypatch):
+    """The files carry the provenance, and what is plotted is the dataset's values."""
+    from matplotlib.figure import Figure
     from PIL import Image
 
+    saved = []
+    original = Figure.savefig
+
+    def capture(self, *args, **kwargs):
+        saved.append(self)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", capture)
     module = load_script(name)
     pdf, png = tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"
     rc = module.main(
@@ -409,8 +471,22 @@ def test_figures_written_with_provenance(name, steady_files, tmp_path):
     assert pdf.read_bytes()[:5] == b"%PDF-"
     with Image.open(png) as im:
         assert "config/config.yaml" in im.text["Description"]
-        assert combine.git_commit() in im.text["Description"]
+        assert provenance.git_commit() in im.text["Description"]
     assert sorted(p.name for p in tmp_path.glob(f"*{name}*")) == [f"{name}.pdf", f"{name}.png"]
+    # the plotted data are the dataset's: each quantity of each Omega_z against tau
+    ds = load_script("_common").load_steady(list(steady_files.values()))
+    series = _plotted_series(saved[0])
+    for quantity, of in PLOTTED_QUANTITIES[name].items():
+        for oz in ds.omegaz.values:
+            want = np.asarray(of(ds).sel(omegaz=oz).values, float)
+            tau = ds.tau.values
+            found = any(
+                x.shape == tau.shape
+                and np.allclose(x, tau)
+                and np.allclose(y, want, rtol=1e-12, equal_nan=True)
+                for x, y in series
+            )
+            assert found, f"{name}: {quantity} at Omega_z/Omega = {oz} is not plotted"
 
 
 # --------------------------------------------------------------------------- transport
@@ -516,7 +592,7 @@ def test_table1_transport_columns_match_published(tmp_path):
     comments, cmp_rows = _read_csv(f["c.csv"])
     quantities = {r["quantity"] for r in cmp_rows}
     # every coefficient column of the published table (ringsim.stability's layout)
-    assert quantities == set(stability.TABLE_COLUMNS) - {"omegaz_over_omega", "tau"}
+    assert quantities == set(linear.TABLE_COLUMNS) - {"omegaz_over_omega", "tau"}
     assert len(cmp_rows) == 10 * 12
     for r in cmp_rows:
         assert float(r["deviation"]) == pytest.approx(0.0, abs=1e-9), r
@@ -648,7 +724,7 @@ def run_table2(tmp_path, files, *extra):
 def test_table2_rows_and_published_comparison(tmp_path):
     files = table2_inputs(tmp_path)
     f = run_table2(tmp_path, files[::-1])  # order of the inputs does not matter
-    commit = combine.git_commit()
+    commit = provenance.require_known(provenance.git_commit())
     for name, mark in (("t2.csv", "#"), ("t2.md", "<!--"), ("t2.tex", "%")):
         head = [ln for ln in f[name].read_text().splitlines() if ln.startswith(mark)]
         assert any("config/ci.yaml" in ln for ln in head), name
@@ -727,7 +803,7 @@ def test_table2_input_errors(tmp_path):
 def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
     """coefficients.py rebuilds the published Table I from (omegaz, tau) datasets, and
     ringsim.stability reads it (the extra _err columns are ignored) with the same result."""
-    from ringsim import stability
+    from ringsim.theory import linear
 
     files = table1_transport_inputs(tmp_path)
     out = tmp_path / "coefficients.csv"
@@ -749,14 +825,12 @@ def test_coefficient_table_feeds_the_stability_analysis(tmp_path):
     text = out.read_text()
     assert "NOT paper quality" in text and "smoothed" in text
     for oz in (3.6, 1.0):
-        ours = stability.load_coefficients(out, oz)
-        pub = stability.load_coefficients(PUBLISHED, oz)
+        ours = linear.load_coefficients(out, oz)
+        pub = linear.load_coefficients(PUBLISHED, oz)
         assert [c.tau for c in ours] == [c.tau for c in pub]
         for a, b in zip(ours, pub, strict=True):
             assert a == b
-    mu = stability.most_unstable(
-        stability.interpolate(ours := stability.load_coefficients(out, 3.6), 1.0)
-    )
+    mu = linear.most_unstable(linear.interpolate(ours := linear.load_coefficients(out, 3.6), 1.0))
     assert abs(mu["growth_rate"] - 0.0045) < 0.0003 and 80 < mu["wavelength"] < 100
     assert len(ours) == len(PUB_TAUS)
 

@@ -4,14 +4,17 @@ answers, and the zone profiles of a real tiny run against the box quantities."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from ringsim import fitting, reduce
 from ringsim import transport as tr
 from ringsim.kernels.frame import COLL_PNL
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT
-from ringsim.measure import block_quantities, moments
+from ringsim.reduce import box_values as block_quantities
+from ringsim.reduce import moments
 
 N_ZONES = 20
 LX = 40.0
@@ -47,7 +50,7 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
         (loc.sum(0)[None], coll.sum(0)[None], samples.sum()[None], loc.shape[0] * dt),
     ]
     for lo, co, sa, dur in cases:
-        prof = tr.zone_profiles(lo, co, sa, n, sim.lx, sim.ly, dur, tau_box=sim.tau)
+        prof = reduce.zone_profiles(lo, co, sa, n, sim.lx, sim.ly, dur, tau_box=sim.tau)
         box = block_quantities(lo, co, n, sim.tau, dur)
         assert prof["tau"].shape == lo.shape[:2]
         np.testing.assert_allclose(prof["tau"].mean(-1), sim.tau, rtol=1e-12)
@@ -86,18 +89,29 @@ def test_zone_profiles_reproduce_box_quantities(tiny_run):
             np.testing.assert_allclose(prof["p_local"].mean(-1), box["p_local"], rtol=0.02)
             np.testing.assert_allclose(prof["q_local"].mean(-1), box["q_local"], atol=0.05)
     # a zone temperature is the central moment of that zone's particles
-    whole = tr.time_averaged_profiles(loc, coll, samples, n, sim.lx, sim.ly, dt, start=0)
+    whole = reduce.time_averaged_profiles(loc, coll, samples, n, sim.lx, sim.ly, dt, start=0)
     cc = moments(loc.sum(0))["cc"]
     np.testing.assert_allclose(whole["T"], np.trace(cc, axis1=-2, axis2=-1) / 3.0)
-    blocks = tr.time_averaged_profiles(
+    blocks = reduce.time_averaged_profiles(
         loc, coll, samples, n, sim.lx, sim.ly, dt, start=0, block_intervals=10
     )
     assert blocks["T"].shape == (4, sim.cfg.n_zones)
 
 
+def test_zeta_variables_name_the_estimate_plainly_and_read_old_files():
+    new = ["zeta", "zeta_local", "zeta_nonlocal", "zeta_plain", "zeta_local_plain"]
+    old = ["zeta", "zeta_local", "zeta_nonlocal", "zeta_smoothed", "zeta_local_smoothed"]
+    assert tr.zeta_variables(new)["total"] == "zeta"
+    assert tr.zeta_variables(new, "plain")["local"] == "zeta_local_plain"
+    assert tr.zeta_variables(old)["local"] == "zeta_local_smoothed"
+    assert tr.zeta_variables(old, "plain")["total"] == "zeta"
+    with pytest.raises(ValueError, match="unknown zeta variant"):
+        tr.zeta_variables(new, "diluted")
+
+
 def test_periodic_derivative():
     f = np.sin(K * X)
-    d = tr.periodic_derivative(f, DX)
+    d = reduce.periodic_derivative(f, DX)
     # centred differences: exact up to the factor sin(k dx) / (k dx)
     np.testing.assert_allclose(d, K * np.cos(K * X) * math.sin(K * DX) / (K * DX), atol=1e-12)
 
@@ -111,7 +125,7 @@ def test_linear_fit_errors_match_scatter():
     est, errs = [], []
     for _ in range(400):
         y = 0.3 + 2.0 * x + rng.normal(scale=0.5, size=x.size)
-        fit = tr.linear_fit(x, y)
+        fit = fitting.linear_fit(x, y)
         est.append(fit["slope"])
         errs.append(fit["slope_err"])
     assert abs(np.mean(est) - 2.0) < 4 * np.std(est) / math.sqrt(len(est))
@@ -122,7 +136,7 @@ def test_linear_fit_errors_match_scatter():
         g = np.repeat(np.arange(10), 20)
         xx = rng.normal(size=g.size) + rng.normal(size=10)[g]
         yy = 2.0 * xx + rng.normal(scale=0.3, size=g.size) + 0.8 * rng.normal(size=10)[g] * xx
-        fit = tr.linear_fit(xx, yy, groups=g)
+        fit = fitting.linear_fit(xx, yy, groups=g)
         assert fit["error_method"] == "jackknife"
         est.append(fit["slope"])
         errs.append(fit["slope_err"])
@@ -155,7 +169,7 @@ def _synthetic_compression(rng, zeta_l, zeta_nl, noise, n_int=200, tau0=0.5):
     phase = np.sin(0.7 * t)[:, None] * np.exp(-0.02 * (t % 20.0))[:, None]
     du_x = 2.0 * phase * np.sin(K * X)[None, :]
     tau = tau0 * (1.0 + 0.2 * np.cos(0.7 * t)[:, None] * np.cos(K * X)[None, :])
-    delta = tr.periodic_derivative(du_x, DX)
+    delta = reduce.periodic_derivative(du_x, DX)
 
     def pcl(s):
         return 2.5 * s
@@ -200,7 +214,7 @@ def test_fit_bulk_viscosity_recovers_zeta():
 def _synthetic_heat(rng, kappa_l, kappa_nl, noise, n_blocks=10):
     T = 2.0 * (1.0 + 0.1 * np.cos(K * X))
     tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
-    grad = tr.periodic_derivative(T, DX)
+    grad = reduce.periodic_derivative(T, DX)
     shape = (n_blocks, N_ZONES)
     T_b = T + rng.normal(scale=0.01, size=shape) * 0
     q_l = -kappa_l * tau * grad + rng.normal(scale=noise, size=shape)
@@ -233,11 +247,11 @@ def test_energy_balance_residual():
     tau = 0.5 * (1.0 - 0.05 * np.cos(K * X))
     du_y = 0.05 * np.sin(K * X)
     nu = 2.0 * (1.0 + 0.1 * np.cos(K * X))
-    shear = 1.5 - tr.periodic_derivative(du_y, DX)
+    shear = 1.5 - reduce.periodic_derivative(du_y, DX)
     pxy = tau * nu * shear  # P_xy = tau nu (3/2 - d_x du_y)
-    heat = tr.periodic_derivative(tau * kappa * tr.periodic_derivative(T, DX), DX)
+    heat = reduce.periodic_derivative(tau * kappa * reduce.periodic_derivative(T, DX), DX)
     gamma = tau * nu * shear**2 + heat  # exactly balanced
-    q = -kappa * tau * tr.periodic_derivative(T, DX)
+    q = -kappa * tau * reduce.periodic_derivative(T, DX)
     fit = tr.fit_heat_conductivity(tau, T, 0.4 * q, 0.6 * q, DX, du_y=du_y, pxy=pxy, gamma=gamma)
     assert fit["kappa"] == pytest.approx(kappa, rel=1e-10)
     assert fit["kappa_local"] == pytest.approx(0.4 * kappa, rel=1e-10)
@@ -410,8 +424,14 @@ def test_bulk_experiment(tmp_path):
     assert ds.sizes["steady_tau"] == 3
     # Table I (tau = 0.5, Omega_z = 3.6): zeta = 6.65; the tiny box is noisy and the
     # plain zone fit is diluted by the zone noise (see fit_bulk_viscosity)
-    assert 2.0 < float(ds["zeta_smoothed"]) < 13.0
-    assert 0.5 < float(ds["zeta"]) < float(ds["zeta_smoothed"])
+    # zeta (the estimate) is the smoothed fit, zeta_plain the diluted zone-by-zone one
+    assert 2.0 < float(ds["zeta"]) < 13.0
+    assert 0.5 < float(ds["zeta_plain"]) < float(ds["zeta"])
+    assert "zeta_smoothed" not in ds and float(ds["zeta_local_plain_err"]) > 0
+    # what Fig. 7 plots is stored: the compression of the estimate and its harmonics
+    assert ds["compression_smoothed"].dims == ("interval", "zone") and int(ds["smooth_modes"]) == 1
+    assert tr.zeta_variables(ds, "smoothed")["total"] == "zeta"
+    assert tr.zeta_variables(ds, "plain")["nonlocal"] == "zeta_nonlocal_plain"
     assert int(ds["overlap_count"]) == 0
     # p_c from a combined steady dataset instead of auxiliary runs
     steady = xr.Dataset(
@@ -453,6 +473,34 @@ def test_heat_experiment(tmp_path):
     # hotter where v_c is larger (more elastic impacts): the middle of the box
     x = ds["x_zone"].values
     assert np.corrcoef(ds["T_zone"].values, np.cos(2 * np.pi * x / float(ds.lx)))[0, 1] > 0.8
+    # what Figs. 8 and 9 plot is stored: the block profiles equal the raw sums' reduction
+    import importlib.util
+    import json
+
+    from ringsim.reduce import time_averaged_profiles
+
+    cfg = json.loads(ds.attrs["config"])
+    ipo = cfg["run"]["intervals_per_orbit"]
+    prof = time_averaged_profiles(
+        ds["loc_sums"].values,
+        ds["coll_sums"].values,
+        ds["samples"].values,
+        int(ds["n"]),
+        float(ds.lx),
+        float(ds.ly),
+        2 * np.pi / ipo,
+        start=int(round(cfg["relax"] * ipo)),
+        block_intervals=int(round(cfg["block_orbits"] * ipo)),
+        tau_box=float(ds["tau"]),
+    )
+    for key in ("tau", "T", "q", "q_nonlocal", "gamma"):
+        np.testing.assert_allclose(ds[f"{key}_zone_blocks"].values, prof[key], rtol=1e-12)
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    spec = importlib.util.spec_from_file_location("_examples_test", scripts / "_examples.py")
+    examples = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(examples)
+    loaded = examples.heat_profiles(ds.load())
+    np.testing.assert_array_equal(loaded["dTdx"], ds["dTdx_zone_blocks"].values)
     # per-zone energy balance: gain ~ Gamma, residual small compared to either
     gain = ds["balance_gain"].values
     assert np.all(np.abs(ds["balance_residual"].values) < 0.1 * gain)
@@ -581,7 +629,7 @@ def test_zone_heat_flux_is_the_flux_in_the_zone_mean_flow_frame():
             np.add.at(coll[:, COLL_QNL + a], zone_imp, r_vec[:, a] * energy)
             for b in range(3):
                 np.add.at(coll[:, COLL_PNL + 3 * a + b], zone_imp, r_vec[:, a] * kick[:, b])
-        return tr.zone_profiles(loc, coll, 1.0, n_part, LX, ly, 10.0, tau_box=1.0)
+        return reduce.zone_profiles(loc, coll, 1.0, n_part, LX, ly, 10.0, tau_box=1.0)
 
     rest, moved = sums(np.zeros((N_ZONES, 3))), sums(boost)
     np.testing.assert_allclose(moved["du_y"] - rest["du_y"], boost[:, 1], atol=1e-12)
@@ -611,3 +659,47 @@ def test_heat_balance_closes_in_a_dense_confined_layer():
     # two seeds gave 37.8 +- 1.6 and 41.6 +- 1.9
     assert abs(float(ds["kappa"]) / 38.9 - 1.0) < 0.2
     assert float(ds["kappa_nonlocal"]) > 0.9 * float(ds["kappa"])
+
+
+def test_fig07_plots_the_stored_fits(tmp_path, monkeypatch):
+    """Fig. 7 of a (tiny) bulk run: the solid fit lines have the slope of the plain fit
+    and the dashed ones that of the estimate zeta*, both as stored in the run file."""
+    import importlib.util
+    import sys
+
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from ringsim.experiments import bulk
+
+    out = tmp_path / "bulk.nc"
+    args = _parse(
+        bulk,
+        ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
+        + ["--aux-orbits", "4", "--out", str(out)],
+    )
+    assert args.func(args) == 0
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    monkeypatch.syspath_prepend(str(scripts))
+    spec = importlib.util.spec_from_file_location("fig07_test", scripts / "fig07.py")
+    fig07 = importlib.util.module_from_spec(spec)
+    sys.modules["fig07_test"] = fig07
+    spec.loader.exec_module(fig07)
+    saved = []
+    original = Figure.savefig
+    monkeypatch.setattr(
+        Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
+    )
+    png = tmp_path / "fig07.png"
+    assert fig07.main(["--out", str(png), str(out)]) == 0
+    ds = xr.open_dataset(out)
+    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
+    assert len(fit_axes) == 2
+    for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
+        slopes = {}
+        for line in ax.get_lines():
+            x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+            if x.size == 20:  # the fit lines
+                slopes[line.get_linestyle()] = (y[-1] - y[0]) / (x[-1] - x[0])
+        assert slopes["-"] == pytest.approx(float(ds[f"zeta_{comp}_plain"]), rel=1e-9)
+        assert slopes["--"] == pytest.approx(float(ds[f"zeta_{comp}"]), rel=1e-9)

@@ -19,41 +19,9 @@ import math
 
 import numpy as np
 
-from ringsim.experiments.common import HelpFormatter
+from ringsim.fitting import block_average, linear_fit_columns
 
 TWO_PI = 2.0 * math.pi
-
-
-def _block_average(t: np.ndarray, y: np.ndarray, block_orbits: float | None):
-    """Mean of t and of y (n_t, ...) over consecutive blocks of ``block_orbits``."""
-    if block_orbits is None or t.size < 2:
-        return t, y
-    dt = float(np.median(np.diff(t)))
-    per = max(1, int(round(block_orbits / dt)))
-    nb = t.size // per
-    if nb < 3:  # too short to block: fit the samples
-        return t, y
-    m = nb * per
-    tb = t[:m].reshape(nb, per).mean(axis=1)
-    yb = y[:m].reshape((nb, per) + y.shape[1:]).mean(axis=1)
-    return tb, yb
-
-
-def _linear_fit(t: np.ndarray, y: np.ndarray):
-    """OLS y = a + b t per column of y (n_t, m); returns a, b, se_a, se_b."""
-    n = t.size
-    if n < 3:
-        raise ValueError(f"need >= 3 points to fit a growth rate with errors, got {n}")
-    tm = t.mean()
-    dtt = t - tm
-    sxx = float(np.sum(dtt**2))
-    b = (dtt @ (y - y.mean(axis=0))) / sxx
-    a = y.mean(axis=0) - b * tm
-    resid = y - (a + np.outer(t, b))
-    s2 = np.sum(resid**2, axis=0) / (n - 2)
-    se_b = np.sqrt(s2 / sxx)
-    se_a = np.sqrt(s2 * (1.0 / n + tm**2 / sxx))
-    return a, b, se_a, se_b
 
 
 def growth_rates(
@@ -88,8 +56,8 @@ def growth_rates(
         sel &= t <= t_max
     with np.errstate(divide="ignore"):
         ly = np.log(y[sel])
-    tb, lyb = _block_average(t[sel], ly, block_orbits)
-    a, b, _, se_b = _linear_fit(tb, lyb)
+    tb, lyb = block_average(t[sel], ly, block_orbits)
+    a, b, _, se_b = linear_fit_columns(tb, lyb)
     with np.errstate(divide="ignore", invalid="ignore"):
         efold = 1.0 / b
         efold_err = se_b / b**2
@@ -269,7 +237,7 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
     """
     import xarray as xr
 
-    from ringsim.experiments.common import add_variables
+    from ringsim.io import add_variables
 
     t = ds["t"].values
     after = t > 0
@@ -381,45 +349,3 @@ def analysis_dataset(ds, early: tuple[float, float] = EARLY_WINDOW, t_lomb: floa
         "size_distribution": ds.attrs.get("size_distribution", "identical"),
     }
     return out
-
-
-def register(sub) -> None:
-
-    p = sub.add_parser(
-        "onset",
-        help="analyse a large-box overstability run: growth rates, frequencies, onset",
-        description=(
-            "Read a ringsim overstability file and write a small netCDF summary: growth "
-            "rate and e-folding time of |A_k| per k in an early window (5-50 orbits after "
-            "the seed) and over the second half of the run, the Lomb peak frequency per k "
-            "(first 20 orbits), orbit means of |A_k| and rms v_x, the dominant k per orbit "
-            "and the onset decision (rms v_x growing by more than 3 standard errors over the "
-            "second half)."
-        ),
-        formatter_class=HelpFormatter,
-    )
-    p.add_argument("run", help="ringsim overstability output (netCDF)")
-    p.add_argument("--out", required=True, help="analysis netCDF (written atomically)")
-    p.add_argument("--lomb-orbits", type=float, default=20.0, help="orbits for the Lomb fit")
-    p.set_defaults(func=_main)
-
-
-def _main(args) -> int:
-    from pathlib import Path
-
-    from ringsim.io import provenance, read_netcdf, write_netcdf
-
-    if not Path(args.run).is_file():
-        raise FileNotFoundError(f"run file not found: {args.run}")
-    ds = read_netcdf(args.run)
-    out = analysis_dataset(ds, t_lomb=args.lomb_orbits)
-    out.attrs.update(provenance({"analysed": str(args.run)}, int(ds["seed"])))
-    write_netcdf(out, args.out)
-    k_dom = int(out["dominant_k_orbit"].values[-1])
-    print(
-        f"[ringsim] {args.run}: tau = {float(out['tau']):.3g}, omegaz = "
-        f"{float(out['omegaz']):g}: {'GROWING' if int(out['growing']) else 'not growing'} "
-        f"(rms rate {float(out['rms_rate']):+.4f} +- {float(out['rms_rate_err']):.4f} Omega), "
-        f"dominant k at the end = {k_dom} -> {args.out}"
-    )
-    return 0

@@ -7,7 +7,6 @@ Snakemake's own reader reports a YAML syntax error without its file or line).
 
 from __future__ import annotations
 
-import argparse
 import os
 from pathlib import Path
 
@@ -152,30 +151,119 @@ def find_schema(start: str | os.PathLike) -> Path:
     raise FileNotFoundError(f"cannot find {SCHEMA_RELATIVE}; give --schema")
 
 
-# --------------------------------------------------------------------------- CLI
-def register(sub) -> None:
-    p = sub.add_parser(
-        "check-config",
-        help="check a workflow configuration file against the schema",
-        description=(
-            "Read a workflow configuration (YAML) and check it against "
-            f"{SCHEMA_RELATIVE}: syntax errors are reported with file, line and column, "
-            "and each schema violation with the key and its allowed values. The workflow "
-            "itself adds cross-key checks (see docs §8.3). Exit 0 if the file is valid."
-        ),
-    )
-    p.add_argument("config", help="YAML configuration file, e.g. config/ci.yaml")
-    p.add_argument("--schema", default=None, help="schema file (default: the repository's)")
-    p.set_defaults(func=_main)
+# --------------------------------------------------------------------------- cross-key checks
+def grid_name(value) -> str:
+    """Grid value as it appears in file names: 1 -> '1.0', 0.25 -> '0.25', 3.6 -> '3.6'."""
+    s = f"{float(value):g}"
+    if "e" in s:
+        raise ValueError(f"grid value {value} cannot be written as a plain decimal")
+    return s if "." in s else f"{s}.0"
 
 
-def _main(args: argparse.Namespace) -> int:
-    config = load_config(args.config)
-    schema_path = Path(args.schema) if args.schema else find_schema(Path(args.config).parent)
-    lines = schema_errors(config, load_schema(schema_path))
-    if lines:
-        raise ValueError(
-            f"invalid configuration {args.config} (schema {schema_path}):\n  " + "\n  ".join(lines)
+def _close(a, b) -> bool:
+    return abs(float(a) - float(b)) <= 1e-9 * max(1.0, abs(float(b)))
+
+
+def cross_key_errors(cfg: dict) -> list[str]:
+    """The cross-key checks the schema cannot express: one line per problem, naming the
+    config key, its value and what is allowed (an empty list for a good config).
+
+    ``cfg`` must be valid against the schema (:func:`schema_errors` first).
+    """
+    lines = []
+    st = cfg["steady"]
+    block = st.get("block_orbits")
+    if block is not None and st["orbits"] < 2 * block:
+        lines.append(
+            f"config key 'steady.orbits' = {st['orbits']} must be at least two error "
+            f"blocks, 2 * 'steady.block_orbits' = {2 * block} (allowed: orbits >= 2 * "
+            "block_orbits)"
         )
-    print(f"[ringsim] {args.config}: valid ({schema_path})")
-    return 0
+    tr, t2 = cfg["transport"], cfg["table2"]
+    steady_grid = "allowed: values of the steady grid"
+
+    def check(key: str, values, grid_key: str, grid, note: str = "") -> None:
+        """A line per value of config key ``key`` (a list, or one value) not in ``grid``."""
+        items = enumerate(values) if isinstance(values, list) else [(None, values)]
+        for i, value in items:
+            if not any(_close(value, v) for v in grid):
+                name = key if i is None else f"{key}[{i}]"
+                tail = f" ({note})" if note else ""
+                lines.append(f"config key '{name}' = {value} is not in '{grid_key}' {grid}{tail}")
+
+    for key in ("omegaz", "tau"):
+        check(f"table1.{key}", cfg["table1"][key], f"steady.{key}", st[key], steady_grid)
+    for key in ("omegaz", "tau"):
+        check(
+            f"transport.{key}",
+            tr[key],
+            f"steady.{key}",
+            st[key],
+            f"{steady_grid}, which gives p_c(tau)",
+        )
+    for i, extra in enumerate(tr.get("extra", [])):
+        check(f"transport.extra[{i}].omegaz", extra["omegaz"], "transport.omegaz", tr["omegaz"])
+        check(f"transport.extra[{i}].tau", extra["tau"], "steady.tau", st["tau"], steady_grid)
+    check(
+        "table1.omegaz",
+        cfg["table1"]["omegaz"],
+        "transport.omegaz",
+        tr["omegaz"],
+        "Table I's transport columns come from those runs",
+    )
+    check("table2.tau", t2["tau"], "transport.tau", tr["tau"])
+    if not any(_close(t2["tau"], v) for v in t2["steady_tau"]):
+        lines.append(
+            f"config key 'table2.steady_tau' {t2['steady_tau']} must contain 'table2.tau' "
+            f"= {t2['tau']}"
+        )
+    check("table2.omegaz", t2["omegaz"], "transport.omegaz", tr["omegaz"])
+    for name, point in cfg["examples"].items():
+        for key in ("omegaz", "tau"):
+            check(f"examples.{name}.{key}", point[key], f"transport.{key}", tr[key])
+    seen = {}
+    for i, survey in enumerate(cfg["overstability"]["surveys"]):
+        oz = grid_name(survey["omegaz"])
+        if oz in seen:
+            lines.append(
+                f"config key 'overstability.surveys[{i}].omegaz' = {survey['omegaz']} repeats "
+                f"surveys[{seen[oz]}] (allowed: one survey per Omega_z/Omega)"
+            )
+        seen[oz] = i
+    kmax = cfg["overstability"]["kmax"]
+    for _, _, lx, _ in os_run_specs(cfg):
+        if round(lx / 4) < 2 * kmax:
+            lines.append(
+                f"config key 'overstability.kmax' = {kmax} is too large for the run with "
+                f"L_x = {lx} r (allowed: kmax <= round(L_x / 4) / 2 = {round(lx / 4) // 2})"
+            )
+            break
+    orbits_of = {}
+    for oz, tau, lx, orbits in os_run_specs(cfg):
+        if orbits_of.setdefault((oz, tau, lx), orbits) != orbits:
+            lines.append(
+                f"overstability run omegaz={oz}, tau={tau}, lx={lx} is asked for with "
+                f"{orbits_of[(oz, tau, lx)]} and {orbits} orbits (surveys / fig02c / fig03 / "
+                "fig04b); give them the same orbits, or a different tau or lx"
+            )
+    return lines
+
+
+def os_run_specs(cfg: dict) -> list[tuple[str, str, int, float]]:
+    """(omegaz, tau, lx, orbits) of every large-box run the config asks for."""
+    os_cfg = cfg["overstability"]
+    specs = []
+    for survey in os_cfg["surveys"]:
+        for tau in survey["tau"]:
+            specs.append(
+                (grid_name(survey["omegaz"]), grid_name(tau), int(survey["lx"]), survey["orbits"])
+            )
+    for key in ("fig02c", "fig03"):
+        run = os_cfg[key]
+        specs.append(
+            (grid_name(run["omegaz"]), grid_name(run["tau"]), int(run["lx"]), run["orbits"])
+        )
+    run = os_cfg["fig04b"]
+    for oz in run["omegaz"]:
+        specs.append((grid_name(oz), grid_name(run["tau"]), int(run["lx"]), run["orbits"]))
+    return specs

@@ -60,6 +60,8 @@ rule selfgravity_analyse:
         "../envs/ringsim.yaml"
     log:
         f"logs/selfgravity/analyse/{SG_NAME}.log",
+    benchmark:
+        f"logs/selfgravity/analyse/{SG_NAME}.benchmark.tsv"
     threads: res("measure", "threads")
     resources:
         mem_mb=res("measure", "mem_mb"),
@@ -80,6 +82,8 @@ rule fig01:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/fig01.log",
+    benchmark:
+        "logs/paper/fig01.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -107,6 +111,8 @@ rule fig04a:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/fig04a.log",
+    benchmark:
+        "logs/paper/fig04a.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -132,6 +138,8 @@ rule selfgravity_summary:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/selfgravity_summary.log",
+    benchmark:
+        "logs/paper/selfgravity_summary.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -162,6 +170,8 @@ rule fig02ab:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/fig02ab.log",
+    benchmark:
+        "logs/paper/fig02ab.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -191,6 +201,8 @@ rule fig03sg:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/fig03sg.log",
+    benchmark:
+        "logs/paper/fig03sg.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,
@@ -218,6 +230,8 @@ rule fig05:
         "../envs/ringsim.yaml"
     log:
         "logs/paper/fig05.log",
+    benchmark:
+        "logs/paper/fig05.benchmark.tsv"
     params:
         configfile=PROVENANCE_CONFIG,
         label=PROVENANCE_LABEL,

@@ -83,13 +83,11 @@ def ols_intercept(x, y, slope: float) -> float:
 
 
 def check_slope(name: str, x, y, stored: float, rtol: float = 1e-6) -> float:
-    """Refit the OLS slope of (x, y); warn on stderr when it differs from the stored one."""
-    x = np.asarray(x, float).ravel()
-    y = np.asarray(y, float).ravel()
-    ok = np.isfinite(x) & np.isfinite(y)
-    x, y = x[ok], y[ok]
-    xm = x - x.mean()
-    slope = float(np.sum(xm * (y - y.mean())) / np.sum(xm * xm))
+    """Refit the OLS slope of (x, y) (:func:`ringsim.fitting.linear_fit`); warn on stderr
+    when it differs from the stored one."""
+    from ringsim.fitting import linear_fit
+
+    slope = linear_fit(x, y)["slope"]
     if not math.isclose(slope, stored, rel_tol=rtol, abs_tol=1e-12):
         print(
             f"warning: refitted {name} slope {slope:.6g} differs from the stored {stored:.6g}",
@@ -106,14 +104,26 @@ def panel_label(ax, text: str, loc: str = "upper left") -> None:
 
 
 def heat_profiles(ds: xr.Dataset) -> dict[str, np.ndarray] | None:
-    """Per-block zone profiles of a heat run, recomputed from its raw sums.
+    """Per-block zone profiles of a heat run (stored as ``<name>_zone_blocks``; recomputed
+    from the raw sums for files written before).
 
     The blocks are the run's error blocks (``block_orbits`` after the relaxation, as in
-    ``ringsim heat``). Returns the :func:`ringsim.transport.time_averaged_profiles`
+    ``ringsim heat``). Returns the :func:`ringsim.reduce.time_averaged_profiles`
     dict (arrays (n_blocks, n_zones)) plus ``dTdx``, or None when the file has no raw
     sums or fewer than two blocks.
     """
-    from ringsim.transport import periodic_derivative, time_averaged_profiles
+    stored = [
+        str(v)[: -len("_zone_blocks")] for v in ds.data_vars if str(v).endswith("_zone_blocks")
+    ]
+    if {"tau", "T", "du_y", "pxy", "gamma", "q", "q_local", "q_nonlocal", "dTdx"} <= set(stored):
+        # ringsim heat stores them: load
+        prof = {key: np.asarray(ds[f"{key}_zone_blocks"].values, float) for key in stored}
+        if prof["T"].shape[0] < 2:
+            return None
+        prof["dx"] = float(ds.attrs["lx"]) / prof["T"].shape[-1]
+        return prof
+    # files written before ringsim heat stored them: the same reduction of the raw sums
+    from ringsim.reduce import periodic_derivative, time_averaged_profiles
 
     cfg = run_config(ds)
     run = cfg.get("run", {})

@@ -17,28 +17,25 @@ written only where every column is finite (the stability matrix needs all of the
 from __future__ import annotations
 
 import math
-import os
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
 
+from ringsim.theory import table  # noqa: E402
+from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS, zeta_variables  # noqa: E402
+
+#: the combined datasets that hold the transport columns (every other column: steady)
+TRANSPORT_GROUP = {
+    "zeta": "bulk",
+    "kappa": "heat",
+    "Dp_DT": "tderiv",
+    "Dnu_DT": "tderiv",
+    "E_T": "tderiv",
+}
 #: (CSV column, dataset group, variable) in the order of the published Table I
-COLUMNS = [
-    ("wc_over_omega", "steady", "wc_over_omega"),
-    ("T", "steady", "T"),
-    ("p", "steady", "p"),
-    ("pl_over_p", "steady", "pl_over_p"),
-    ("nu", "steady", "nu"),
-    ("zeta", "bulk", "zeta"),
-    ("kappa", "heat", "kappa"),
-    ("Dp_Dtau", "steady", "Dp_Dtau"),
-    ("beta", "steady", "beta"),
-    ("Dp_DT", "tderiv", "Dp_DT"),
-    ("Dnu_DT", "tderiv", "Dnu_DT"),
-    ("E_T", "tderiv", "E_T"),
-]
+COLUMNS = [(c, TRANSPORT_GROUP.get(c, "steady"), c) for c in table.TABLE_COLUMNS[2:]]
 
 
 def _value(ds, name: str, omegaz: float, tau: float) -> tuple[float, float]:
@@ -65,8 +62,8 @@ def coefficient_rows(groups: dict, zeta_variant: str) -> list[dict[str, float]]:
         for tau in grid.tau.values:
             row: dict[str, float] = {"omegaz_over_omega": float(omegaz), "tau": float(tau)}
             for column, group, name in COLUMNS:
-                if column == "zeta" and zeta_variant == "smoothed":
-                    name = "zeta_smoothed"
+                if column == "zeta":
+                    name = zeta_variables(groups["bulk"], zeta_variant)["total"]
                 v, e = _value(groups[group], name, float(omegaz), float(tau))
                 row[column], row[f"{column}_err"] = v, e
             # Dp_Dtau at constant T (the model's partial derivative; the published column
@@ -90,7 +87,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--bulk", nargs="+", required=True, help="combined bulk datasets")
     parser.add_argument("--heat", nargs="+", required=True, help="combined heat datasets")
     parser.add_argument("--tderiv", nargs="+", required=True, help="combined tderiv datasets")
-    parser.add_argument("--zeta-variant", choices=["plain", "smoothed"], default="smoothed")
+    parser.add_argument(
+        "--zeta-variant",
+        choices=sorted(ZETA_VARIANTS),
+        default=DEFAULT_ZETA_VARIANT,
+        help="bulk-viscosity fit of the zeta column (default: %(default)s)",
+    )
     parser.add_argument("--out", required=True, help="output CSV")
     args = parser.parse_args(argv)
     groups = {
@@ -101,30 +103,23 @@ def main(argv: list[str] | None = None) -> int:
     }
     prov = Provenance(args, list(groups.values()))
     rows = coefficient_rows(groups, args.zeta_variant)
-    header = [
-        "# ringsim coefficient table in the layout of Salo, Schmidt & Spahn (2001) Table I",
-        "# (input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
-        "# nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
-        "# unit mass. Every quantity has an _err column (standard error).",
-        "# Dp_Dtau is at constant T (steady-state derivative - Dp_DT dlnT/dlntau, the kind",
-        "# of the published column; Dp_Dtau_total is the uncorrected one); beta is the",
-        "# derivative along the steady states, as in the paper.",
-        f"# zeta: the {args.zeta_variant} fit of ringsim bulk",
-        *(f"# {line}" for line in prov.lines()),
+    comments = [
+        "ringsim coefficient table in the layout of Salo, Schmidt & Spahn (2001) Table I",
+        "(input of ringsim stability --coefficients FILE); units: T, p in (r Omega)^2;",
+        "nu, zeta, kappa in r^2 Omega; w_c in Omega; derivatives dimensionless; E_T per",
+        "unit mass. Every quantity has an _err column (standard error).",
+        "Dp_Dtau is at constant T (steady-state derivative - Dp_DT dlnT/dlntau, the kind",
+        "of the published column; Dp_Dtau_total is the uncorrected one); beta is the",
+        "derivative along the steady states, as in the paper.",
+        f"zeta: the {args.zeta_variant} fit of ringsim bulk",
+        *prov.lines(),
     ]
     columns = ["omegaz_over_omega", "tau"]
     for column, _, _ in COLUMNS:
         columns += [column, f"{column}_err"]
     columns += ["Dp_Dtau_total", "Dp_Dtau_total_err"]
     out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    with open(tmp, "w") as fh:
-        fh.write("\n".join(header) + "\n")
-        fh.write(",".join(columns) + "\n")
-        for row in rows:
-            fh.write(",".join(f"{row[c]:.6g}" for c in columns) + "\n")
-    os.replace(tmp, out)
+    table.write_table(out, rows, columns, comments)
     points = sorted({(r["omegaz_over_omega"], r["tau"]) for r in rows})
     print(f"wrote {out}: {len(rows)} rows {points}")
     if not rows:

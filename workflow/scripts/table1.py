@@ -10,8 +10,9 @@ a summary counts the points that do per quantity.
 The steady-state datasets (positional inputs) give T, p, pl_over_p, nu, w_c and, when
 their tau grid has >= 3 points, Dp_Dtau and beta.  The combined transport datasets (one
 per Omega_z, ``--bulk``, ``--heat``, ``--tderiv``) add zeta, kappa and Dp_DT, Dnu_DT,
-E_T; ``--zeta-variant`` picks the plain zeta fit or the fit with the compression
-low-passed to the fundamental mode (``zeta_smoothed``, the default).  Columns without
+E_T; ``--zeta-variant`` picks the fit with the compression low-passed to the
+fundamental mode (``smoothed``, the estimate and the default) or the plain zeta fit
+(names: :func:`ringsim.transport.zeta_variables`).  Columns without
 an input stay empty; missing points show as '—'.
 
     python workflow/scripts/table1.py --config config/ci.yaml --label ci \
@@ -34,6 +35,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, load_steady  # noqa: E402
+
+from ringsim.theory import table  # noqa: E402
+from ringsim.transport import DEFAULT_ZETA_VARIANT, ZETA_VARIANTS, zeta_variables  # noqa: E402
 
 #: (column, Markdown header, LaTeX header, units)
 COLUMNS = [
@@ -78,32 +82,21 @@ CRITERIA = {
     "E_T": ("relative", 25.0),
 }
 
-#: --zeta-variant: name -> (variable in the bulk datasets, description)
-ZETA_VARIANTS = {
-    "plain": ("zeta", "plain fit of p - p_c = -tau zeta Delta over all zones and intervals"),
-    "smoothed": (
-        "zeta_smoothed",
-        "fit with the compression low-passed to the fundamental mode (zone noise dilutes "
-        "the plain fit in small boxes)",
-    ),
-}
-DEFAULT_ZETA_VARIANT = "smoothed"
-
 
 def add_zeta_variant_option(parser) -> None:
     parser.add_argument(
         "--zeta-variant",
         choices=sorted(ZETA_VARIANTS),
         default=DEFAULT_ZETA_VARIANT,
-        help="which bulk-viscosity fit the zeta column shows: 'plain' (variable zeta) or "
-        "'smoothed' (zeta_smoothed, compression low-passed to the fundamental mode; "
-        f"default {DEFAULT_ZETA_VARIANT})",
+        help="which bulk-viscosity fit the zeta column shows: 'smoothed' (the estimate, "
+        "compression low-passed to the fundamental mode) or 'plain' (zone by zone; "
+        "default: %(default)s)",
     )
 
 
 def zeta_variable(ds, variant: str, where: str = "the bulk datasets") -> str:
     """Name of the zeta variable of ``variant`` in ``ds``; ValueError if it is missing."""
-    name = ZETA_VARIANTS[variant][0]
+    name = zeta_variables(ds, variant)["total"]
     if name not in ds:
         raise ValueError(
             f"{where} have no variable {name!r} (--zeta-variant {variant}); "
@@ -113,7 +106,7 @@ def zeta_variable(ds, variant: str, where: str = "the bulk datasets") -> str:
 
 
 def zeta_variant_note(variant: str) -> str:
-    return f"zeta: {variant} variant, {ZETA_VARIANTS[variant][1]}"
+    return f"zeta: {variant} variant, {ZETA_VARIANTS[variant]}"
 
 
 def criterion_text(q: str) -> str:
@@ -198,24 +191,12 @@ def fmt_grid(v) -> str:
 
 # --------------------------------------------------------------------------- data
 def read_published(path: str | os.PathLike) -> dict[tuple[float, float], dict]:
-    """Published Table I rows keyed by (omegaz, tau); '#' lines are comments.
+    """Published Table I rows keyed by (omegaz, tau) (:func:`ringsim.theory.table.by_point`).
 
     Each row maps a column to its float value (NaN if empty); ``row["_text"]`` keeps the
     numbers as printed (for the comparison tables).
     """
-    with open(path) as fh:
-        text = "".join(line for line in fh if not line.lstrip().startswith("#"))
-    out: dict[tuple[float, float], dict[str, float]] = {}
-    for row in csv.DictReader(io.StringIO(text)):
-        oz = float(row["omegaz_over_omega"])
-        tau = float(row["tau"])
-        vals: dict = {"_text": {}}
-        for q in QUANTITIES:
-            raw = (row.get(q) or "").strip()
-            vals[q] = float(raw) if raw else math.nan
-            vals["_text"][q] = raw
-        out[(round(oz, 6), round(tau, 6))] = vals
-    return out
+    return table.by_point(table.read_table(path))
 
 
 def _pick(ds, name: str, oz: float, tau: float) -> float:

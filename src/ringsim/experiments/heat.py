@@ -4,7 +4,7 @@
 ``v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)]`` (law ``bridges_x``, ``--amplitude`` A_eps,
 default 0.2).  After the relaxation the zone profiles of tau, T, q_local, q_nonlocal,
 du_y, P_xy and Gamma_sim are time-averaged (ratios of sums; both heat fluxes in the frame
-of the zone's mean flow, see :func:`ringsim.transport.zone_profiles`) and kappa, kappa_local,
+of the zone's mean flow, see :func:`ringsim.reduce.zone_profiles`) and kappa, kappa_local,
 kappa_nonlocal are fitted to q = -kappa tau d_x T with d_x T from periodic centred
 differences (:func:`ringsim.transport.fit_heat_conductivity`); the errors are the
 standard errors of the same fits made on consecutive blocks of ``--block-orbits``.
@@ -42,10 +42,22 @@ from ringsim.experiments.common import (
     runner_options,
 )
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ
-from ringsim.transport import fit_heat_conductivity, periodic_derivative, time_averaged_profiles
+from ringsim.reduce import periodic_derivative, time_averaged_profiles
+from ringsim.transport import fit_heat_conductivity
 
 DEFAULT_AMPLITUDE = 0.2
 DEFAULT_BLOCK_ORBITS = 2.0
+
+
+#: zone profiles stored per error block as ``<name>_zone_blocks`` (names of
+#: :func:`ringsim.reduce.zone_profiles`) and their units
+BLOCK_PROFILES = dict(
+    zip(
+        ("tau", "T", "du_y", "pxy", "gamma", "q", "q_local", "q_nonlocal"),
+        ("1", "(r Omega)^2", "r Omega", "(r Omega)^2", "r^2 Omega^3", *["(r Omega)^3"] * 3),
+        strict=True,
+    )
+)
 
 
 def potential_energy_terms(
@@ -218,10 +230,17 @@ def run_heat(
         ),
     }
     add_variables(ds, zone_vars, ("zone",))
-    ds["T_zone_blocks"] = (
+    # the zone profiles per error block, as the example figures (Figs. 8, 9) plot them
+    for key, units in BLOCK_PROFILES.items():
+        ds[f"{key}_zone_blocks"] = (
+            ("block", "zone"),
+            blocks[key],
+            {"units": units, "long_name": f"zone profile {key} per error block"},
+        )
+    ds["dTdx_zone_blocks"] = (
         ("block", "zone"),
-        blocks["T"],
-        {"units": "(r Omega)^2", "long_name": "zone temperature per error block"},
+        periodic_derivative(blocks["T"], dx),
+        {"units": "r Omega^2", "long_name": "d_x T per error block (periodic centred)"},
     )
     ds = ds.assign_coords(block=np.arange(blocks["T"].shape[0]))
     scalars = {
