@@ -25,7 +25,9 @@ def test_snapshots_are_stored_and_do_not_change_the_run(tmp_path):
     assert np.all(np.abs(snap["snap_x"].values) <= lx / 2 + 1e-3)
     assert np.all(np.abs(snap["snap_y"].values) <= ly / 2 + 1e-3)
     # the last snapshot is the final state
-    np.testing.assert_allclose(snap["snap_vx"].values[-1], runner.sim.state[:, 3], rtol=1e-6)
+    np.testing.assert_allclose(
+        snap["snap_vx"].values[-1], runner.sim.state_by_id()[:, 3], rtol=1e-6
+    )
     assert "snap_x" not in plain
 
 
