@@ -184,7 +184,7 @@ def test_cli_help_has_physical_options():
 # ----------------------------------------------------------------- linear theory
 def _cold(c_sound2: float = 0.0):
     """Inviscid coefficients with pressure p = c^2 tau (Dp_Dtau = 1, isothermal)."""
-    from ringsim.stability import Coefficients
+    from ringsim.theory.linear import Coefficients
 
     fields = Coefficients.__dataclass_fields__
     values = {name: 0.0 for name in fields}
@@ -195,7 +195,7 @@ def _cold(c_sound2: float = 0.0):
 @pytest.mark.parametrize("g, c2", [(0.0, 0.0), (0.6, 0.0), (0.6, 0.3), (2.0, 1.0)])
 def test_self_gravity_term_gives_toomres_dispersion_relation(g, c2):
     """Cold/inviscid limit: s^2 = Omega^2 - g |k| + c^2 k^2 (g = 2 pi G sigma)."""
-    from ringsim.stability import eigenvalues
+    from ringsim.theory.linear import eigenvalues
 
     k = np.array([0.1, 0.3, 0.7, 1.5])
     w = eigenvalues(_cold(c2), k, isothermal=True, self_gravity=g)

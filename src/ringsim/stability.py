@@ -1,7 +1,7 @@
 """The old import path of the linear theory: :mod:`ringsim.theory.linear`.
 
-Kept for code that still imports ``ringsim.stability`` (``workflow/scripts/fig03sg.py``);
-the command ``ringsim stability`` is :mod:`ringsim.cli.stability`.
+Kept for user code that still imports ``ringsim.stability`` (nothing in the project
+does); the command ``ringsim stability`` is :mod:`ringsim.cli.stability`.
 """
 
 from ringsim.theory.linear import *  # noqa: F403

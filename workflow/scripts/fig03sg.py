@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import figure_main, load_datasets, setup_matplotlib  # noqa: E402
 from _overstability import plain_log_axis  # noqa: E402
 
-from ringsim import stability  # noqa: E402
+from ringsim.theory import linear as stability  # noqa: E402
 
 #: the coefficients of the theory curves: Omega_z/Omega standing in for vertical gravity
 THEORY_OMEGAZ = 3.6
