@@ -22,6 +22,9 @@
 #    (trap on exit); the scratch folder stays when RINGSIM_SLURM_KEEP=1, or on failure.
 # Exit status 0 only if every check passed. Ports: 16817-16819 (SLURM), 13306 (MariaDB).
 set -euo pipefail
+# the SLURM daemons, munged, mariadbd and runuser live in the sbin folders, which a
+# non-login shell (or a CI runner) may leave out of PATH
+export PATH="$PATH:/usr/local/sbin:/usr/sbin:/sbin"
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
 CONFIG=${1:-config/slurm-test.yaml}
