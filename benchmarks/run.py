@@ -321,7 +321,8 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
             t3 = time.process_time()
             status = advance_frame(
                 ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
-                sim.law_params, sim._nb, sim._nbimg, sim._nbcount, coll, diag,
+                sim.law_params, sim.last_impact.copy(), sim._nb, sim._nbimg, sim._nbcount,
+                coll, diag,
             )  # fmt: skip
             t4 = time.process_time()
             if status != 0:

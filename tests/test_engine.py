@@ -10,6 +10,7 @@ from ringsim.config import BoxConfig, RunConfig
 from ringsim.engine import Simulation, initial_state
 from ringsim.kernels.boundary import wrap_state
 from ringsim.kernels.frame import N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.layout import COLL_EPS, DIAG_IMPACTS, DIAG_TC_ELASTIC
 
 
 def make(tau=1.0, omegaz=3.6, n=300, seed=1, fpo=100, **kw):
@@ -68,6 +69,7 @@ def test_frame_conserves_momentum_and_canonical_y_momentum():
         2 * h,
         sim.law_id,
         sim.law_params,
+        sim.last_impact.copy(),
         sim._nb,
         sim._nbimg,
         sim._nbcount,
@@ -145,10 +147,15 @@ def test_frame_length_does_not_change_the_trajectory():
     assert np.max(np.abs(a.state_by_id() - b.state_by_id())) < 1e-6
 
 
-def test_exact_restart_is_bit_identical(tmp_path):
+@pytest.mark.parametrize(
+    "kw",
+    [{}, {"law": "constant", "epsilon": 0.1, "contact_time": 0.05}],
+    ids=["bridges", "constant+tc"],
+)
+def test_exact_restart_is_bit_identical(tmp_path, kw):
     from ringsim.io import load_checkpoint, save_checkpoint
 
-    cfg = make(tau=1.0, n=200)
+    cfg = make(tau=1.0, n=200, **kw)
     full = Simulation(cfg)
     full.run_intervals(30)
     part = Simulation(cfg)
@@ -162,6 +169,37 @@ def test_exact_restart_is_bit_identical(tmp_path):
     assert np.array_equal(np.array(full.loc), np.array(resumed.loc))
     assert np.array_equal(np.array(full.coll), np.array(resumed.coll))
     assert np.array_equal(full.diag, resumed.diag)
+    assert np.array_equal(full.last_impact, resumed.last_impact)
+
+
+def test_contact_time_model_makes_repeated_impacts_elastic():
+    """TC model: an impact is elastic iff a partner had an impact less than t_c before."""
+    cfg = make(tau=1.5, n=300, law="constant", epsilon=0.1, contact_time=0.05)
+    sim = settled(cfg, 20)
+    n_imp = sim.diag[DIAG_IMPACTS]
+    n_tc = sim.diag[DIAG_TC_ELASTIC]
+    assert 0 < n_tc < n_imp
+    # the kernels record eps_n per impact: exactly 0.1 for the others, 1 for these
+    eps_sum = sum(float(c[:, COLL_EPS].sum()) for c in sim.coll)
+    assert eps_sum == pytest.approx(0.1 * (n_imp - n_tc) + n_tc, rel=1e-12)
+    # last impact times: within the run, at or before now
+    seen = np.isfinite(sim.last_impact)
+    assert seen.sum() > 250
+    assert np.all(sim.last_impact[seen] <= 0.0)
+    assert np.all(sim.last_impact[seen] > -sim.time)
+    # without t_c, nothing is made elastic
+    off = settled(make(tau=1.5, n=300), 5)
+    assert off.diag[DIAG_TC_ELASTIC] == 0
+
+
+def test_contact_time_longer_than_the_run_leaves_one_dissipative_impact_each():
+    """With t_c beyond the run, only impacts of two particles without any earlier impact
+    dissipate: each particle takes part in at most one, so there are at most N/2."""
+    cfg = make(tau=1.0, n=300, law="constant", epsilon=0.1, contact_time=1e6)
+    sim = settled(cfg, 10)
+    dissipative = sim.diag[DIAG_IMPACTS] - sim.diag[DIAG_TC_ELASTIC]
+    assert sim.diag[DIAG_IMPACTS] > 2000
+    assert 0 < dissipative <= 150
 
 
 def test_determinism_for_a_seed():

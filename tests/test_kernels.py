@@ -213,3 +213,17 @@ def test_event_queue_orders_events_by_time_then_id():
         i = int(rng.integers(n))
         key[i] = rng.choice([rng.uniform(), math.inf, 0.5])
         queue_update(qtime, qid, where, i, key[i])
+
+
+def test_contact_time_rule():
+    from ringsim.kernels.restitution import law_parameters, within_contact_time
+
+    _, off = law_parameters("constant", epsilon=0.1)
+    assert not within_contact_time(off, 1.0, 1.0, 1.0)  # t_c = 0: never
+    _, p = law_parameters("constant", epsilon=0.1, contact_time=0.5)
+    assert within_contact_time(p, 1.0, 0.7, -math.inf)  # i's last impact 0.3 ago
+    assert within_contact_time(p, 1.0, -math.inf, 0.6)  # j's
+    assert not within_contact_time(p, 1.0, 0.5, 0.2)  # both exactly t_c or longer ago
+    assert not within_contact_time(p, 1.0, -math.inf, -math.inf)  # no earlier impacts
+    with pytest.raises(ValueError, match="contact_time"):
+        law_parameters("bridges", contact_time=-1.0)

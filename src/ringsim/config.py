@@ -53,6 +53,10 @@ class BoxConfig:
     v_elastic : float
         Normal impact speed [r Omega] below which the ``constant`` law is elastic
         (0: never; prevents inelastic collapse, see :mod:`ringsim.kernels.restitution`).
+    contact_time : float
+        t_c [1/Omega] of the contact-time (TC) model, for any law: an impact is
+        elastic when either partner had another impact less than t_c before (0: off;
+        see :mod:`ringsim.kernels.restitution`).
     r_min, r_max, size_exponent : float
         Particle radii [length unit]: identical particles (r_min = r_max = 1, the
         default, which makes r the length unit) or a power law n(r) ∝ r^-q on
@@ -69,6 +73,7 @@ class BoxConfig:
     epsilon: float = 0.5
     amplitude: float = 0.0
     v_elastic: float = 0.0
+    contact_time: float = 0.0
     r_min: float = 1.0
     r_max: float = 1.0
     size_exponent: float = 3.0
@@ -91,6 +96,10 @@ class BoxConfig:
         _require(0.0 <= self.epsilon <= 1.0, f"epsilon must be in [0, 1], got {self.epsilon}")
         _require(0.0 <= self.amplitude < 1.0, f"amplitude must be in [0, 1), got {self.amplitude}")
         _require(self.v_elastic >= 0.0, f"v_elastic must be >= 0, got {self.v_elastic}")
+        _require(
+            math.isfinite(self.contact_time) and self.contact_time >= 0.0,
+            f"contact_time must be finite and >= 0, got {self.contact_time}",
+        )
         _require(
             0.0 < self.r_min <= self.r_max < math.inf,
             f"radii must satisfy 0 < r_min <= r_max < inf, got r_min={self.r_min}, "

@@ -170,6 +170,14 @@ def _morton_order(state, lx, ly, cell):
     return np.argsort(key, kind="mergesort")
 
 
+def _law(cfg: RunConfig, lx: float) -> tuple[int, np.ndarray]:
+    """The kernels' (law_id, params) of a run's restitution law."""
+    b = cfg.box
+    return law_parameters(
+        b.law, b.vc_ratio, b.epsilon, b.amplitude, lx, b.v_elastic, b.contact_time
+    )
+
+
 class Simulation:
     """A running shearing-box simulation (see module docstring).
 
@@ -202,14 +210,7 @@ class Simulation:
         self.mass = np.ascontiguousarray(mass, dtype=np.float64)
         self.lx, self.ly = cfg.box.box_size
         self.tau = float(np.sum(math.pi * self.radius**2) / (self.lx * self.ly))
-        self.law_id, self.law_params = law_parameters(
-            cfg.box.law,
-            cfg.box.vc_ratio,
-            cfg.box.epsilon,
-            cfg.box.amplitude,
-            self.lx,
-            cfg.box.v_elastic,
-        )
+        self.law_id, self.law_params = _law(cfg, self.lx)
         self.acceleration = acceleration
         self.frame = 0  # frames done
         self.offset = 0.0  # shear offset at the current time, in [0, Ly)
@@ -225,6 +226,8 @@ class Simulation:
         self._alloc_lists()
         self.wall_time = 0.0
         self.ids = np.arange(self.state.shape[0])  # particle identities, permuted with them
+        # time of each particle's last impact relative to now (contact-time model)
+        self.last_impact = np.full(self.state.shape[0], -np.inf)
         wrap_state(self.state, self.lx, self.ly, self.offset)
         self._sort_spatially()
 
@@ -250,6 +253,7 @@ class Simulation:
         self.state = np.ascontiguousarray(self.state[order])
         self.radius = np.ascontiguousarray(self.radius[order])
         self.mass = np.ascontiguousarray(self.mass[order])
+        self.last_impact = np.ascontiguousarray(self.last_impact[order])
         self.ids = self.ids[order]
 
     def state_by_id(self) -> np.ndarray:
@@ -282,7 +286,12 @@ class Simulation:
         On return the state is wrapped into the box and the shear offset advanced.
         """
         while True:
-            saved = (self.state.copy(), self._coll.copy(), self.diag.copy())
+            saved = (
+                self.state.copy(),
+                self._coll.copy(),
+                self.diag.copy(),
+                self.last_impact.copy(),
+            )
             status = advance_frame(
                 self.state,
                 self.radius,
@@ -294,6 +303,7 @@ class Simulation:
                 h,
                 self.law_id,
                 self.law_params,
+                self.last_impact,
                 self._nb,
                 self._nbimg,
                 self._nbcount,
@@ -304,7 +314,7 @@ class Simulation:
                 self.offset = advance_offset(self.offset, self.lx, self.ly, h)
                 wrap_state(self.state, self.lx, self.ly, self.offset)
                 return
-            self.state, self._coll, self.diag = saved
+            self.state, self._coll, self.diag, self.last_impact = saved
             if status == STATUS_FRAME_TOO_LONG:
                 if depth >= 20:
                     raise FloatingPointError(
@@ -401,6 +411,7 @@ class Simulation:
             "wall_time": np.array(self.wall_time),
             "interval_wall": np.array(self.interval_wall),
             "ids": self.ids,
+            "last_impact": self.last_impact,
         }
 
     @classmethod
@@ -414,18 +425,13 @@ class Simulation:
         sim.mass = np.array(snap["mass"], dtype=np.float64)
         sim.lx, sim.ly = cfg.box.box_size
         sim.tau = float(np.sum(math.pi * sim.radius**2) / (sim.lx * sim.ly))
-        sim.law_id, sim.law_params = law_parameters(
-            cfg.box.law,
-            cfg.box.vc_ratio,
-            cfg.box.epsilon,
-            cfg.box.amplitude,
-            sim.lx,
-            cfg.box.v_elastic,
-        )
+        sim.law_id, sim.law_params = _law(cfg, sim.lx)
         sim.acceleration = acceleration
         sim.frame = int(snap["frame"])
         sim.offset = float(snap["offset"])
-        sim.diag = np.array(snap["diag"], dtype=np.float64)
+        sim.diag = np.zeros(N_DIAG)
+        old_diag = np.asarray(snap["diag"], dtype=np.float64)  # older snapshots have fewer
+        sim.diag[: old_diag.size] = old_diag
         sim.loc = [np.array(a) for a in snap["loc"]]
         sim.coll = [np.array(a) for a in snap["coll"]]
         sim.samples = [int(k) for k in snap["samples"]]
@@ -437,6 +443,10 @@ class Simulation:
         sim.wall_time = float(snap["wall_time"])
         sim.interval_wall = [float(w) for w in snap["interval_wall"]]
         sim.ids = np.array(snap["ids"], dtype=np.int64)
+        n = sim.state.shape[0]
+        # snapshots written before the contact-time model: no impact is recent
+        last = snap["last_impact"] if "last_impact" in snap else np.full(n, -np.inf)
+        sim.last_impact = np.array(last, dtype=np.float64)
         return sim
 
 

@@ -163,6 +163,7 @@ def run_overstability_full(
     snapshot_every: float | None = None,
     sizes: tuple[float, float, float] | None = None,
     v_elastic: float = 0.0,
+    contact_time: float = 0.0,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -197,6 +198,8 @@ def run_overstability_full(
         (:mod:`ringsim.sizes`); default identical particles of radius 1.
     v_elastic : float
         Impact speed below which the constant law is elastic [r Omega] (BoxConfig).
+    contact_time : float
+        t_c [1/Omega] of the contact-time model (BoxConfig; 0: off).
 
     Returns
     -------
@@ -234,6 +237,7 @@ def run_overstability_full(
         r_max=r_max,
         size_exponent=q,
         v_elastic=v_elastic,
+        contact_time=contact_time,
     )
     cfg = RunConfig(box=box, seed=seed, frames_per_orbit=frames_per_orbit, n_zones=zones)
     n_relax = orbits_to_intervals(cfg, relax, "--relax")

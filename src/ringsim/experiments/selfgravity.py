@@ -43,6 +43,7 @@ from ringsim.experiments.overstability import (
 )
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, toomre_q
 from ringsim.gravity.solver import VARIANTS, SelfGravity, parse_grid, resolve_settings
+from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_TC_ELASTIC
 from ringsim.kernels.restitution import V_BRIDGES, engine_vc_ratio
 from ringsim.kernels.sampling import LOC_C, LOC_CC, LOC_COUNT
 from ringsim.sizes import log_size_bins, moment
@@ -214,6 +215,7 @@ def run_selfgravity(
     size_bins: int = 6,
     size_snapshot_every: float = 0.5,
     elastic_below: float = 1.0,
+    contact_time_s: float = 0.0,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -243,6 +245,10 @@ def run_selfgravity(
     elastic_below : float
         With the constant law, impacts slower than ``elastic_below`` v_B are elastic
         (against inelastic collapse; :mod:`ringsim.kernels.restitution`).
+    contact_time_s : float
+        Contact time t_c [s] of the TC model for any law: an impact is elastic when
+        either partner had another impact less than t_c before (0: off). Bounds the
+        dissipation rate in dense clumps (:mod:`ringsim.kernels.restitution`).
     sizes : (r_min, r_max, q), optional
         Power-law size distribution [m] (default: identical particles r = r_rho / rho).
         The run then also records the rms v_x of ``size_bins`` logarithmic size bins
@@ -276,6 +282,7 @@ def run_selfgravity(
         "omega": omega,
         "vc_ratio_physical": vc_ratio,
         "elastic_below_vb": elastic_below if law == "constant" else 0.0,
+        "contact_time_s": contact_time_s,
         "sizes_m": None if sizes is None else list(par["sizes"]),
     }
     ds, runner = run_overstability_full(
@@ -302,6 +309,7 @@ def run_selfgravity(
             if law == "constant"
             else 0.0
         ),
+        contact_time=contact_time_s * omega,
         checkpoint=checkpoint,
         checkpoint_every=checkpoint_every,
         progress=progress,
@@ -349,6 +357,18 @@ def run_selfgravity(
             elastic_below if law == "constant" else 0.0,
             "1",
             "constant law: impacts below this many v_B are elastic",
+        ),
+        "contact_time_s": (
+            (),
+            contact_time_s,
+            "s",
+            "contact time of the TC model: impacts within it of a partner's last are elastic",
+        ),
+        "tc_elastic_fraction": (
+            (),
+            sim.diag[DIAG_TC_ELASTIC] / max(sim.diag[DIAG_IMPACTS], 1.0),
+            "1",
+            "fraction of impacts made elastic by the contact-time model",
         ),
         "radius_final": (("particle",), radius_by_id, "r", "particle radius"),
         "lambda_cr_m": ((), par["lambda_cr_m"], "m", "Toomre wavelength 4 pi^2 G sigma/Omega^2"),
@@ -442,6 +462,7 @@ def _main(args: argparse.Namespace) -> int:
         sizes=_sizes(args),
         size_bins=args.size_bins,
         elastic_below=args.elastic_below,
+        contact_time_s=args.contact_time,
         **runner_options(args),
     )
     after = ds["t"].values > 0
@@ -528,4 +549,12 @@ def register(sub) -> None:
         help="with --law constant: impacts slower than this many v_B (0.077 mm/s) are "
         "elastic, as in Bridges' law, which keeps the engine out of inelastic collapse in "
         "dense clumps (0: never; 0.01 and 0.1 stall at eps_n = 0.1, rho = 225)",
+    )
+    p.add_argument(
+        "--contact-time",
+        type=nonneg_float,
+        default=0.0,
+        help="contact time t_c in seconds of the TC model (Luding & McNamara 1998), with any "
+        "law: an impact is elastic when either partner had another impact less than t_c "
+        "before, which bounds the dissipation rate of dense clumps (0: off)",
     )

@@ -53,6 +53,7 @@ from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's o
     DIAG_ROOT_ITER,
     DIAG_SPLITS,
     DIAG_STALE,
+    DIAG_TC_ELASTIC,
     N_COLL,
     N_DIAG,
 )
@@ -65,7 +66,7 @@ from ringsim.kernels.neighbours import (
     search_neighbours,
 )
 from ringsim.kernels.predict import CONTACT_TOLERANCE, contact_time, no_contact_within
-from ringsim.kernels.restitution import restitution_coefficient
+from ringsim.kernels.restitution import restitution_coefficient, within_contact_time
 
 #: accepted contact at an event: gap below this (a few times the predictor tolerance)
 ACCEPT_GAP = 4.0 * CONTACT_TOLERANCE
@@ -270,11 +271,12 @@ def _displacement_bound(ref, r0, i, clk, h, omegaz):
 
 @njit(cache=True, inline="always")
 def _impact_if_touching(
-    i, j, clk, ref, radius, mass, box, law_id, law_params, coll, mean_mass, diag, ev
+    i, j, clk, ref, radius, mass, box, law_id, law_params, last_impact, coll, mean_mass, diag, ev
 ):
     """Resolve the impact of i with (the image ev.img[i] of) j at time clk.s, if they touch.
 
-    Updates both reference states, the impact counters and the collisional zone sums.
+    Updates both reference states, the impact counters, both partners' last impact
+    times (frame time) and the collisional zone sums.
     Returns False (and counts a re-check) when the root finder stopped short of contact.
     """
     lx = box.lx
@@ -306,7 +308,13 @@ def _impact_if_touching(
     # contact midpoint, wrapped radially into the box
     xmu = xi + 0.5 * rx  # in i's (unwrapped) frame coordinates
     xm = xmu - lx * math.floor(xmu / lx + 0.5)
-    eps = restitution_coefficient(law_id, law_params, -gn, xm)
+    if within_contact_time(law_params, clk.s, last_impact[i], last_impact[j]):
+        eps = 1.0  # TC model: a partner is still within the contact time of its last impact
+        diag[DIAG_TC_ELASTIC] += 1.0
+    else:
+        eps = restitution_coefficient(law_id, law_params, -gn, xm)
+    last_impact[i] = clk.s
+    last_impact[j] = clk.s
     mi = mass[i]
     mj = mass[j]
     d1x, d1y, d1z, d2x, d2y, d2z, eloss_mu = resolve_impact(nx, ny, nz, gn, eps, mi, mj)
@@ -443,8 +451,8 @@ def start_frame(ref, radius, box, h, lists, diag):
 
 @njit(cache=True)
 def advance_frame(
-    ref, radius, mass, lx, ly, omegaz, offset0, h, law_id, law_params, nb, nbimg, nbcount,
-    coll, diag,
+    ref, radius, mass, lx, ly, omegaz, offset0, h, law_id, law_params, last_impact, nb, nbimg,
+    nbcount, coll, diag,
 ):  # fmt: skip
     """Advance all particles by one frame of length ``h`` with every impact in time order.
 
@@ -465,6 +473,10 @@ def advance_frame(
         Frame length [1/Omega].
     law_id, law_params
         Restitution law (see :mod:`ringsim.kernels.restitution`).
+    last_impact : ndarray, shape (N,)
+        Time of each particle's last impact relative to the frame start [1/Omega]
+        (-inf: none yet), for the contact-time model; updated, and shifted by -h on
+        return so that it refers to the next frame's start.
     nb, nbimg, nbcount : ndarrays
         Neighbour-list work arrays, shapes (N, cap), (N, cap), (N,).
     coll : ndarray, shape (n_zones, N_COLL)
@@ -486,9 +498,13 @@ def advance_frame(
     status, fr = start_frame(ref, radius, box, h, lists, diag)
     if status != STATUS_OK:
         return status
-    status = _run_events(ref, radius, mass, box, h, law_id, law_params, lists, fr, coll, diag)
+    status = _run_events(
+        ref, radius, mass, box, h, law_id, law_params, last_impact, lists, fr, coll, diag
+    )
     if status != STATUS_OK:
         return status
+    for i in range(last_impact.shape[0]):
+        last_impact[i] -= h
     # bring everybody to the frame end
     clk = clock_at(h, omegaz)
     for i in range(ref.shape[0]):
@@ -503,7 +519,7 @@ def advance_frame(
 
 
 @njit(cache=True)
-def _run_events(ref, radius, mass, box, h, law_id, law_params, lists, fr, coll, diag):
+def _run_events(ref, radius, mass, box, h, law_id, law_params, last_impact, lists, fr, coll, diag):
     """Pop and process the events of a started frame up to frame time h.
 
     The busy counters (root-finder steps, re-predictions, stale events) are kept in
@@ -530,8 +546,9 @@ def _run_events(ref, radius, mass, box, h, law_id, law_params, lists, fr, coll, 
             stale += 1
         else:
             collided = _impact_if_touching(
-                i, j, clk, ref, radius, mass, box, law_id, law_params, coll, mean_mass, diag, ev
-            )
+                i, j, clk, ref, radius, mass, box, law_id, law_params, last_impact, coll,
+                mean_mass, diag, ev,
+            )  # fmt: skip
         if collided:
             status, allowance_max = _keep_lists_complete(
                 i, j, clk, h, ref, radius, box, lists, fr, allowance_max, diag

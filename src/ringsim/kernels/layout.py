@@ -87,7 +87,8 @@ DIAG_EXTENSIONS = 6  # neighbour-list extensions after impacts
 DIAG_PREDICTIONS = 7  # per-particle re-predictions in the event loop
 DIAG_MAX_IMPACT_DEPTH = 8  # deepest overlap at an impact [r]
 DIAG_SPLITS = 9  # frames split in two (particles too fast for the box)
-N_DIAG = 10
+DIAG_TC_ELASTIC = 10  # impacts made elastic by the contact-time (TC) model
+N_DIAG = 11
 
 DIAG_NAMES = [
     "overlap_pairs",
@@ -100,6 +101,7 @@ DIAG_NAMES = [
     "predictions",
     "max_impact_depth",
     "frame_splits",
+    "tc_elastic_impacts",
 ]
 
 assert len(LOC_COLUMNS) == N_LOC

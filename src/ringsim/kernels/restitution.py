@@ -13,6 +13,15 @@ Laws (``LAWS`` maps names to integer ids used inside kernels):
                   still stall in their dense gravitating clumps).
 - ``bridges_x`` : Bridges with a position-dependent scale
                   v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] (heat-conductivity runs).
+
+Any law can be combined with a *contact time* t_c (the TC model of Luding & McNamara
+1998, Granular Matter 1, 113): an impact is elastic when either partner had another
+impact less than t_c before it. Real impacts last a finite time, so a particle cannot
+dissipate energy in impacts faster than one per contact duration; hard spheres with a
+constant eps_n << 1 can, and a tightly packed group then collides ever more often
+(inelastic collapse), which stops an event-driven code. With t_c the dissipation rate
+of such a group is bounded by one dissipative impact per t_c per particle and the
+event rate stays finite. t_c = 0 (the default) switches the model off.
 """
 
 from __future__ import annotations
@@ -43,6 +52,7 @@ def law_parameters(
     amplitude: float = 0.0,
     lx: float = 1.0,
     v_elastic: float = 0.0,
+    contact_time: float = 0.0,
 ) -> tuple[int, np.ndarray]:
     """Translate a law name and its parameters into (law_id, params) for the kernels.
 
@@ -61,7 +71,11 @@ def law_parameters(
         raise ValueError(f"bridges_x amplitude must be in [0, 1), got {amplitude}")
     if not v_elastic >= 0.0:
         raise ValueError(f"v_elastic must be >= 0, got {v_elastic}")
-    params = np.array([vc_ratio * V_BRIDGES, epsilon, amplitude, lx, v_elastic], dtype=np.float64)
+    if not (contact_time >= 0.0 and math.isfinite(contact_time)):
+        raise ValueError(f"contact_time must be finite and >= 0, got {contact_time}")
+    params = np.array(
+        [vc_ratio * V_BRIDGES, epsilon, amplitude, lx, v_elastic, contact_time], dtype=np.float64
+    )
     return LAWS[law], params
 
 
@@ -99,9 +113,10 @@ def restitution_coefficient(law_id, params, vn, x):
     ----------
     law_id : int
         One of ``LAWS.values()``.
-    params : ndarray, shape (5,)
-        (v_c [r Omega], constant eps, A_eps, L_x [r], v_elastic [r Omega]) from
-        :func:`law_parameters`.
+    params : ndarray, shape (6,)
+        (v_c [r Omega], constant eps, A_eps, L_x [r], v_elastic [r Omega], t_c
+        [1/Omega]) from :func:`law_parameters` (t_c is used by
+        :func:`within_contact_time`, not here).
     vn : float
         Normal impact speed |g . n| [r Omega].
     x : float
@@ -114,3 +129,24 @@ def restitution_coefficient(law_id, params, vn, x):
     # LAW_BRIDGES_X
     vc = params[0] * (1.0 + params[2] * math.cos(2.0 * math.pi * x / params[3]))
     return bridges(vn, vc)
+
+
+#: index of the contact time t_c [1/Omega] in the law parameters
+PARAM_CONTACT_TIME = 5
+
+
+@njit(cache=True, inline="always")
+def within_contact_time(params, s, last_i, last_j):
+    """TC model: True if an impact at time s must be elastic.
+
+    Parameters
+    ----------
+    params : ndarray, shape (6,)
+        Law parameters; ``params[PARAM_CONTACT_TIME]`` is t_c [1/Omega] (0: never).
+    s : float
+        Time of the impact [1/Omega].
+    last_i, last_j : float
+        Times of the partners' previous impacts, same origin as s (-inf: none).
+    """
+    tc = params[PARAM_CONTACT_TIME]
+    return tc > 0.0 and (s - last_i < tc or s - last_j < tc)
