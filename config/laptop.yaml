@@ -89,11 +89,11 @@ selfgravity:
   fig04a: {rho: [225, 300, 450]}
   fig02ab: {rho: 300}
   fig03: {rho: 225, lx_lambda: 20, orbits: 20}
-  # fig05.size_distribution.epsilon: the paper's eps_n = 0.1 run with the size distribution is
-  # left out: with hard spheres its self-gravitating clumps jam the event-driven engine
-  # within 1-3 orbits, even elastic below v_B (docs/physics.md §2.2); [0.1] tries it
-  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: []}}
+  # fig05.size_distribution: the paper's two size-distribution runs, Bridges' law and eps_n = 0.1;
+  # the latter needs the contact-time model (contact_time_s below) against inelastic collapse
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: [0.1]}}
   elastic_below: 1.0          # constant eps_n: elastic below v_B, as in Bridges' law (no collapse)
+  contact_time_s: 0.05        # constant eps_n: impacts within 0.05 s of a partner's last are elastic (TC model; ~ a metre-sized ice impact)
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3
   gravity_cut: {rho: [450], orbits: 30, rcut_lambda: 1.0}   # gravity from within one lambda_cr only (costly)
   fig04b: {rho: 300}              # the F_z-only curve of Fig. 4b

@@ -81,6 +81,7 @@ selfgravity:                 # valid, not run (as in config/ci.yaml)
   fig03: {rho: 225, lx_lambda: 4, orbits: 1}
   fig05: {rho: 225, tau: [1.0, 1.4], vc_ratio: [1.0, 5.0], lx_lambda: 2, orbits: 1, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: []}}
   elastic_below: 1.0          # constant eps_n: elastic below v_B, as in Bridges' law (no collapse)
+  contact_time_s: 0.05        # constant eps_n: impacts within 0.05 s of a partner's last are elastic (TC model; ~ a metre-sized ice impact)
   sizes: {r_min: 0.5, r_max: 4.0, q: 3}   # r_max 4 m: the tiny box must be >= 12 r_max
   gravity_cut: {rho: [450], orbits: 1, rcut_lambda: 0.5}
   fig04b: {rho: 225}

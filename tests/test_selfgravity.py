@@ -118,6 +118,18 @@ def test_constant_eps_with_sizes_runs_without_inelastic_collapse():
     assert float(ds["elastic_below_vb"]) == 1.0
 
 
+def test_contact_time_is_converted_and_recorded():
+    """--contact-time is in seconds; the engine gets t_c Omega, the run records both."""
+    ds, runner = run_selfgravity(
+        **TINY, orbits=0.3, sizes=(0.5, 4.0, 3.0), law="constant", epsilon=0.1,
+        contact_time_s=20.0,
+    )  # fmt: skip
+    assert runner.sim.cfg.box.contact_time == pytest.approx(20.0 * 1.945e-4, rel=1e-3)
+    assert float(ds["contact_time_s"]) == 20.0
+    assert 0.0 < float(ds["tc_elastic_fraction"]) < 1.0
+    assert int(ds["overlap_count"]) == 0
+
+
 def test_rms_per_size_bin_by_hand():
     from ringsim.experiments.selfgravity import rms_vx_per_size_bin
 

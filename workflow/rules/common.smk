@@ -257,7 +257,10 @@ def sg_law_options(wildcards):
     if law.startswith("vc"):
         opts = f"--law bridges --vc-ratio {law[2:]}"
     else:
-        opts = f"--law constant --epsilon {law[3:]} --elastic-below {SELFGRAVITY['elastic_below']}"
+        opts = (
+            f"--law constant --epsilon {law[3:]} --elastic-below {SELFGRAVITY['elastic_below']}"
+            f" --contact-time {SELFGRAVITY['contact_time_s']}"
+        )
     if wildcards.gravity == "cut":
         opts += f" --rcut-lambda {SELFGRAVITY['gravity_cut']['rcut_lambda']}"
     if wildcards.sizes == "powerlaw":

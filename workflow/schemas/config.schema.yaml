@@ -397,7 +397,7 @@ properties:
       A run is named by (rho, tau, impact law, sizes, gravity variant, L_x); a run that
       several products ask for runs to the longest of their orbits
     additionalProperties: false
-    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, contact_time_s, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
     properties:
       tau: {$ref: "#/$defs/tau_value"}
       r_rho:
@@ -427,6 +427,14 @@ properties:
         description: >
           runs with a constant eps_n: impacts slower than this many v_B are elastic
           (prevents inelastic collapse of the event-driven engine in dense clumps)
+      contact_time_s:
+        type: number
+        minimum: 0
+        maximum: 1000
+        description: >
+          runs with a constant eps_n: contact time t_c [s] of the TC model, an impact is
+          elastic when either partner had another impact less than t_c before (bounds the
+          dissipation rate of dense clumps; 0 = off)
       sizes:
         type: object
         additionalProperties: false
