@@ -158,8 +158,18 @@ def test_every_option_shows_its_parser_default_once():
 
 
 def test_frames_per_orbit_default_is_one_constant():
-    from ringsim import cli
-    from ringsim.experiments.common import DEFAULT_FRAMES_PER_ORBIT
+    import inspect
 
-    args = cli.build_parser().parse_args(["steady", "--out", "x.nc"])
-    assert args.frames_per_orbit == DEFAULT_FRAMES_PER_ORBIT
+    from ringsim import cli
+    from ringsim.experiments.overstability import run_overstability_full
+    from ringsim.experiments.selfgravity import run_selfgravity
+
+    # one source: the dataclass; every command and run function takes it from there
+    assert RunConfig.frames_per_orbit == 100
+    parser = cli.build_parser()
+    for command in ("steady", "bulk", "heat", "tderiv", "overstability", "selfgravity"):
+        args = parser.parse_args([command, "--out", "x.nc"])
+        assert args.frames_per_orbit == RunConfig.frames_per_orbit, command
+    for run in (run_steady, run_overstability_full, run_selfgravity):
+        default = inspect.signature(run).parameters["frames_per_orbit"].default
+        assert default == RunConfig.frames_per_orbit, run.__name__

@@ -160,7 +160,9 @@ class RunConfig:
         Seed of ``numpy.random.default_rng`` for the initial state.
     frames_per_orbit : int
         Event-loop frames per orbital period (neighbour lists are rebuilt per frame).
-        Must be a multiple of ``intervals_per_orbit``.
+        Must be a multiple of ``intervals_per_orbit``. Bookkeeping only (the results do
+        not depend on it); the default 100 is the one default of the library functions
+        and the commands' ``--frames-per-orbit``, and what every run so far used.
     intervals_per_orbit : int
         Collection intervals per orbit (the paper uses 20, i.e. 0.05 orbit).
     n_zones : int
@@ -173,7 +175,7 @@ class RunConfig:
 
     box: BoxConfig
     seed: int = 1
-    frames_per_orbit: int = 200
+    frames_per_orbit: int = 100
     intervals_per_orbit: int = 20
     n_zones: int = 20
     init_dispersion: float = 2.0

@@ -66,9 +66,9 @@ def particle_number(text: str) -> int:
     return value
 
 
-#: frames per orbit of the simulation commands and of :func:`ringsim.experiments.steady.run_steady`
-#: (bookkeeping only: the results do not depend on it; every run so far used 100)
-DEFAULT_FRAMES_PER_ORBIT = 100
+#: frames per orbit of the simulation commands and the run functions: the dataclass's
+#: default (:class:`ringsim.config.RunConfig`), its one source
+DEFAULT_FRAMES_PER_ORBIT = RunConfig.frames_per_orbit
 
 
 def add_common_options(

@@ -50,6 +50,7 @@ import xarray as xr
 from ringsim.config import BoxConfig, RunConfig
 from ringsim.engine import Acceleration, Simulation
 from ringsim.experiments.common import (
+    DEFAULT_FRAMES_PER_ORBIT,
     Runner,
     add_simulation_parser,
     nonneg_float,
@@ -153,7 +154,7 @@ def run_overstability_full(
     law: str = "bridges",
     vc_ratio: float = 1.0,
     epsilon: float = 0.5,
-    frames_per_orbit: int = 100,
+    frames_per_orbit: int = DEFAULT_FRAMES_PER_ORBIT,
     keep_raw: bool | None = None,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,

@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from ringsim.experiments.common import (
+    DEFAULT_FRAMES_PER_ORBIT,
     HelpFormatter,
     add_common_options,
     nonneg_float,
@@ -208,7 +209,7 @@ def run_selfgravity(
     law: str = "bridges",
     vc_ratio: float = 1.0,
     epsilon: float = 0.5,
-    frames_per_orbit: int = 100,
+    frames_per_orbit: int = DEFAULT_FRAMES_PER_ORBIT,
     omega: float = OMEGA_SATURN,
     sizes: tuple[float, float, float] | None = None,
     size_bins: int = 6,
