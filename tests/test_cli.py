@@ -7,7 +7,7 @@ import xarray as xr
 from ringsim.cli import main
 from ringsim.config import BoxConfig, RunConfig
 from ringsim.experiments.common import Runner
-from ringsim.experiments.steady import _run, run_steady
+from ringsim.experiments.steady import run_steady, run_steady_full
 
 ARGS = [
     "--omegaz",
@@ -69,14 +69,14 @@ def test_steady_writes_every_contract_variable(tmp_path):
 
 def test_killed_run_resumes_bit_identically(tmp_path):
     cfg = RunConfig(box=BoxConfig(omegaz=3.6, tau=0.5, n=200), seed=3)
-    full, _ = _run(cfg, 2.0, 1.0, 0.5, None, 1e9, 0)
+    full, _ = run_steady_full(cfg, 2.0, 1.0, 0.5, None, 1e9, 0)
     ckpt = tmp_path / "c.npz"
     # a first attempt that dies after 23 intervals, having checkpointed there
     first = Runner(cfg, ckpt, {"experiment": "steady", "orbits": 2.0, "relax": 1.0}, 1e9, 0)
     first.run_to(23)
     first.save()
     del first
-    resumed, runner = _run(cfg, 2.0, 1.0, 0.5, ckpt, 1e9, 0)
+    resumed, runner = run_steady_full(cfg, 2.0, 1.0, 0.5, ckpt, 1e9, 0)
     assert runner.resumed
     for name in ("loc_sums", "coll_sums", "T", "nu", "wc_over_omega"):
         assert np.array_equal(full[name].values, resumed[name].values), name

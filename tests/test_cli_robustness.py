@@ -188,12 +188,12 @@ def test_signal_outside_the_run_loop_stops_without_traceback(tmp_path):
     code = (
         "import os, signal, sys\n"
         "from ringsim import cli\n"
-        "from ringsim.experiments import steady\n"
+        "from ringsim.cli import measure\n"
         "def slow(args):\n"
         "    os.kill(os.getpid(), signal.SIGTERM)\n"
         "    import time; time.sleep(5)\n"
         "    return 0\n"
-        "steady._measure_main = slow\n"
+        "measure._main = slow\n"
         f"sys.exit(cli.main(['measure', 'x.nc', '--out', {str(tmp_path / 'm.nc')!r}]))\n"
     )
     t0 = time.perf_counter()

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from ringsim.cli import overstability as ov_cli
 from ringsim.experiments import overstability as ov
 from ringsim.overstability_analysis import (
     analyse,
@@ -168,7 +169,7 @@ def test_bad_settings_are_rejected():
 def _parser():
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
-    ov.register(sub)
+    ov_cli.register(sub)
     return parser
 
 
@@ -176,7 +177,7 @@ def test_cli_defaults():
     args = _parser().parse_args(["overstability", "--out", "x.nc"])
     assert args.lx == 310 and args.ly == 20 and args.kmax == 30 and args.n is None
     assert args.seed_amplitude == pytest.approx(2e-4 / 1.945e-4)  # r Omega, as everywhere
-    assert args.zones is None and args.func is ov._main
+    assert args.zones is None and args.func is ov_cli._main
 
 
 def test_cli_main_writes_file(tmp_path, capsys):

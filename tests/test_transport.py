@@ -387,11 +387,14 @@ def test_density_derivatives():
 # ---------------------------------------------------------------------------------
 # experiments (tiny runs: N = 300, a few orbits; seconds each)
 # ---------------------------------------------------------------------------------
-def _parse(module, argv):
+def _parse(argv):
+    """The arguments of ``ringsim COMMAND ...`` from the command's own module
+    (:mod:`ringsim.cli.COMMAND`) alone."""
     import argparse
+    import importlib
 
     parser = argparse.ArgumentParser()
-    module.register(parser.add_subparsers())
+    importlib.import_module(f"ringsim.cli.{argv[0]}").register(parser.add_subparsers())
     return parser.parse_args(argv)
 
 
@@ -406,9 +409,8 @@ def test_bulk_experiment(tmp_path):
 
     out = tmp_path / "bulk.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--aux-orbits", "4", "--out", str(out)],
+        + ["--aux-orbits", "4", "--out", str(out)]
     )
     assert args.velocity_amplitude == 2.0
     assert args.func(args) == 0
@@ -444,9 +446,8 @@ def test_bulk_experiment(tmp_path):
     steady.to_netcdf(tmp_path / "steady.nc")
     out2 = tmp_path / "bulk2.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--steady", str(tmp_path / "steady.nc"), "--out", str(out2)],
+        + ["--steady", str(tmp_path / "steady.nc"), "--out", str(out2)]
     )
     assert args.func(args) == 0
     ds2 = xr.open_dataset(out2)
@@ -462,7 +463,7 @@ def test_heat_experiment(tmp_path):
     from ringsim.experiments import heat
 
     out = tmp_path / "heat.nc"
-    args = _parse(heat, ["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
+    args = _parse(["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
     assert args.vc_amplitude == 0.2
     assert args.func(args) == 0
     ds = xr.open_dataset(out)
@@ -536,13 +537,11 @@ def test_velocity_scaling_scales_dispersion_keeps_zone_means():
 def test_tderiv_experiment(tmp_path):
     import xarray as xr
 
-    from ringsim.experiments import tderiv
-
     out = tmp_path / "tderiv.nc"
     argv = ["tderiv", *TINY[:6], "--tau", "1.0", "--omegaz", "3.6", "--progress", "0"]
     argv += ["--relax", "2", "--steady-orbits", "2", "--perturbations", "3"]
     argv += ["--cycle-orbits", "1", "--factors", "0.6", "1.4", "--out", str(out)]
-    args = _parse(tderiv, argv)
+    args = _parse(argv)
     assert args.func(args) == 0
     assert not (tmp_path / "tderiv.nc.ckpt.npz").exists()
     ds = xr.open_dataset(out)
@@ -564,8 +563,8 @@ def test_tderiv_experiment(tmp_path):
     np.testing.assert_array_equal(keep, tr.relaxation_samples(T, T_st, 0.05))
     assert keep[:, :, 0].all() and not keep[:, :, -1].any()
     with pytest.raises(ValueError, match="perturbations"):
-        cfg_args = _parse(tderiv, [*argv[:-2], "--perturbations", "1", "--out", str(out)])
-        tderiv._main(cfg_args)
+        cfg_args = _parse([*argv[:-2], "--perturbations", "1", "--out", str(out)])
+        cfg_args.func(cfg_args)
 
 
 def test_potential_energy_terms_of_the_heat_balance():
@@ -670,13 +669,10 @@ def test_fig07_plots_the_stored_fits(tmp_path, monkeypatch):
     import xarray as xr
     from matplotlib.figure import Figure
 
-    from ringsim.experiments import bulk
-
     out = tmp_path / "bulk.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--aux-orbits", "4", "--out", str(out)],
+        + ["--aux-orbits", "4", "--out", str(out)]
     )
     assert args.func(args) == 0
     scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"

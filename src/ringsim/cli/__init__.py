@@ -2,12 +2,14 @@
 
 Every subcommand is a module with ``register(subparsers)``, which adds its parser and sets
 ``func`` on the parser defaults; ``func(args)`` returns the process exit code. The
-commands over library functions live in this package (``stability``, ``combine``,
-``onset``, ``check-config``); the simulation commands are registered by their experiment
-modules (``ringsim.experiments.*``, each beside the run it drives) and ``forces`` by
-``ringsim.gravity.cli``. A subcommand module that fails to import is an error (a broken
-installation), never a command silently missing from ``--help``. Every subcommand's help
-shows each default once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
+commands live in this package, one module each, a parser and a thin handler over a
+library function: the simulation commands over :mod:`ringsim.experiments` (their shared
+options in :mod:`ringsim.cli.simulation`), ``measure``, ``onset``, ``combine``,
+``stability`` and ``check-config``; ``selfgravity`` is still registered by
+:mod:`ringsim.experiments.selfgravity` and ``forces`` by :mod:`ringsim.gravity.cli`. A
+subcommand module that fails to import is an error (a broken installation), never a
+command silently missing from ``--help``. Every subcommand's help shows each default
+once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
 from __future__ import annotations
@@ -19,11 +21,12 @@ import sys
 
 #: modules that provide subcommands, in the order shown by ``--help``
 SUBCOMMAND_MODULES = (
-    "ringsim.experiments.steady",
-    "ringsim.experiments.bulk",
-    "ringsim.experiments.heat",
-    "ringsim.experiments.tderiv",
-    "ringsim.experiments.overstability",
+    "ringsim.cli.steady",
+    "ringsim.cli.measure",
+    "ringsim.cli.bulk",
+    "ringsim.cli.heat",
+    "ringsim.cli.tderiv",
+    "ringsim.cli.overstability",
     "ringsim.experiments.selfgravity",
     "ringsim.cli.onset",
     "ringsim.cli.combine",

@@ -22,8 +22,6 @@ dilutes (:func:`ringsim.transport.zeta_variables` names both, for old files too)
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
 import xarray as xr
 
@@ -31,17 +29,11 @@ from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_fit_results,
-    add_simulation_parser,
     add_variables,
-    fit_summary,
     orbits_to_intervals,
-    positive_float,
-    publish_and_report,
     raw_dataset,
     run_attributes,
-    run_config_from_args,
     run_diagnostics,
-    runner_options,
 )
 from ringsim.io import read_netcdf
 from ringsim.reduce import zone_profiles
@@ -310,62 +302,3 @@ def run_bulk(
     }
     add_variables(ds, scalars)
     return ds, runner
-
-
-def _main(args: argparse.Namespace) -> int:
-    cfg = run_config_from_args(args)
-    steady = None
-    if args.steady:
-        steady = steady_relation_from_dataset(args.steady, args.omegaz, args.vc_ratio)
-    ds, runner = run_bulk(
-        cfg,
-        args.orbits,
-        args.relax,
-        amplitude=args.velocity_amplitude,
-        kick_every=args.kick_every,
-        steady=steady,
-        aux_spread=args.aux_spread,
-        aux_orbits=args.aux_orbits,
-        **runner_options(args),
-    )
-    summary = fit_summary(ds, ("zeta", "zeta_local", "zeta_nonlocal", "zeta_plain"))
-    return publish_and_report(runner, ds, args.out, summary)
-
-
-def register(sub) -> None:
-    p = add_simulation_parser(
-        sub,
-        "bulk",
-        help="bulk viscosity from kicked standing compression waves (docs §5.2)",
-        description=(
-            "Relax, then repeatedly add dv_x = A_v cos(2 pi x / L_x) to every particle and "
-            "fit p - p_c(tau) = -tau zeta d(du_x)/dx over radial zones and 0.05-orbit "
-            "intervals, separately for the local and nonlocal pressure."
-        ),
-    )
-    g = p.add_argument_group("bulk viscosity")
-    g.add_argument(
-        "--velocity-amplitude",
-        type=positive_float,
-        default=DEFAULT_AMPLITUDE,
-        help="A_v of the kicks dv_x = A_v cos(2 pi x / L_x) [r Omega]",
-    )
-    g.add_argument(
-        "--kick-every", type=positive_float, default=DEFAULT_KICK_EVERY, help="orbits between kicks"
-    )
-    g.add_argument(
-        "--steady",
-        default=None,
-        help="combined steady dataset (omegaz, tau) giving p_local(tau), p_nonlocal(tau); "
-        "default: auxiliary steady runs at tau (1 -+ aux-spread)",
-    )
-    g.add_argument(
-        "--aux-spread", type=positive_float, default=DEFAULT_AUX_SPREAD, help="relative tau offset"
-    )
-    g.add_argument(
-        "--aux-orbits",
-        type=positive_float,
-        default=DEFAULT_AUX_ORBITS,
-        help="orbits averaged in each auxiliary steady run (after --relax)",
-    )
-    p.set_defaults(func=_main)

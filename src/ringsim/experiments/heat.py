@@ -20,9 +20,6 @@ available: the restitution kernels have no position-dependent constant law.
 
 from __future__ import annotations
 
-import argparse
-import math
-
 import numpy as np
 import xarray as xr
 
@@ -30,16 +27,11 @@ from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     Runner,
     add_fit_results,
-    add_simulation_parser,
     add_variables,
-    fit_summary,
     orbits_to_intervals,
-    publish_and_report,
     raw_dataset,
     run_attributes,
-    run_config_from_args,
     run_diagnostics,
-    runner_options,
 )
 from ringsim.kernels.sampling import LOC_C, LOC_COUNT, LOC_Z2, LOC_Z2CX, LOC_ZCZ
 from ringsim.reduce import periodic_derivative, time_averaged_profiles
@@ -266,54 +258,3 @@ def run_heat(
     }
     add_variables(ds, scalars)
     return ds, runner
-
-
-def _main(args: argparse.Namespace) -> int:
-    law = "bridges_x" if args.law == "bridges" else args.law
-    args.law = law
-    cfg = run_config_from_args(args, amplitude=args.vc_amplitude)
-    ds, runner = run_heat(
-        cfg, args.orbits, args.relax, block_orbits=args.block_orbits, **runner_options(args)
-    )
-    summary = (
-        f"{fit_summary(ds, ('kappa', 'kappa_local', 'kappa_nonlocal'))}, "
-        f"energy-balance closure {float(ds['balance_closure']):.2f} "
-        f"(with potential energy {float(ds['balance_closure_potential']):.2f})"
-    )
-    return publish_and_report(runner, ds, args.out, summary)
-
-
-def _amplitude(text: str) -> float:
-    value = float(text)
-    if not 0.0 < value < 1.0 or not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"A_eps must be in (0, 1), got {text}")
-    return value
-
-
-def register(sub) -> None:
-    p = add_simulation_parser(
-        sub,
-        "heat",
-        help="heat conductivity from a steady non-uniform temperature profile (docs §5.3)",
-        description=(
-            "Run with a radially varying Bridges velocity scale v_c(x) = v_c [1 + A_eps "
-            "cos(2 pi x / L_x)] (law bridges_x; --law bridges is taken as bridges_x), "
-            "time-average the zone T and heat fluxes and fit q = -kappa tau dT/dx, "
-            "separately for the local and nonlocal flux; also the per-zone energy balance."
-        ),
-    )
-    g = p.add_argument_group("heat conductivity")
-    g.add_argument(
-        "--vc-amplitude",
-        type=_amplitude,
-        default=DEFAULT_AMPLITUDE,
-        help="A_eps, the relative amplitude of v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] "
-        "(dimensionless, in (0, 1))",
-    )
-    g.add_argument(
-        "--block-orbits",
-        type=float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]",
-    )
-    p.set_defaults(func=_main)

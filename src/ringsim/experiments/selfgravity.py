@@ -27,15 +27,15 @@ import math
 
 import numpy as np
 
-from ringsim.experiments.common import (
-    DEFAULT_FRAMES_PER_ORBIT,
-    HelpFormatter,
+from ringsim.cli.formatting import HelpFormatter
+from ringsim.cli.simulation import (
     add_common_options,
     nonneg_float,
     positive_float,
     publish_and_report,
     runner_options,
 )
+from ringsim.experiments.common import DEFAULT_FRAMES_PER_ORBIT
 from ringsim.experiments.overstability import (
     DEFAULT_KMAX,
     DEFAULT_SEED_AMPLITUDE_M_S,

@@ -1,14 +1,15 @@
 """Steady-state experiment (docs §5.1): relax, average, measure T, p, nu, w_c, Gamma.
 
-``ringsim steady`` writes one netCDF file holding the measured scalars (each with a
-``_err`` block-average standard error), the temperature per orbit, the overlap and
-speed diagnostics, and the raw zone/interval sums; ``ringsim measure`` recomputes
-the scalars from those raw sums (e.g. with another relaxation time or block size).
+``ringsim steady`` (:mod:`ringsim.cli.steady`, over :func:`run_steady_full`) writes one
+netCDF file holding the measured scalars (each with a ``_err`` block-average standard
+error), the temperature per orbit, the overlap and speed diagnostics, and the raw
+zone/interval sums; ``ringsim measure`` (:mod:`ringsim.cli.measure`, over
+:func:`measure_run`) recomputes the scalars from those raw sums (e.g. with another
+relaxation time or block size).
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 
 import numpy as np
@@ -17,18 +18,13 @@ import xarray as xr
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.experiments.common import (
     DEFAULT_FRAMES_PER_ORBIT,
-    HelpFormatter,
     Runner,
-    add_simulation_parser,
     check_blocks,
     orbits_to_intervals,
-    positive_float,
-    publish_and_report,
     raw_dataset,
     run_attributes,
-    run_config_from_args,
 )
-from ringsim.io import provenance, read_netcdf, write_netcdf
+from ringsim.io import provenance
 from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_OVERLAP_PAIRS
 from ringsim.measure import STEADY_VARIABLES, steady_state, temperature_series
 
@@ -110,13 +106,23 @@ def run_steady(
         seed=seed,
         frames_per_orbit=frames_per_orbit,
     )
-    ds, _ = _run(cfg, orbits, relax, block_orbits, checkpoint, checkpoint_every, progress)
+    ds, _ = run_steady_full(
+        cfg, orbits, relax, block_orbits, checkpoint, checkpoint_every, progress
+    )
     return ds
 
 
-def _run(
-    cfg: RunConfig, orbits, relax, block_orbits, checkpoint, checkpoint_every, progress
+def run_steady_full(
+    cfg: RunConfig,
+    orbits: float,
+    relax: float,
+    block_orbits: float = DEFAULT_BLOCK_ORBITS,
+    checkpoint: str | None = None,
+    checkpoint_every: float = 120.0,
+    progress: float = 0.0,
 ) -> tuple[xr.Dataset, Runner]:
+    """:func:`run_steady` for a :class:`~ringsim.config.RunConfig`; returns (dataset, runner)
+    (the runner publishes the result and removes the checkpoint)."""
     n_relax = orbits_to_intervals(cfg, relax, "--relax")
     n_avg = orbits_to_intervals(cfg, orbits, "--orbits")
     settings = {"experiment": "steady", "orbits": orbits, "relax": relax}
@@ -164,104 +170,54 @@ def _run(
     return ds, runner
 
 
-def _steady_main(args: argparse.Namespace) -> int:
-    cfg = run_config_from_args(args)
-    # the command's result is its errors too: two blocks at least, checked before any work
-    # (the library call allows shorter windows, e.g. for benchmarks, with NaN errors)
-    orbits_to_intervals(cfg, args.relax, "--relax")
-    orbits_to_intervals(cfg, args.orbits, "--orbits")
-    check_blocks(args.orbits, args.block_orbits, cfg.intervals_per_orbit)
-    checkpoint = args.checkpoint or f"{args.out}.ckpt.npz"
-    ds, runner = _run(
-        cfg,
-        args.orbits,
-        args.relax,
-        args.block_orbits,
-        checkpoint,
-        args.checkpoint_every,
-        args.progress,
-    )
-    summary = (
-        f"T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
-        f"w_c = {float(ds['wc_over_omega']):.4g}, nu = {float(ds['nu']):.4g}, "
-        f"Gamma/(9/4 tau nu) = {float(ds['energy_balance']):.4f}"
-    )
-    return publish_and_report(runner, ds, args.out, summary)
+def measure_run(
+    raw: xr.Dataset,
+    relax: float | None = None,
+    block_orbits: float = DEFAULT_BLOCK_ORBITS,
+    source: str = "",
+) -> xr.Dataset:
+    """The steady-state scalars recomputed from a ``ringsim steady`` run's raw sums.
 
+    Parameters
+    ----------
+    raw : xarray.Dataset
+        A steady run file (with ``loc_sums`` and the ``config`` attribute).
+    relax : float, optional
+        Orbits to skip (default: the run's own relaxation).
+    block_orbits : float
+        Error block length [orbits]; the window after ``relax`` must hold two.
+    source : str
+        The run file's name, recorded as ``measured_from`` in the provenance.
 
-def _measure_main(args: argparse.Namespace) -> int:
-    raw = read_netcdf(args.run)
+    Returns
+    -------
+    xarray.Dataset
+        The scalars of :func:`measured_variables`, the run's other scalars and its
+        attributes with this measurement's provenance.
+    """
     if "loc_sums" not in raw or "config" not in raw.attrs:
-        raise ValueError(f"{args.run} is not a `ringsim steady` run file (no raw sums)")
+        raise ValueError(f"{source or 'the file'} is not a `ringsim steady` run file (no raw sums)")
     config = json.loads(raw.attrs["config"])
-    relax = config["relax"] if args.relax is None else args.relax
-    block = args.block_orbits
+    relax = config["relax"] if relax is None else relax
     per_orbit = int(round(1.0 / float(raw.attrs["interval_length_orbits"])))
     run_orbits = raw.sizes["interval"] / per_orbit
     if relax >= run_orbits:
         raise ValueError(f"--relax = {relax} orbits leaves nothing of the {run_orbits:g}-orbit run")
-    check_blocks(run_orbits - relax, block, per_orbit)
-    ds = measured_variables(raw, int(raw["n"]), float(raw["tau"]), relax, block)
+    check_blocks(run_orbits - relax, block_orbits, per_orbit)
+    ds = measured_variables(raw, int(raw["n"]), float(raw["tau"]), relax, block_orbits)
     keep = [v for v in raw.data_vars if raw[v].ndim == 0 and v not in ds]
     ds = xr.merge([ds, raw[keep]])
     ds.attrs = dict(raw.attrs)
     ds.attrs.update(
         provenance(
             {
-                "measured_from": args.run,
+                "measured_from": source,
                 "relax": relax,
-                "block_orbits": block,
+                "block_orbits": block_orbits,
                 "run_config": config,
             },
             int(raw["seed"]),
         )
     )
     ds.attrs["law"] = raw.attrs.get("law", "")
-    write_netcdf(ds, args.out)
-    print(
-        f"[ringsim] wrote {args.out}: T = {float(ds['T']):.4g} +- {float(ds['T_err']):.2g}, "
-        f"nu = {float(ds['nu']):.4g} +- {float(ds['nu_err']):.2g}, "
-        f"w_c = {float(ds['wc_over_omega']):.4g} (relax {relax:g}, blocks {block:g} orbits)"
-    )
-    return 0
-
-
-def register(sub) -> None:
-    p = add_simulation_parser(
-        sub,
-        "steady",
-        help="steady-state run: relax, then average T, p, nu, w_c, Gamma (docs §5.1)",
-        description=(
-            "Run a shearing-box simulation of identical particles to a steady state and "
-            "measure the kinetic temperature, local and nonlocal pressure and shear "
-            "viscosity, impact frequency, dissipation and the velocity dispersion tensor "
-            "(with block-average standard errors). Total simulated time = relax + orbits."
-        ),
-    )
-    p.add_argument(
-        "--block-orbits",
-        type=positive_float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]; --orbits must hold two",
-    )
-    p.set_defaults(func=_steady_main)
-
-    m = sub.add_parser(
-        "measure",
-        help="recompute the steady-state scalars from a run file's raw zone sums",
-        description="Recompute T, p, nu, w_c, Gamma, ... (with errors) from the raw "
-        "interval/zone sums stored in a `ringsim steady` output file.",
-        formatter_class=HelpFormatter,
-    )
-    m.add_argument("run", help="netCDF file written by `ringsim steady`")
-    m.add_argument("--out", required=True, help="output netCDF file (scalars only)")
-    m.add_argument(
-        "--relax", type=float, default=None, help="orbits to skip (default: the run's own --relax)"
-    )
-    m.add_argument(
-        "--block-orbits",
-        type=positive_float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]",
-    )
-    m.set_defaults(func=_measure_main)
+    return ds
