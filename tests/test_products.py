@@ -860,3 +860,116 @@ def test_temperature_density_derivative_and_constant_t_conversion(tmp_path):
     ]
     assert table1.constant_temperature_dp_dtau(rows, ds)
     assert abs(rows[0]["Dp_Dtau"] - 1.5) < 1e-9
+
+
+# ------------------------------------------------------- the coefficient figures 13, 14, 17
+def coefficient_figure_inputs(tmp_path) -> dict[str, list[str]]:
+    """Combined steady, bulk and heat datasets (Omega_z 3.6 and 1.0) with local and
+    nonlocal parts, w_c and the filling factor."""
+    t = np.array(PUB_TAUS)
+    files = {"steady": [], "bulk": [], "heat": []}
+    for oz in (3.6, 1.0):
+        nu_l, nu_nl = 0.3 * t + 0.1, 0.5 * t**2 * oz / 3
+        zeta_l, zeta_nl = 0.2 * t, 1.5 * t**2
+        kappa_l, kappa_nl = 0.9 * t + 0.2, 2.5 * t**2
+        parts = {
+            "steady": {
+                "nu": nu_l + nu_nl,
+                "nu_local": nu_l,
+                "nu_nonlocal": nu_nl,
+                "wc_over_omega": 3 * t * oz**0.8,
+                "filling_factor": 0.1 + 0.15 * t,
+            },
+            "bulk": {
+                "zeta": zeta_l + zeta_nl,
+                "zeta_local": zeta_l,
+                "zeta_nonlocal": zeta_nl,
+                "zeta_plain": 0.8 * (zeta_l + zeta_nl),
+                "zeta_local_plain": 0.8 * zeta_l,
+                "zeta_nonlocal_plain": 0.8 * zeta_nl,
+            },
+            "heat": {
+                "kappa": kappa_l + kappa_nl,
+                "kappa_local": kappa_l,
+                "kappa_nonlocal": kappa_nl,
+            },
+        }
+        for kind, values in parts.items():
+            path = tmp_path / f"{kind}_omegaz{oz}.nc"
+            files[kind].append(write(combined(oz, PUB_TAUS, values), path))
+    return files
+
+
+#: per coefficient figure: (x variable or None for tau, y of the dataset, Omega_z shown)
+COEFFICIENT_FIGURE_SERIES = {
+    "fig13": [
+        (None, lambda ds, q=q: ds[q], (3.6,))
+        for q in ("nu", "zeta", "kappa", "nu_local", "zeta_nonlocal", "kappa_local")
+    ],
+    "fig14": [
+        (x, lambda ds, q=q: ds[q] / ds["nu"], (3.6, 1.0))
+        for x in (None, "wc_over_omega")
+        for q in ("kappa", "zeta")
+    ],
+    "fig17": [
+        (x, lambda ds, q=q: ds[q] / ds["nu"], (3.6, 1.0))
+        for x in ("wc_over_omega", "filling_factor")
+        for q in ("kappa", "zeta")
+    ],
+}
+
+
+@pytest.mark.parametrize("name", sorted(COEFFICIENT_FIGURE_SERIES))
+@pytest.mark.parametrize("variant", ["smoothed", "plain"])
+def test_coefficient_figures_plot_the_gathered_datasets(name, variant, tmp_path, monkeypatch):
+    """Figs. 13, 14, 17 (one loader, ``_coefficients.load_bulk_heat``): the plotted data
+    are the datasets' (zeta of the chosen variant), and the provenance lists every input."""
+    from matplotlib.figure import Figure
+
+    saved = []
+    original = Figure.savefig
+    monkeypatch.setattr(
+        Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
+    )
+    files = coefficient_figure_inputs(tmp_path)
+    png = tmp_path / f"{name}.png"
+    argv = ["--config", "config/ci.yaml", "--label", "t", "--not-paper-quality"]
+    argv += ["--out", str(png), "--zeta-variant", variant]
+    # the steady datasets last, as the workflow writes them (swallowed by --heat, handed back)
+    argv += ["--bulk", *files["bulk"], "--heat", *files["heat"], *files["steady"]]
+    assert load_script(name).main(argv) == 0
+    # what the figure loaded: the provenance names every input file given
+    module = load_script(name)
+    parser = load_script("_common").base_parser(name)
+    module.co.add_dataset_options(parser, bulk=True, heat=True, published="optional")
+    if name == "fig13":
+        parser.add_argument("--omegaz", type=float, default=None)
+    loaded = module.co.load_bulk_heat(parser, argv, ["nu"])
+    assert loaded.args.inputs == files["steady"]
+    assert loaded.prov.inputs == [*files["steady"], *files["bulk"], *files["heat"]]
+    assert 3.6 in loaded.published and "kappa" in loaded.published[3.6]
+    common = load_script("_common")
+    steady, bulk, heat = (common.load_steady(files[k]) for k in ("steady", "bulk", "heat"))
+    suffix = "" if variant == "smoothed" else "_plain"
+    ds = xr.merge(
+        [
+            steady,
+            bulk[[f"zeta{c}{suffix}" for c in ("", "_local", "_nonlocal")]].rename(
+                {f"zeta{c}{suffix}": f"zeta{c}" for c in ("", "_local", "_nonlocal")}
+            ),
+            heat[["kappa", "kappa_local", "kappa_nonlocal"]],
+        ],
+        compat="override",
+    )
+    series = _plotted_series(saved[0])
+    for x_name, of, omegaz in COEFFICIENT_FIGURE_SERIES[name]:
+        for oz in omegaz:
+            want = np.asarray(of(ds).sel(omegaz=oz).values, float)
+            x = ds.tau.values if x_name is None else ds[x_name].sel(omegaz=oz).values
+            found = any(
+                xs.shape == x.shape
+                and np.allclose(xs, x)
+                and np.allclose(ys, want, rtol=1e-12, equal_nan=True)
+                for xs, ys in series
+            )
+            assert found, f"{name}: a series at Omega_z/Omega = {oz} is not plotted"

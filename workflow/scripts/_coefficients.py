@@ -4,9 +4,11 @@
   ``--published``, ``--zeta-variant``) and :func:`parse_args`, which hands the steady
   datasets that a greedy ``--bulk/--heat/--tderiv FILE ...`` list swallowed back to the
   positional inputs (the workflow writes ``--heat H1.nc H2.nc STEADY1.nc STEADY2.nc``);
-- data: :func:`gather` puts the steady, bulk, heat and tderiv variables on one
-  (omegaz, tau) grid, :func:`read_published` reads the published Table I,
-  :func:`log_derivative` the logarithmic tau derivative of one component;
+- data: :func:`load_bulk_heat` parses a figure's command line and loads its steady,
+  bulk and heat datasets with their provenance (Figs. 13, 14, 17), :func:`gather` puts
+  the steady, bulk, heat and tderiv variables on one (omegaz, tau) grid,
+  :func:`read_published` reads the published Table I, :func:`log_derivative` the
+  logarithmic tau derivative of one component;
 - plotting: error bars that skip missing points, the published-point style, notes
 
 (the dense-gas kinetic theories of Fig. 17 are :mod:`ringsim.theory.kinetic`).
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import os
 from collections.abc import Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 import xarray as xr
@@ -194,6 +197,56 @@ def steady_figure_main(description: str, name: str, build, argv=None) -> int:
 
 
 # --------------------------------------------------------------------------- data
+class CoefficientInputs(NamedTuple):
+    """What :func:`load_bulk_heat` returns."""
+
+    #: the parsed command line
+    args: argparse.Namespace
+    #: the steady, bulk and heat variables on one (omegaz, tau) grid (:func:`gather`)
+    ds: xr.Dataset
+    #: the provenance of the figure (every input file listed)
+    prov: Any
+    #: the published Table I per Omega_z/Omega (:func:`read_published`)
+    published: dict
+
+
+def load_bulk_heat(
+    parser: argparse.ArgumentParser,
+    argv: Sequence[str] | None,
+    steady: Sequence[str],
+    parts: bool = False,
+) -> CoefficientInputs:
+    """Parse the command line of a figure of the steady, bulk and heat datasets (its
+    parser has :func:`add_dataset_options` with ``bulk`` and ``heat``) and load them.
+
+    ``steady`` names the variables taken from the steady datasets; the bulk datasets give
+    ``zeta`` (the ``--zeta-variant`` fit, :func:`zeta_names`), the heat datasets
+    ``kappa``, and with ``parts`` also ``zeta_local``, ``zeta_nonlocal``,
+    ``kappa_local``, ``kappa_nonlocal``.
+    """
+    from _common import Provenance, load_steady
+
+    args = parse_args(parser, argv, ("bulk", "heat"))
+    steady_ds, bulk, heat = (
+        load_steady(args.inputs),
+        load_steady(args.bulk),
+        load_steady(args.heat),
+    )
+    prov = Provenance(args, [steady_ds, bulk, heat])
+    add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
+    zn = zeta_names(args.zeta_variant, bulk)
+    components = ("total", "local", "nonlocal") if parts else ("total",)
+    suffix = {"total": "", "local": "_local", "nonlocal": "_nonlocal"}
+    ds = gather(
+        [
+            (steady_ds, list(steady)),
+            (bulk, {f"zeta{suffix[c]}": zn[c] for c in components}),
+            (heat, [f"kappa{suffix[c]}" for c in components]),
+        ]
+    )
+    return CoefficientInputs(args, ds, prov, read_published(published_path(args.published)))
+
+
 def zeta_names(variant: str, bulk: xr.Dataset) -> dict[str, str]:
     """Dataset variable of the total/local/nonlocal bulk viscosity for the variant
     (:func:`ringsim.transport.zeta_variables`)."""

@@ -57,27 +57,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--omegaz", type=float, default=None, help="Omega_z/Omega shown (default 3.6/largest)"
     )
-    args = co.parse_args(parser, argv, ("bulk", "heat"))
-    steady, bulk, heat = (
-        cm.load_steady(args.inputs),
-        cm.load_steady(args.bulk),
-        cm.load_steady(args.heat),
-    )
-    prov = cm.Provenance(args, [steady, bulk, heat])
-    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = co.zeta_names(args.zeta_variant, bulk)
-    ds = co.gather(
-        [
-            (steady, ["nu", "nu_local", "nu_nonlocal"]),
-            (
-                bulk,
-                {"zeta": zn["total"], "zeta_local": zn["local"], "zeta_nonlocal": zn["nonlocal"]},
-            ),
-            (heat, ["kappa", "kappa_local", "kappa_nonlocal"]),
-        ]
+    args, ds, prov, published = co.load_bulk_heat(
+        parser, argv, ["nu", "nu_local", "nu_nonlocal"], parts=True
     )
     oz = choose_omegaz(ds, args.omegaz)
-    pub = co.published_for(co.read_published(co.published_path(args.published)), oz)
+    pub = co.published_for(published, oz)
     fig = figure(ds, oz, pub, args.zeta_variant)
     cm.finish(fig, prov, args.out, rect=(0, 0.06, 1, 0.915))
     print(f"fig13: Omega_z/Omega = {oz}, zeta {args.zeta_variant}: {', '.join(args.out)}")

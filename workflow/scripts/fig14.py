@@ -40,19 +40,7 @@ def ratios(ds, oz: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def main(argv: list[str] | None = None) -> int:
     parser = cm.base_parser("Fig. 14: kappa/nu and zeta/nu vs tau and w_c")
     co.add_dataset_options(parser, bulk=True, heat=True, published="optional")
-    args = co.parse_args(parser, argv, ("bulk", "heat"))
-    steady, bulk, heat = (
-        cm.load_steady(args.inputs),
-        cm.load_steady(args.bulk),
-        cm.load_steady(args.heat),
-    )
-    prov = cm.Provenance(args, [steady, bulk, heat])
-    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = co.zeta_names(args.zeta_variant, bulk)
-    ds = co.gather(
-        [(steady, ["nu", "wc_over_omega"]), (bulk, {"zeta": zn["total"]}), (heat, ["kappa"])]
-    )
-    published = co.read_published(co.published_path(args.published))
+    args, ds, prov, published = co.load_bulk_heat(parser, argv, ["nu", "wc_over_omega"])
     plt = cm.setup_matplotlib()
     from matplotlib.lines import Line2D
 

@@ -89,24 +89,10 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="dissipative theory of the lowest row (repeatable; default gd99 and jr85)",
     )
-    args = co.parse_args(parser, argv, ("bulk", "heat"))
+    args, ds, prov, published = co.load_bulk_heat(
+        parser, argv, ["nu", "wc_over_omega", "filling_factor"]
+    )
     theories = args.dissipative or ["gd99", "jr85"]
-    steady, bulk, heat = (
-        cm.load_steady(args.inputs),
-        cm.load_steady(args.bulk),
-        cm.load_steady(args.heat),
-    )
-    prov = cm.Provenance(args, [steady, bulk, heat])
-    co.add_inputs_to_provenance(prov, args.bulk, args.heat, args.published)
-    zn = co.zeta_names(args.zeta_variant, bulk)
-    ds = co.gather(
-        [
-            (steady, ["nu", "wc_over_omega", "filling_factor"]),
-            (bulk, {"zeta": zn["total"]}),
-            (heat, ["kappa"]),
-        ]
-    )
-    published = co.read_published(co.published_path(args.published))
     plt = cm.setup_matplotlib()
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
