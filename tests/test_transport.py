@@ -567,6 +567,75 @@ def test_tderiv_experiment(tmp_path):
         cfg_args.func(cfg_args)
 
 
+def test_tderiv_fit_stores_the_lines_that_fig10_draws(tmp_path, monkeypatch):
+    """``ringsim tderiv-fit`` (the cheap stage before Fig. 10) stores the fitted lines: its
+    slopes and intercepts are a direct least-squares fit of its stored relaxation data
+    over its stored fitted intervals, the fit equals the run's, and Fig. 10 draws exactly
+    those points and lines (it fits nothing itself)."""
+    import importlib.util
+    import sys
+
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from ringsim.cli import main
+    from ringsim.experiments.tderiv import FIT_LINES
+
+    run, fit = tmp_path / "tderiv.nc", tmp_path / "fit.nc"
+    argv = ["tderiv", *TINY[:6], "--tau", "1.0", "--omegaz", "3.6", "--progress", "0"]
+    argv += ["--relax", "2", "--steady-orbits", "2", "--perturbations", "3"]
+    argv += ["--cycle-orbits", "1", "--factors", "0.6", "1.4", "--out", str(run)]
+    assert main(argv) == 0
+    # a run file written before the fitted lines were stored: the refit adds them
+    with xr.open_dataset(run) as ds:
+        old = ds.load().drop_vars(["fitted_relax", "p_intercept", "nu_intercept"])
+    old = old.drop_vars(["cooling_intercept"])
+    old.to_netcdf(tmp_path / "old.nc")
+    assert main(["tderiv-fit", str(tmp_path / "old.nc"), "--out", str(fit)]) == 0
+    ds, r = xr.open_dataset(fit), xr.open_dataset(run)
+    assert "loc_sums" not in ds and "interval" not in ds.dims  # no raw sums
+    T = ds["T_relax"].values
+    T_st, lower, upper = float(ds["T_st"]), float(ds["window_lower"]), float(ds["window_upper"])
+    rel = np.abs(T / T_st - 1)
+    fitted = ds["fitted_relax"].values.astype(bool)
+    expected = (rel > lower) & (rel < upper) & ds["eligible_relax"].values.astype(bool)
+    np.testing.assert_array_equal(fitted, expected)
+    assert int(ds["n_points"]) == fitted.sum() >= 3
+    for data, slope, intercept, *_ in FIT_LINES.values():
+        direct = fitting.linear_fit(T[fitted] - T_st, ds[data].values[fitted])
+        assert float(ds[slope]) == pytest.approx(direct["slope"], rel=1e-12)
+        assert float(ds[intercept]) == pytest.approx(direct["intercept"], rel=1e-12)
+    for name in ("Dp_DT", "Dnu_DT", "E_T", "Dp_DT_err", "dp_dT", "p_intercept", "fitted_relax"):
+        np.testing.assert_array_equal(ds[name].values, r[name].values)  # the run's own fit
+    assert "tderiv" in ds.attrs["config"] and ds.attrs["input_git_commits"]
+
+    # Fig. 10 of the fit file: the fitted points and the stored lines, nothing refitted
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    monkeypatch.syspath_prepend(str(scripts))
+    spec = importlib.util.spec_from_file_location("fig10_test", scripts / "fig10.py")
+    fig10 = importlib.util.module_from_spec(spec)
+    sys.modules["fig10_test"] = fig10
+    spec.loader.exec_module(fig10)
+    saved = []
+    original = Figure.savefig
+    monkeypatch.setattr(
+        Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
+    )
+    assert fig10.main(["--out", str(tmp_path / "fig10.png"), str(fit)]) == 0
+    with pytest.raises(SystemExit, match="tderiv-fit"):
+        fig10.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
+    axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$\Delta T")]
+    assert len(axes) == 3
+    dT = T - T_st
+    for ax, (data, slope, intercept, *_) in zip(axes, FIT_LINES.values(), strict=True):
+        points = ax.collections[1].get_offsets()  # the fitted intervals, coloured by f
+        np.testing.assert_array_equal(points[:, 0], dT[fitted])
+        np.testing.assert_array_equal(points[:, 1], ds[data].values[fitted])
+        (line,) = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == 50]
+        x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
+        np.testing.assert_allclose(y, float(ds[intercept]) + float(ds[slope]) * x, rtol=1e-12)
+
+
 def test_potential_energy_terms_of_the_heat_balance():
     """W = Omega_z^2 tau <z c_z>, q_pot = (tau/2) Omega_z^2 (<z^2 c_x> - <z^2><c_x>)."""
     from ringsim.experiments.heat import first_harmonic, potential_energy_terms

@@ -354,14 +354,14 @@ def fit_temperature_derivatives(
     dict with ``Dp_DT`` = d ln p / d ln T, ``Dnu_DT`` = d ln nu / d ln T,
     ``E_T`` = (2 / (3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau (per unit mass,
     see docs §5.4) [1], their ``_err`` (from the slope errors only), ``p_st``, ``nu_st``,
-    the raw slopes ``dp_dT``, ``dnu_dT``, ``dcooling_dT`` and ``n_points``.
+    the fitted lines (:func:`ringsim.fitting.linear_fit` of the samples of
+    :func:`fitted_samples`): the raw slopes ``dp_dT``, ``dnu_dT``, ``dcooling_dT`` and
+    the intercepts ``p_intercept``, ``nu_intercept``, ``cooling_intercept`` (the fitted
+    values at Delta T = 0), and ``n_points``.
     """
     T = np.asarray(T, dtype=float)
     dT = T - T_st
-    rel = np.abs(dT) / T_st
-    sel = (rel > lower) & (rel < upper) & np.isfinite(dT)
-    if eligible is not None:
-        sel &= np.asarray(eligible, dtype=bool)
+    sel = fitted_samples(T, T_st, lower, upper, eligible)
     if np.count_nonzero(sel) < 3:
         raise ValueError(f"only {np.count_nonzero(sel)} samples with {lower} < |dT/T_st| < {upper}")
     g = None if groups is None else np.asarray(groups)[sel]
@@ -383,9 +383,29 @@ def fit_temperature_derivatives(
         "dp_dT": fp["slope"],
         "dnu_dT": fn["slope"],
         "dcooling_dT": fc["slope"],
+        "p_intercept": fp["intercept"],
+        "nu_intercept": fn["intercept"],
+        "cooling_intercept": fc["intercept"],
         "n_points": fp["n"],
         "error_method": fp["error_method"],
     }
+
+
+def fitted_samples(
+    T: np.ndarray,
+    T_st: float,
+    lower: float = 0.05,
+    upper: float = 0.2,
+    eligible: np.ndarray | None = None,
+) -> np.ndarray:
+    """The samples that :func:`fit_temperature_derivatives` fits: ``eligible`` ones (default
+    all) with ``lower < |T - T_st| / T_st < upper``; a bool array of T's shape."""
+    dT = np.asarray(T, dtype=float) - T_st
+    rel = np.abs(dT) / T_st
+    sel = (rel > lower) & (rel < upper) & np.isfinite(dT)
+    if eligible is not None:
+        sel &= np.asarray(eligible, dtype=bool)
+    return sel
 
 
 def relaxation_samples(T: np.ndarray, T_st: float, lower: float) -> np.ndarray:

@@ -171,6 +171,8 @@ TABLE2_STEADY_TAU = [fmt(v) for v in TABLE2["steady_tau"]]
 # transport runs: one file per run (fit + raw zone data), seeds combined per Omega_z
 TRANSPORT_RUN = "results/transport/vc{vc}/{experiment}/omegaz{oz}_tau{tau}_seed{seed}.nc"
 TRANSPORT_COMBINED = "results/transport/vc{vc}/{experiment}_omegaz{oz}.nc"
+# a tderiv run's fit with its fitted lines (ringsim tderiv-fit; Fig. 10's input)
+TDERIV_FIT = "results/transport/vc{vc}/tderiv_fit/omegaz{oz}_tau{tau}_seed{seed}.nc"
 # steady runs at a v_c/v_B other than the main grid's (Table II's beta)
 VC_STEADY_RUN = "results/table2/steady/vc{vc}/runs/omegaz{oz}_tau{tau}_seed{seed}.nc"
 VC_STEADY_MEASURED = "results/table2/steady/vc{vc}/measured/omegaz{oz}_tau{tau}_seed{seed}.nc"
@@ -391,9 +393,11 @@ def table2_inputs():
     return files
 
 
-def example_run(experiment):
+def example_run(experiment, pattern=TRANSPORT_RUN):
+    """The run of the example figure of ``experiment`` (``pattern``: the run itself, or
+    a file made from it, e.g. TDERIV_FIT)."""
     point = config["examples"][experiment]
-    return TRANSPORT_RUN.format(
+    return pattern.format(
         vc=MAIN_VC,
         experiment=experiment,
         oz=fmt(point["omegaz"]),

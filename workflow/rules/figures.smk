@@ -29,7 +29,7 @@ FIGURES = {
     "fig07": ({"run": example_run("bulk")}, ["_examples.py"], "{input.run}"),
     "fig08": ({"run": example_run("heat")}, ["_examples.py"], "{input.run}"),
     "fig09": ({"run": example_run("heat")}, ["_examples.py"], "{input.run}"),
-    "fig10": ({"run": example_run("tderiv")}, ["_examples.py"], "{input.run}"),
+    "fig10": ({"fit": example_run("tderiv", TDERIV_FIT)}, ["_examples.py"], "{input.fit}"),
     # the coefficients against tau and w_c, and the kinetic theories
     **{
         name: (

@@ -7,6 +7,9 @@
 #   results/transport/vc{vc}/{experiment}_omegaz{oz}.nc
 #       (omegaz, tau) dataset of the fitted coefficients, seeds combined (ringsim combine
 #       --scalars-only)
+#   results/transport/vc{vc}/tderiv_fit/omegaz{oz}_tau{tau}_seed{seed}.nc
+#       a tderiv run's fit recomputed from its relaxation data, with the fitted lines and
+#       the fitted intervals (ringsim tderiv-fit; Fig. 10's input, made for its example run)
 #   results/table2/steady/vc{vc}/...   steady runs at v_c/v_B != steady.vc_ratio (Table II)
 #
 # ringsim bulk takes p_c(tau) from the combined steady dataset at the same v_c/v_B.
@@ -14,6 +17,7 @@
 
 localrules:
     transport_combine,
+    tderiv_fit,
     table2_steady_combine,
 
 
@@ -101,6 +105,25 @@ rule tderiv_simulate:
         "--perturbations {params.perturbations} --cycle-orbits {params.cycle} "
         "--samples {params.samples} --factors {params.factors} --progress 60 "
         "--out {output.run} > {log} 2>&1"
+
+
+rule tderiv_fit:
+    input:
+        run="results/transport/vc{vc}/tderiv/omegaz{oz}_tau{tau}_seed{seed}.nc",
+    output:
+        fit=TDERIV_FIT,
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/transport/tderiv_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.log",
+    benchmark:
+        "logs/transport/tderiv_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.benchmark.tsv"
+    threads: res("measure", "threads")
+    resources:
+        mem_mb=res("measure", "mem_mb"),
+        runtime=runtime("measure"),
+    shell:
+        "python -m ringsim tderiv-fit {input.run} --out {output.fit} > {log} 2>&1"
 
 
 rule transport_combine:

@@ -2,7 +2,9 @@
 
 One ``ringsim tderiv`` run (docs §5.4): the shear-corrected velocities are multiplied by
 a factor f (11 values 0.5 ... 2.0, each applied several times) and the relaxation back
-to the steady temperature T_st is followed in 0.05-orbit intervals.
+to the steady temperature T_st is followed in 0.05-orbit intervals. The input is the
+run's fit file (``ringsim tderiv-fit RUN``; a run file written by this version of
+``ringsim tderiv`` holds the same): the figure only plots what it stores.
 
 (a) T / T_st against the time since the perturbation, one curve per factor f (mean
     over its perturbations); dashed lines at (1 -+ lower) and (1 -+ upper), the window
@@ -10,17 +12,17 @@ to the steady temperature T_st is followed in 0.05-orbit intervals.
 (b)-(d) pressure p, shear viscosity nu and net cooling Gamma_sim - (9/4) Omega^2 tau nu
     of every interval against Delta T = T - T_st (grey: not fitted, i.e. outside the
     window or, by default, after the relaxation's first passage into the steady band;
-    coloured by f: used in the fits), with the fitted straight lines. The lines are the
-    run's least-squares fits: the stored slopes (``dp_dT``, ``dnu_dT``,
-    ``dcooling_dT``) through the mean of the window points (which is exactly the fitted
-    intercept of an ordinary least-squares line); the steady-segment values p_st, nu_st
-    (used for the logarithmic derivatives) are marked at Delta T = 0.
+    coloured by f: used in the fits, ``fitted_relax``), with the fitted straight lines:
+    the stored least-squares lines (slopes ``dp_dT``, ``dnu_dT``, ``dcooling_dT``,
+    intercepts ``p_intercept``, ``nu_intercept``, ``cooling_intercept``); the
+    steady-segment values p_st, nu_st (used for the logarithmic derivatives) are marked
+    at Delta T = 0.
 
 Simulation quantities (sigma replaced by tau), units r and Omega: T and p in (r Omega)^2,
 nu in r^2 Omega, the cooling in r^2 Omega^3 (per unit area, tau-weighted).
 
     python workflow/scripts/fig10.py --config CONFIG --label LABEL \
-        (--paper-quality|--not-paper-quality) --out fig10.pdf --out fig10.png TDERIV_RUN.nc
+        (--paper-quality|--not-paper-quality) --out fig10.pdf --out fig10.png TDERIV_FIT.nc
 """
 
 from __future__ import annotations
@@ -39,21 +41,15 @@ from _common import (  # noqa: E402
     setup_matplotlib,
     stamp,
 )
-from _examples import (  # noqa: E402
-    check_slope,
-    load_run,
-    ols_intercept,
-    panel_label,
-    pm,
-    run_text,
-    scalar,
-)
+from _examples import load_run, panel_label, pm, run_text, scalar  # noqa: E402
 
-#: (variable, stored slope, steady value or None, y label, derived result, its symbol)
+#: (variable, stored slope, stored intercept, steady value or None, y label, derived
+#: result, its symbol)
 FITS = (
     (
         "p_relax",
         "dp_dT",
+        "p_intercept",
         "p_st",
         r"pressure $p$  $[(r\Omega)^2]$",
         "Dp_DT",
@@ -62,6 +58,7 @@ FITS = (
     (
         "nu_relax",
         "dnu_dT",
+        "nu_intercept",
         "nu_st",
         r"viscosity $\nu$  $[r^2\Omega]$",
         "Dnu_DT",
@@ -70,6 +67,7 @@ FITS = (
     (
         "cooling_relax",
         "dcooling_dT",
+        "cooling_intercept",
         None,
         r"$\Gamma_{\rm sim}-\frac{9}{4}\Omega^2\tau\nu$  $[r^2\Omega^3]$",
         "E_T",
@@ -87,6 +85,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", action="append", required=True, help="output file(s)")
     args = parser.parse_args(argv)
     ds = load_run(args.inputs, "tderiv")
+    missing = [v for v in ("fitted_relax", *(f[2] for f in FITS)) if v not in ds]
+    if missing:
+        raise SystemExit(
+            f"{args.inputs[0]} has no {', '.join(missing)}: give the run's fit file "
+            "(ringsim tderiv-fit RUN --out FIT.nc)"
+        )
     prov = Provenance(args, [ds])
     plt = setup_matplotlib()
     from matplotlib import cm
@@ -98,11 +102,9 @@ def main(argv: list[str] | None = None) -> int:
     t = np.asarray(ds.t_since.values, float)
     T = np.asarray(ds.T_relax.values, float)  # (factor, perturbation, step)
     dT = T - T_st
-    inside = (np.abs(dT) / T_st > lower) & (np.abs(dT) / T_st < upper) & np.isfinite(dT)
-    if "eligible_relax" in ds:
-        # each relaxation up to its first passage into the steady band (ringsim tderiv
-        # --samples relaxation): later intervals are steady-state noise
-        inside &= np.asarray(ds.eligible_relax.values, bool)
+    # the intervals in the fit: inside the window and (ringsim tderiv --samples
+    # relaxation) before the relaxation's first passage into the steady band
+    inside = np.asarray(ds.fitted_relax.values, bool)
     norm = Normalize(factors.min(), factors.max())
     cmap = cm.get_cmap("coolwarm") if hasattr(cm, "get_cmap") else plt.get_cmap("coolwarm")
     fcol = np.broadcast_to(factors[:, None, None], T.shape)
@@ -133,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
 
     xr_lo = np.nanmin(np.where(inside, dT, np.nan))
     xr_hi = np.nanmax(np.where(inside, dT, np.nan))
-    for k, (name, slope_name, st_name, ylabel, result, symbol) in enumerate(FITS):
+    for k, (name, slope_name, intercept_name, st_name, ylabel, result, symbol) in enumerate(FITS):
         ax = axes.flat[k + 1]
         y = np.asarray(ds[name].values, float)
         out = ~inside & np.isfinite(y) & np.isfinite(dT)
@@ -157,9 +159,7 @@ def main(argv: list[str] | None = None) -> int:
             rasterized=True,
             label="in window (fitted)",
         )
-        slope = scalar(ds, slope_name)
-        check_slope(slope_name, dT[inside], y[inside], slope)
-        a = ols_intercept(dT[inside], y[inside], slope)
+        slope, a = scalar(ds, slope_name), scalar(ds, intercept_name)
         xx = np.linspace(xr_lo, xr_hi, 50)
         lab = "fit: " + result_text(ds, result, symbol)
         ax.plot(xx, a + slope * xx, color="k", lw=1.5, label=lab)
@@ -196,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     fig.suptitle(
         rf"Fig. 10: temperature derivatives, {run_text(ds)}"
         "\n"
-        + ",  ".join(result_text(ds, f[4], f[5]) for f in FITS)
+        + ",  ".join(result_text(ds, f[5], f[6]) for f in FITS)
         + f"  ({int(scalar(ds, 'n_points', 0))} intervals in the window)",
         fontsize=9,
         y=0.99,

@@ -4,8 +4,8 @@ Every subcommand is a module with ``register(subparsers)``, which adds its parse
 ``func`` on the parser defaults; ``func(args)`` returns the process exit code. The
 commands live in this package, one module each, a parser and a thin handler over a
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
-options in :mod:`ringsim.cli.simulation`), ``measure``, ``onset``, ``combine``,
-``stability`` and ``check-config``; ``selfgravity`` is still registered by
+options in :mod:`ringsim.cli.simulation`), ``measure``, ``tderiv-fit``, ``onset``,
+``combine``, ``stability`` and ``check-config``; ``selfgravity`` is still registered by
 :mod:`ringsim.experiments.selfgravity` and ``forces`` by :mod:`ringsim.gravity.cli`. A
 subcommand module that fails to import is an error (a broken installation), never a
 command silently missing from ``--help``. Every subcommand's help shows each default
@@ -26,6 +26,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.cli.bulk",
     "ringsim.cli.heat",
     "ringsim.cli.tderiv",
+    "ringsim.cli.tderiv_fit",
     "ringsim.cli.overstability",
     "ringsim.experiments.selfgravity",
     "ringsim.cli.onset",

@@ -34,6 +34,7 @@ what suppresses it.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -49,8 +50,9 @@ from ringsim.experiments.common import (
     run_attributes,
     run_diagnostics,
 )
+from ringsim.io import provenance
 from ringsim.reduce import box_values
-from ringsim.transport import fit_temperature_derivatives, relaxation_samples
+from ringsim.transport import fit_temperature_derivatives, fitted_samples, relaxation_samples
 
 DEFAULT_FACTORS = tuple(float(f) for f in np.round(np.linspace(0.5, 2.0, 11), 6))
 DEFAULT_PERTURBATIONS = 8
@@ -199,25 +201,10 @@ def run_tderiv(
     nu = cube(per["nu"])
     gamma = cube(per["gamma_sim"])
     cooling = gamma - 2.25 * tau * nu
-    groups = np.broadcast_to(np.arange(perturbations)[None, :, None], shape)
     if samples == "relaxation":
         eligible = relaxation_samples(T, T_st, lower)
     else:
         eligible = np.ones(shape, dtype=bool)
-    fit = fit_temperature_derivatives(
-        T.ravel(),
-        p.ravel(),
-        nu.ravel(),
-        cooling.ravel(),
-        T_st,
-        tau,
-        p_st=p_st,
-        nu_st=nu_st,
-        lower=lower,
-        upper=upper,
-        groups=groups.ravel(),
-        eligible=eligible.ravel(),
-    )
 
     raw = raw_dataset(sim)
     config = {"run": cfg.to_dict(), **settings, "window": [lower, upper], "samples": samples}
@@ -250,15 +237,6 @@ def run_tderiv(
         ),
     }
     add_variables(ds, cubes, ("factor", "perturbation", "step"))
-    add_fit_results(
-        ds,
-        fit,
-        {
-            "Dp_DT": ("1", "d ln p / d ln T"),
-            "Dnu_DT": ("1", "d ln nu / d ln T"),
-            "E_T": ("1", "(2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau"),
-        },
-    )
     scalars = {
         "tau": (tau, "1", "dynamical optical depth"),
         "omegaz": (cfg.box.omegaz, "1", "vertical frequency Omega_z / Omega"),
@@ -270,13 +248,132 @@ def run_tderiv(
         "p_st": (p_st, "(r Omega)^2", "steady pressure (unperturbed segment)"),
         "nu_st": (nu_st, "r^2 Omega", "steady shear viscosity (unperturbed segment)"),
         "gamma_st": (st["gamma_sim"][0], "r^2 Omega^3", "steady dissipation"),
-        "dp_dT": (fit["dp_dT"], "Omega^0", "fitted slope dp/dT"),
-        "dnu_dT": (fit["dnu_dT"], "r^2 Omega / (r Omega)^2", "fitted slope dnu/dT"),
-        "dcooling_dT": (fit["dcooling_dT"], "Omega", "fitted slope of the net cooling"),
-        "n_points": (fit["n_points"], "1", "intervals inside the window"),
         "window_lower": (lower, "1", "lower limit of |Delta T / T_st| used"),
         "window_upper": (upper, "1", "upper limit of |Delta T / T_st| used"),
         **run_diagnostics(sim),
     }
     add_variables(ds, scalars)
+    ds.update(fit_variables(ds))
     return ds, runner
+
+
+#: the three fitted lines against Delta T = T - T_st: quantity -> (relaxation data,
+#: slope, intercept, units of the slope and of the intercept, what the slope is)
+FIT_LINES = {
+    "p": ("p_relax", "dp_dT", "p_intercept", "Omega^0", "(r Omega)^2", "dp/dT"),
+    "nu": ("nu_relax", "dnu_dT", "nu_intercept", "r^2 Omega / (r Omega)^2", "r^2 Omega", "dnu/dT"),
+    "cooling": (
+        "cooling_relax",
+        "dcooling_dT",
+        "cooling_intercept",
+        "Omega",
+        "r^2 Omega^3",
+        "of the net cooling",
+    ),
+}
+
+
+def fit_variables(ds: xr.Dataset) -> xr.Dataset:
+    """The temperature-derivative fit of a tderiv dataset's relaxation data, as variables.
+
+    :func:`ringsim.transport.fit_temperature_derivatives` of ``T_relax``, ``p_relax``,
+    ``nu_relax`` and ``cooling_relax`` (dims factor, perturbation, step) against
+    Delta T = T - ``T_st``, over the intervals of :func:`ringsim.transport.fitted_samples`
+    (``eligible_relax``, every interval when absent, inside ``window_lower``,
+    ``window_upper``), with jackknife groups = the perturbation index and the logarithmic
+    derivatives referred to ``p_st``, ``nu_st``. The run (:func:`run_tderiv`) and its
+    refit (:func:`refit_run`) store the same.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``Dp_DT``, ``Dnu_DT``, ``E_T`` with ``_err``; the fitted lines
+        (:data:`FIT_LINES`: slopes ``dp_dT``, ``dnu_dT``, ``dcooling_dT`` and intercepts
+        ``p_intercept``, ``nu_intercept``, ``cooling_intercept``, the least-squares lines
+        through the fitted intervals); ``fitted_relax`` (1 where the interval is one of
+        them) and ``n_points``.
+    """
+    T = ds["T_relax"].values.astype(float)
+    T_st = float(ds["T_st"])
+    lower, upper = float(ds["window_lower"]), float(ds["window_upper"])
+    if "eligible_relax" in ds:
+        eligible = ds["eligible_relax"].values.astype(bool)
+    else:
+        eligible = np.ones(T.shape, dtype=bool)
+    groups = np.broadcast_to(np.arange(T.shape[1])[None, :, None], T.shape)
+    fit = fit_temperature_derivatives(
+        T.ravel(),
+        *(ds[FIT_LINES[q][0]].values.astype(float).ravel() for q in ("p", "nu", "cooling")),
+        T_st,
+        float(ds["tau"]),
+        p_st=float(ds["p_st"]),
+        nu_st=float(ds["nu_st"]),
+        lower=lower,
+        upper=upper,
+        groups=groups.ravel(),
+        eligible=eligible.ravel(),
+    )
+    out = xr.Dataset(coords={d: ds[d] for d in ("factor", "perturbation", "step")})
+    add_fit_results(
+        out,
+        fit,
+        {
+            "Dp_DT": ("1", "d ln p / d ln T"),
+            "Dnu_DT": ("1", "d ln nu / d ln T"),
+            "E_T": ("1", "(2/(3 Omega)) d(Gamma_sim - (9/4) Omega^2 tau nu)/dT / tau"),
+        },
+    )
+    lines = {}
+    for q, (_, slope, intercept, slope_units, units, what) in FIT_LINES.items():
+        lines[slope] = (fit[slope], slope_units, f"fitted slope {what}")
+        name = "net cooling" if q == "cooling" else q
+        lines[intercept] = (fit[intercept], units, f"fitted {name} at Delta T = 0 (intercept)")
+    lines["n_points"] = (fit["n_points"], "1", "intervals inside the window")
+    add_variables(out, lines)
+    fitted = fitted_samples(T, T_st, lower, upper, eligible)
+    out["fitted_relax"] = (
+        ("factor", "perturbation", "step"),
+        fitted.astype(np.int8),
+        {"units": "1", "long_name": "1 where the interval entered the fit"},
+    )
+    return out
+
+
+#: the raw-sum dimensions a refit leaves out (:func:`refit_run`)
+RAW_DIMS = ("interval", "zone", "loc_column", "coll_column")
+
+
+def refit_run(run: xr.Dataset, source: str = "") -> xr.Dataset:
+    """A ``ringsim tderiv`` run file's fit, recomputed from its relaxation data.
+
+    The run's variables without its raw sums (dims :data:`RAW_DIMS`), with the fit of
+    :func:`fit_variables` (for a run written before the fitted lines and ``fitted_relax``
+    were stored, these are added; the rest is recomputed to the same values). The
+    attributes are the run's with this refit's provenance; ``input_git_commits`` names the
+    run's commit.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        A tderiv run file (``T_relax`` and the other relaxation data).
+    source : str
+        The run file's name, recorded as ``fitted_from``.
+    """
+    if "T_relax" not in run or "window_lower" not in run:
+        raise ValueError(f"{source or 'the file'} is not a `ringsim tderiv` run file")
+    try:
+        config = json.loads(run.attrs.get("config", "{}"))
+    except ValueError:
+        config = {}
+    ds = run.drop_dims([d for d in RAW_DIMS if d in run.dims])
+    ds.update(fit_variables(run))
+    ds.attrs = dict(run.attrs)
+    ds.attrs.update(
+        provenance(
+            {"experiment": "tderiv", "fitted_from": source, "run_config": config}, int(run["seed"])
+        )
+    )
+    ds.attrs["input_git_commits"] = str(
+        run.attrs.get("input_git_commits") or run.attrs.get("git_commit", "unknown")
+    )
+    return ds
