@@ -49,6 +49,9 @@ PRODUCT_RULES = [
     "onset",
     "betacr",
 ]
+#: rules rerun with the products (not targets: they have wildcards) that make their inputs
+#: from results only: Fig. 10's input, the example tderiv run's fit
+INPUT_RULES = ["tderiv_fit"]
 #: the text products (compared line by line)
 TEXT_SUFFIXES = (".csv", ".md", ".tex")
 #: provenance lines of the text products (commits, times, input lists)
@@ -69,6 +72,7 @@ def build(tree: Path, out: Path, configfile: str) -> int:
         "--cores",
         "1",
         "--forcerun",
+        *INPUT_RULES,
         *PRODUCT_RULES,
         "--rerun-triggers",
         "mtime",
