@@ -1,8 +1,9 @@
 """Helpers of the single-run example figures (Figs. 7-10): loading, labels, fit lines.
 
 The example figures read one run file written by ``ringsim bulk|heat|tderiv`` (not a
-combined dataset; Fig. 10 the tderiv run's fit file, ``ringsim tderiv-fit``). Units are r (particle radius) and Omega throughout, with the paper's
-"simulation quantities" (sigma replaced by tau).
+combined dataset; Fig. 10 the tderiv run's fit file, ``ringsim tderiv-fit``). Units are r
+(particle radius) and Omega throughout, with the paper's "simulation quantities" (sigma
+replaced by tau).
 """
 
 from __future__ import annotations
