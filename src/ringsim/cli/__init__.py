@@ -5,11 +5,11 @@ Every subcommand is a module with ``register(subparsers)``, which adds its parse
 commands live in this package, one module each, a parser and a thin handler over a
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
 options in :mod:`ringsim.cli.simulation`), ``measure``, ``tderiv-fit``, ``onset``,
-``combine``, ``stability`` and ``check-config``; ``selfgravity`` is still registered by
-:mod:`ringsim.experiments.selfgravity` and ``forces`` by :mod:`ringsim.gravity.cli`. A
-subcommand module that fails to import is an error (a broken installation), never a
-command silently missing from ``--help``. Every subcommand's help shows each default
-once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
+``combine``, ``stability`` and ``check-config``; only ``forces`` is registered elsewhere,
+by :mod:`ringsim.gravity.cli` (beside the solver it exposes). A subcommand module that
+fails to import is an error (a broken installation), never a command silently missing
+from ``--help``. Every subcommand's help shows each default once, from the parser
+(:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.cli.tderiv",
     "ringsim.cli.tderiv_fit",
     "ringsim.cli.overstability",
-    "ringsim.experiments.selfgravity",
+    "ringsim.cli.selfgravity",
     "ringsim.cli.onset",
     "ringsim.cli.combine",
     "ringsim.cli.stability",
