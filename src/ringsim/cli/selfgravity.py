@@ -101,6 +101,14 @@ def register(sub) -> None:
         "elastic, as in Bridges' law, which keeps the engine out of inelastic collapse in "
         "dense clumps (0: never; 0.01 and 0.1 stall at eps_n = 0.1, rho = 225)",
     )
+    p.add_argument(
+        "--contact-time",
+        type=nonneg_float,
+        default=0.0,
+        help="contact time t_c in seconds of the TC model (Luding & McNamara 1998), with any "
+        "law: an impact is elastic when either partner had another impact less than t_c "
+        "before, which bounds the dissipation rate of dense clumps (0: off)",
+    )
 
 
 def _sizes(args: argparse.Namespace) -> tuple[float, float, float] | None:
@@ -154,6 +162,7 @@ def _main(args: argparse.Namespace) -> int:
         sizes=_sizes(args),
         size_bins=args.size_bins,
         elastic_below=args.elastic_below,
+        contact_time_s=args.contact_time,
         **runner_options(args),
     )
     after = ds["t"].values > 0

@@ -35,6 +35,7 @@ from ringsim.experiments.overstability import (
 )
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, toomre_q
 from ringsim.gravity.solver import VARIANTS, SelfGravity, resolve_settings
+from ringsim.kernels.layout import DIAG_IMPACTS, DIAG_TC_ELASTIC
 from ringsim.kernels.restitution import V_BRIDGES, engine_vc_ratio
 from ringsim.kernels.sampling import LOC_C, LOC_CC, LOC_COUNT
 from ringsim.sizes import log_size_bins, moment
@@ -206,6 +207,7 @@ def run_selfgravity(
     size_bins: int = 6,
     size_snapshot_every: float = 0.5,
     elastic_below: float = 1.0,
+    contact_time_s: float = 0.0,
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
@@ -235,6 +237,10 @@ def run_selfgravity(
     elastic_below : float
         With the constant law, impacts slower than ``elastic_below`` v_B are elastic
         (against inelastic collapse; :mod:`ringsim.kernels.restitution`).
+    contact_time_s : float
+        Contact time t_c [s] of the TC model for any law: an impact is elastic when
+        either partner had another impact less than t_c before (0: off). Bounds the
+        dissipation rate in dense clumps (:mod:`ringsim.kernels.restitution`).
     sizes : (r_min, r_max, q), optional
         Power-law size distribution [m] (default: identical particles r = r_rho / rho).
         The run then also records the rms v_x of ``size_bins`` logarithmic size bins
@@ -268,6 +274,7 @@ def run_selfgravity(
         "omega": omega,
         "vc_ratio_physical": vc_ratio,
         "elastic_below_vb": elastic_below if law == "constant" else 0.0,
+        "contact_time_s": contact_time_s,
         "sizes_m": None if sizes is None else list(par["sizes"]),
     }
     ds, runner = run_overstability_full(
@@ -294,6 +301,7 @@ def run_selfgravity(
             if law == "constant"
             else 0.0
         ),
+        contact_time=contact_time_s * omega,
         checkpoint=checkpoint,
         checkpoint_every=checkpoint_every,
         progress=progress,
@@ -341,6 +349,18 @@ def run_selfgravity(
             elastic_below if law == "constant" else 0.0,
             "1",
             "constant law: impacts below this many v_B are elastic",
+        ),
+        "contact_time_s": (
+            (),
+            contact_time_s,
+            "s",
+            "contact time of the TC model: impacts within it of a partner's last are elastic",
+        ),
+        "tc_elastic_fraction": (
+            (),
+            sim.diag[DIAG_TC_ELASTIC] / max(sim.diag[DIAG_IMPACTS], 1.0),
+            "1",
+            "fraction of impacts made elastic by the contact-time model",
         ),
         "radius_final": (("particle",), radius_by_id, "r", "particle radius"),
         "lambda_cr_m": ((), par["lambda_cr_m"], "m", "Toomre wavelength 4 pi^2 G sigma/Omega^2"),
