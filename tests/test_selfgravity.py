@@ -181,6 +181,26 @@ def test_cli_help_has_physical_options():
     assert "--omegaz" not in text and "--n " not in text
 
 
+def test_cli_hands_the_physical_options_to_the_run(tmp_path, monkeypatch):
+    """The command (ringsim.cli.selfgravity) passes its options through to run_selfgravity,
+    --contact-time in seconds included."""
+    from ringsim.cli import selfgravity as command
+
+    seen = {}
+
+    def capture(**kwargs):
+        seen.update(kwargs)
+        raise ValueError("stop here")
+
+    monkeypatch.setattr(command, "run_selfgravity", capture)
+    argv = ["selfgravity", "--rho", "300", "--contact-time", "0.25", "--rcut-lambda", "0.5"]
+    assert cli.main([*argv, "--law", "constant", "--out", str(tmp_path / "sg.nc")]) == 2
+    assert seen["rho"] == 300 and seen["contact_time_s"] == 0.25 and seen["law"] == "constant"
+    par = patch_parameters(300.0)
+    assert seen["rcut"] == pytest.approx(0.5 * par["lambda_cr_m"])
+    assert seen["checkpoint"] == f"{tmp_path / 'sg.nc'}.ckpt.npz"
+
+
 # ----------------------------------------------------------------- linear theory
 def _cold(c_sound2: float = 0.0):
     """Inviscid coefficients with pressure p = c^2 tau (Dp_Dtau = 1, isothermal)."""
