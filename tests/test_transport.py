@@ -387,11 +387,14 @@ def test_density_derivatives():
 # ---------------------------------------------------------------------------------
 # experiments (tiny runs: N = 300, a few orbits; seconds each)
 # ---------------------------------------------------------------------------------
-def _parse(module, argv):
+def _parse(argv):
+    """The arguments of ``ringsim COMMAND ...`` from the command's own module
+    (:mod:`ringsim.cli.COMMAND`) alone."""
     import argparse
+    import importlib
 
     parser = argparse.ArgumentParser()
-    module.register(parser.add_subparsers())
+    importlib.import_module(f"ringsim.cli.{argv[0]}").register(parser.add_subparsers())
     return parser.parse_args(argv)
 
 
@@ -406,9 +409,8 @@ def test_bulk_experiment(tmp_path):
 
     out = tmp_path / "bulk.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--aux-orbits", "4", "--out", str(out)],
+        + ["--aux-orbits", "4", "--out", str(out)]
     )
     assert args.velocity_amplitude == 2.0
     assert args.func(args) == 0
@@ -444,9 +446,8 @@ def test_bulk_experiment(tmp_path):
     steady.to_netcdf(tmp_path / "steady.nc")
     out2 = tmp_path / "bulk2.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--steady", str(tmp_path / "steady.nc"), "--out", str(out2)],
+        + ["--steady", str(tmp_path / "steady.nc"), "--out", str(out2)]
     )
     assert args.func(args) == 0
     ds2 = xr.open_dataset(out2)
@@ -462,7 +463,7 @@ def test_heat_experiment(tmp_path):
     from ringsim.experiments import heat
 
     out = tmp_path / "heat.nc"
-    args = _parse(heat, ["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
+    args = _parse(["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(out)])
     assert args.vc_amplitude == 0.2
     assert args.func(args) == 0
     ds = xr.open_dataset(out)
@@ -536,13 +537,11 @@ def test_velocity_scaling_scales_dispersion_keeps_zone_means():
 def test_tderiv_experiment(tmp_path):
     import xarray as xr
 
-    from ringsim.experiments import tderiv
-
     out = tmp_path / "tderiv.nc"
     argv = ["tderiv", *TINY[:6], "--tau", "1.0", "--omegaz", "3.6", "--progress", "0"]
     argv += ["--relax", "2", "--steady-orbits", "2", "--perturbations", "3"]
     argv += ["--cycle-orbits", "1", "--factors", "0.6", "1.4", "--out", str(out)]
-    args = _parse(tderiv, argv)
+    args = _parse(argv)
     assert args.func(args) == 0
     assert not (tmp_path / "tderiv.nc.ckpt.npz").exists()
     ds = xr.open_dataset(out)
@@ -564,8 +563,77 @@ def test_tderiv_experiment(tmp_path):
     np.testing.assert_array_equal(keep, tr.relaxation_samples(T, T_st, 0.05))
     assert keep[:, :, 0].all() and not keep[:, :, -1].any()
     with pytest.raises(ValueError, match="perturbations"):
-        cfg_args = _parse(tderiv, [*argv[:-2], "--perturbations", "1", "--out", str(out)])
-        tderiv._main(cfg_args)
+        cfg_args = _parse([*argv[:-2], "--perturbations", "1", "--out", str(out)])
+        cfg_args.func(cfg_args)
+
+
+def test_tderiv_fit_stores_the_lines_that_fig10_draws(tmp_path, monkeypatch):
+    """``ringsim tderiv-fit`` (the cheap stage before Fig. 10) stores the fitted lines: its
+    slopes and intercepts are a direct least-squares fit of its stored relaxation data
+    over its stored fitted intervals, the fit equals the run's, and Fig. 10 draws exactly
+    those points and lines (it fits nothing itself)."""
+    import importlib.util
+    import sys
+
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from ringsim.cli import main
+    from ringsim.experiments.tderiv import FIT_LINES
+
+    run, fit = tmp_path / "tderiv.nc", tmp_path / "fit.nc"
+    argv = ["tderiv", *TINY[:6], "--tau", "1.0", "--omegaz", "3.6", "--progress", "0"]
+    argv += ["--relax", "2", "--steady-orbits", "2", "--perturbations", "3"]
+    argv += ["--cycle-orbits", "1", "--factors", "0.6", "1.4", "--out", str(run)]
+    assert main(argv) == 0
+    # a run file written before the fitted lines were stored: the refit adds them
+    with xr.open_dataset(run) as ds:
+        old = ds.load().drop_vars(["fitted_relax", "p_intercept", "nu_intercept"])
+    old = old.drop_vars(["cooling_intercept"])
+    old.to_netcdf(tmp_path / "old.nc")
+    assert main(["tderiv-fit", str(tmp_path / "old.nc"), "--out", str(fit)]) == 0
+    ds, r = xr.open_dataset(fit), xr.open_dataset(run)
+    assert "loc_sums" not in ds and "interval" not in ds.dims  # no raw sums
+    T = ds["T_relax"].values
+    T_st, lower, upper = float(ds["T_st"]), float(ds["window_lower"]), float(ds["window_upper"])
+    rel = np.abs(T / T_st - 1)
+    fitted = ds["fitted_relax"].values.astype(bool)
+    expected = (rel > lower) & (rel < upper) & ds["eligible_relax"].values.astype(bool)
+    np.testing.assert_array_equal(fitted, expected)
+    assert int(ds["n_points"]) == fitted.sum() >= 3
+    for data, slope, intercept, *_ in FIT_LINES.values():
+        direct = fitting.linear_fit(T[fitted] - T_st, ds[data].values[fitted])
+        assert float(ds[slope]) == pytest.approx(direct["slope"], rel=1e-12)
+        assert float(ds[intercept]) == pytest.approx(direct["intercept"], rel=1e-12)
+    for name in ("Dp_DT", "Dnu_DT", "E_T", "Dp_DT_err", "dp_dT", "p_intercept", "fitted_relax"):
+        np.testing.assert_array_equal(ds[name].values, r[name].values)  # the run's own fit
+    assert "tderiv" in ds.attrs["config"] and ds.attrs["input_git_commits"]
+
+    # Fig. 10 of the fit file: the fitted points and the stored lines, nothing refitted
+    scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+    monkeypatch.syspath_prepend(str(scripts))
+    spec = importlib.util.spec_from_file_location("fig10_test", scripts / "fig10.py")
+    fig10 = importlib.util.module_from_spec(spec)
+    sys.modules["fig10_test"] = fig10
+    spec.loader.exec_module(fig10)
+    saved = []
+    original = Figure.savefig
+    monkeypatch.setattr(
+        Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
+    )
+    assert fig10.main(["--out", str(tmp_path / "fig10.png"), str(fit)]) == 0
+    with pytest.raises(SystemExit, match="tderiv-fit"):
+        fig10.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
+    axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$\Delta T")]
+    assert len(axes) == 3
+    dT = T - T_st
+    for ax, (data, slope, intercept, *_) in zip(axes, FIT_LINES.values(), strict=True):
+        points = ax.collections[1].get_offsets()  # the fitted intervals, coloured by f
+        np.testing.assert_array_equal(points[:, 0], dT[fitted])
+        np.testing.assert_array_equal(points[:, 1], ds[data].values[fitted])
+        (line,) = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == 50]
+        x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
+        np.testing.assert_allclose(y, float(ds[intercept]) + float(ds[slope]) * x, rtol=1e-12)
 
 
 def test_potential_energy_terms_of_the_heat_balance():
@@ -670,13 +738,10 @@ def test_fig07_plots_the_stored_fits(tmp_path, monkeypatch):
     import xarray as xr
     from matplotlib.figure import Figure
 
-    from ringsim.experiments import bulk
-
     out = tmp_path / "bulk.nc"
     args = _parse(
-        bulk,
         ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--aux-orbits", "4", "--out", str(out)],
+        + ["--aux-orbits", "4", "--out", str(out)]
     )
     assert args.func(args) == 0
     scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
