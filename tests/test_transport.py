@@ -107,6 +107,11 @@ def test_zeta_variables_name_the_estimate_plainly_and_read_old_files():
     assert tr.zeta_variables(old, "plain")["total"] == "zeta"
     with pytest.raises(ValueError, match="unknown zeta variant"):
         tr.zeta_variables(new, "diluted")
+    # the intercepts: offset_* (plain) in every bulk file, offset_*_smoothed of the estimate
+    assert tr.offset_variables("plain") == {"local": "offset_local", "nonlocal": "offset_nonlocal"}
+    assert tr.offset_variables()["nonlocal"] == "offset_nonlocal_smoothed"
+    with pytest.raises(ValueError, match="unknown zeta variant"):
+        tr.offset_variables("diluted")
 
 
 def test_periodic_derivative():
@@ -206,6 +211,13 @@ def test_fit_bulk_viscosity_recovers_zeta():
     assert fit["zeta_local"] == pytest.approx(2.0, rel=1e-10)
     assert fit["zeta_nonlocal"] == pytest.approx(4.5, rel=1e-10)
     assert fit["error_method"] == "jackknife"
+    # the same lines from the compression and p - p_c alone (what a refit of a run file has)
+    dp_l, dp_nl = p_l - pcl(tau), p_nl - pcnl(tau)
+    again = tr.fit_pressure_response(tau, fit["compression"], dp_l, dp_nl, groups=groups)
+    for key in ("zeta", "zeta_local_err", "offset_local", "offset_nonlocal", "n_points"):
+        assert again[key] == fit[key]
+    direct = fitting.linear_fit(-tau * fit["compression"], dp_nl)
+    assert again["offset_nonlocal"] == pytest.approx(direct["intercept"], rel=1e-12)
 
 
 # ---------------------------------------------------------------------------------
@@ -237,6 +249,11 @@ def test_fit_heat_conductivity_recovers_kappa():
         est, errs = np.array(est), np.array(errs)
         assert fit["error_method"] == ("ols" if n_blocks == 1 else "blocks")
         assert np.all(np.abs(est - truth) < 5 * errs)
+        # the fitted lines' intercepts: those of the fits to the mean profiles
+        x = -fit["tau"] * fit["dTdx"]
+        direct = fitting.linear_fit(x, fit["q_local"])
+        assert fit["offset_local"] == pytest.approx(direct["intercept"], rel=1e-12)
+        assert fit["kappa_local"] == pytest.approx(direct["slope"], rel=1e-12)
         ratio = errs.mean(0) / est.std(0)
         assert np.all((ratio > 0.75) & (ratio < 1.3)), (n_blocks, ratio)
 

@@ -26,7 +26,10 @@ __all__ = [
     "DEFAULT_ZETA_VARIANT",
     "ZETA_VARIANTS",
     "zeta_variables",
+    "offset_variables",
     "steady_pressure_relation",
+    "bulk_compression",
+    "fit_pressure_response",
     "fit_bulk_viscosity",
     "fit_heat_conductivity",
     "energy_balance",
@@ -71,6 +74,20 @@ def zeta_variables(variables, variant: str = DEFAULT_ZETA_VARIANT) -> dict[str, 
     return {
         c: f"zeta{'' if c == 'total' else '_' + c}{suffix}" for c in ("total", "local", "nonlocal")
     }
+
+
+def offset_variables(variant: str = DEFAULT_ZETA_VARIANT) -> dict[str, str]:
+    """Names of the local/nonlocal fitted constants of the bulk-viscosity fit ``variant``.
+
+    The intercepts of p - p_c = offset - tau zeta Delta: ``offset_local``,
+    ``offset_nonlocal`` of the plain fit (in every bulk run file) and
+    ``offset_local_smoothed``, ``offset_nonlocal_smoothed`` of the smoothed one (in the
+    fit files of ``ringsim bulk-fit`` and in the run files of this version).
+    """
+    if variant not in ZETA_VARIANTS:
+        raise ValueError(f"unknown zeta variant {variant!r}; use one of {sorted(ZETA_VARIANTS)}")
+    suffix = "_smoothed" if variant == "smoothed" else ""
+    return {c: f"offset_{c}{suffix}" for c in ("local", "nonlocal")}
 
 
 def steady_pressure_relation(
@@ -153,25 +170,68 @@ def fit_bulk_viscosity(
 
     Returns
     -------
-    dict with ``zeta``, ``zeta_local``, ``zeta_nonlocal`` and their ``_err``
-    [r^2 Omega], the offsets ``offset_local``/``offset_nonlocal`` [(r Omega)^2],
-    ``n_points``, ``error_method``, and the arrays ``compression`` (Delta [Omega]),
+    dict with the fit of :func:`fit_pressure_response` (``zeta``, ``zeta_local``,
+    ``zeta_nonlocal`` and their ``_err`` [r^2 Omega], the offsets
+    ``offset_local``/``offset_nonlocal`` [(r Omega)^2], ``n_points``, ``error_method``)
+    and the arrays ``compression`` (Delta [Omega]),
     ``dp_local``, ``dp_nonlocal`` (p - p_c) used in the fit.
     """
     tau = np.asarray(tau, dtype=float)
+    delta = bulk_compression(du_x, dx, smooth_modes)
+    dp_l = np.asarray(p_local) - p_c_local(tau)
+    dp_nl = np.asarray(p_nonlocal) - p_c_nonlocal(tau)
+    out = fit_pressure_response(tau, delta, dp_l, dp_nl, intercept=intercept, groups=groups)
+    out["compression"] = delta
+    out["dp_local"] = dp_l
+    out["dp_nonlocal"] = dp_nl
+    return out
+
+
+def bulk_compression(du_x: np.ndarray, dx: float, smooth_modes: int | None = None) -> np.ndarray:
+    """Compression Delta = d_x du_x [Omega] of zone mean radial velocities (docs §5.2).
+
+    Periodic centred differences along the last (zone) axis of ``du_x`` [r Omega], zone
+    width ``dx`` [r]; with ``smooth_modes``, of du_x low-passed to the harmonics
+    |m| <= smooth_modes (:func:`ringsim.reduce.lowpass_profile`). Rows are independent.
+    """
     du_x = np.asarray(du_x, dtype=float)
     if smooth_modes is not None:
         du_x = lowpass_profile(du_x, smooth_modes)
-    delta = periodic_derivative(du_x, dx)
-    dp_l = np.asarray(p_local) - p_c_local(tau)
-    dp_nl = np.asarray(p_nonlocal) - p_c_nonlocal(tau)
-    xfit = -tau * delta
+    return periodic_derivative(du_x, dx)
+
+
+def fit_pressure_response(
+    tau: np.ndarray,
+    compression: np.ndarray,
+    dp_local: np.ndarray,
+    dp_nonlocal: np.ndarray,
+    intercept: bool = True,
+    groups: np.ndarray | None = None,
+) -> dict[str, float]:
+    """The least-squares lines p - p_c = offset - tau zeta Delta of the bulk viscosity.
+
+    :func:`ringsim.fitting.linear_fit` of ``dp_local + dp_nonlocal``, ``dp_local`` and
+    ``dp_nonlocal`` (p - p_c(tau) [(r Omega)^2]) against the regressor ``-tau *
+    compression`` (Delta [Omega]), all of one shape (n_intervals, n_zones); non-finite
+    points are left out. ``intercept`` and ``groups`` as in
+    :func:`fit_bulk_viscosity` (which fits through this).
+
+    Returns
+    -------
+    dict with ``zeta``, ``zeta_local``, ``zeta_nonlocal`` and their ``_err``
+    [r^2 Omega] (the slopes), ``offset_local``, ``offset_nonlocal`` [(r Omega)^2] (the
+    intercepts), ``n_points`` and ``error_method``.
+    """
+    tau = np.asarray(tau, dtype=float)
+    xfit = -tau * np.asarray(compression, dtype=float)
+    dp_l = np.asarray(dp_local, dtype=float)
+    dp_nl = np.asarray(dp_nonlocal, dtype=float)
     if groups is not None:
         groups = np.asarray(groups)
         if groups.ndim == 1 and tau.ndim == 2:
             groups = groups[:, None]
         groups = np.broadcast_to(groups, tau.shape)
-    out: dict[str, float | np.ndarray] = {}
+    out: dict[str, float] = {}
     for name, y in (("", dp_l + dp_nl), ("_local", dp_l), ("_nonlocal", dp_nl)):
         fit = linear_fit(xfit, y, intercept=intercept, groups=groups)
         out[f"zeta{name}"] = fit["slope"]
@@ -180,9 +240,6 @@ def fit_bulk_viscosity(
             out[f"offset{name}"] = fit["intercept"]
         out["n_points"] = fit["n"]
         out["error_method"] = fit["error_method"]
-    out["compression"] = delta
-    out["dp_local"] = dp_l
-    out["dp_nonlocal"] = dp_nl
     return out
 
 
@@ -267,8 +324,9 @@ def fit_heat_conductivity(
     Returns
     -------
     dict with ``kappa``, ``kappa_local``, ``kappa_nonlocal`` and their ``_err``
-    [r^2 Omega], ``error_method``, and arrays ``dTdx`` [r Omega^2], ``tau``, ``T``,
-    ``q_local``, ``q_nonlocal`` (mean profiles).
+    [r^2 Omega], ``offset_local``, ``offset_nonlocal`` [(r Omega)^3] (the intercepts of
+    the fits to the mean profiles: uniform flux offsets), ``error_method``, and arrays
+    ``dTdx`` [r Omega^2], ``tau``, ``T``, ``q_local``, ``q_nonlocal`` (mean profiles).
     """
     arrays = [np.asarray(a, dtype=float) for a in (tau, T, q_local, q_nonlocal)]
     blocks = arrays[0].ndim == 2
@@ -283,6 +341,8 @@ def fit_heat_conductivity(
     ):
         fit = linear_fit(-tau_m * dTdx, qm, intercept=intercept)
         out[f"kappa{name}"] = fit["slope"]
+        if name:
+            out[f"offset{name}"] = fit["intercept"]
         if blocks and arrays[0].shape[0] >= 2:
             per = [
                 linear_fit(-arrays[0][b] * periodic_derivative(arrays[1][b], dx), qi[b], intercept)[

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import sys
@@ -310,6 +311,47 @@ def raw_dataset(sim: Simulation) -> xr.Dataset:
         "loss per unit mass, R_a dE^s_2, eps",
     }
     ds["samples"].attrs = {"units": "1", "long_name": "frame-end samples in the interval"}
+    return ds
+
+
+#: the raw sums of a run file (:func:`raw_dataset`), which a refit leaves out
+RAW_VARIABLES = ("loc_sums", "coll_sums", "samples")
+
+
+def refit_dataset(
+    run: xr.Dataset,
+    experiment: str,
+    fit: xr.Dataset,
+    source: str = "",
+    drop_dims: tuple[str, ...] = ("loc_column", "coll_column"),
+) -> xr.Dataset:
+    """A run file with its fit recomputed: the cheap stages ``ringsim bulk-fit``,
+    ``heat-fit`` and ``tderiv-fit`` (each experiment's ``refit_run``).
+
+    The run's variables without its raw sums (:data:`RAW_VARIABLES`) and without the
+    dimensions ``drop_dims`` (and what uses them), updated with ``fit`` (the
+    experiment's fit variables, recomputed from the run's stored data). The attributes
+    are the run's with this refit's provenance: ``config`` records the ``experiment``,
+    ``fitted_from`` (``source``, the run file's name) and ``run_config`` (the run's own
+    configuration); ``input_git_commits`` names the run's commit.
+    """
+    try:
+        config = json.loads(run.attrs.get("config", "{}"))
+    except ValueError:
+        config = {}
+    ds = run.drop_vars([v for v in RAW_VARIABLES if v in run.variables])
+    ds = ds.drop_dims([d for d in drop_dims if d in ds.dims])
+    ds.update(fit)
+    ds.attrs = dict(run.attrs)
+    ds.attrs.update(
+        provenance(
+            {"experiment": experiment, "fitted_from": source, "run_config": config},
+            int(run["seed"]),
+        )
+    )
+    ds.attrs["input_git_commits"] = str(
+        run.attrs.get("input_git_commits") or run.attrs.get("git_commit", "unknown")
+    )
     return ds
 
 

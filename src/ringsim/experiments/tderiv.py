@@ -34,7 +34,6 @@ what suppresses it.
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -47,10 +46,10 @@ from ringsim.experiments.common import (
     add_variables,
     orbits_to_intervals,
     raw_dataset,
+    refit_dataset,
     run_attributes,
     run_diagnostics,
 )
-from ringsim.io import provenance
 from ringsim.reduce import box_values
 from ringsim.transport import fit_temperature_derivatives, fitted_samples, relaxation_samples
 
@@ -349,7 +348,8 @@ def refit_run(run: xr.Dataset, source: str = "") -> xr.Dataset:
     The run's variables without its raw sums (dims :data:`RAW_DIMS`), with the fit of
     :func:`fit_variables` (for a run written before the fitted lines and ``fitted_relax``
     were stored, these are added; the rest is recomputed to the same values). The
-    attributes are the run's with this refit's provenance; ``input_git_commits`` names the
+    attributes are the run's with this refit's provenance
+    (:func:`ringsim.experiments.common.refit_dataset`); ``input_git_commits`` names the
     run's commit.
 
     Parameters
@@ -361,19 +361,4 @@ def refit_run(run: xr.Dataset, source: str = "") -> xr.Dataset:
     """
     if "T_relax" not in run or "window_lower" not in run:
         raise ValueError(f"{source or 'the file'} is not a `ringsim tderiv` run file")
-    try:
-        config = json.loads(run.attrs.get("config", "{}"))
-    except ValueError:
-        config = {}
-    ds = run.drop_dims([d for d in RAW_DIMS if d in run.dims])
-    ds.update(fit_variables(run))
-    ds.attrs = dict(run.attrs)
-    ds.attrs.update(
-        provenance(
-            {"experiment": "tderiv", "fitted_from": source, "run_config": config}, int(run["seed"])
-        )
-    )
-    ds.attrs["input_git_commits"] = str(
-        run.attrs.get("input_git_commits") or run.attrs.get("git_commit", "unknown")
-    )
-    return ds
+    return refit_dataset(run, "tderiv", fit_variables(run), source, drop_dims=RAW_DIMS)
