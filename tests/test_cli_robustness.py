@@ -21,7 +21,7 @@ from ringsim.io import OutputLock
 
 TINY = ["--omegaz", "3.6", "--tau", "0.5", "--n", "200", "--relax", "1", "--progress", "0"]
 SUBCOMMANDS = ["steady", "measure", "bulk", "heat", "tderiv", "overstability", "onset"]
-SUBCOMMANDS += ["tderiv-fit", "combine", "stability"]
+SUBCOMMANDS += ["bulk-fit", "heat-fit", "tderiv-fit", "combine", "stability"]
 
 
 @pytest.fixture

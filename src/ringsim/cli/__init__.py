@@ -4,11 +4,11 @@ Every subcommand is a module with ``register(subparsers)``, which adds its parse
 ``func`` on the parser defaults; ``func(args)`` returns the process exit code. The
 commands live in this package, one module each, a parser and a thin handler over a
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
-options in :mod:`ringsim.cli.simulation`), ``measure``, ``tderiv-fit``, ``onset``,
-``combine``, ``stability`` and ``check-config``; only ``forces`` is registered elsewhere,
-by :mod:`ringsim.gravity.cli` (beside the solver it exposes). A subcommand module that
-fails to import is an error (a broken installation), never a command silently missing
-from ``--help``. Every subcommand's help shows each default once, from the parser
+options in :mod:`ringsim.cli.simulation`), ``measure``, the refits ``bulk-fit``,
+``heat-fit`` and ``tderiv-fit``, ``onset``, ``combine``, ``stability`` and
+``check-config``; only ``forces`` is registered elsewhere, by :mod:`ringsim.gravity.cli`
+(beside the solver it exposes). A subcommand module that fails to import is an error (a
+broken installation), never a command silently missing from ``--help``. Every subcommand's help shows each default once, from the parser
 (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
@@ -24,7 +24,9 @@ SUBCOMMAND_MODULES = (
     "ringsim.cli.steady",
     "ringsim.cli.measure",
     "ringsim.cli.bulk",
+    "ringsim.cli.bulk_fit",
     "ringsim.cli.heat",
+    "ringsim.cli.heat_fit",
     "ringsim.cli.tderiv",
     "ringsim.cli.tderiv_fit",
     "ringsim.cli.overstability",

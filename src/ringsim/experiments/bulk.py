@@ -18,6 +18,10 @@ points are correlated).  The estimate, ``zeta``, ``zeta_local`` and ``zeta_nonlo
 fits with du_x low-passed to the lowest harmonics; ``zeta*_plain`` fit the zone values
 as they are, which in small boxes (few particles per zone) the noise of the zone means
 dilutes (:func:`ringsim.transport.zeta_variables` names both, for old files too).
+Both fits are stored as lines, slopes and intercepts (``offset_local``,
+``offset_nonlocal`` of the plain fit, ``offset_*_smoothed`` of the smoothed one), with
+the compressions they fit (:func:`fit_variables`); ``ringsim bulk-fit``
+(:func:`refit_run`) recomputes them from an existing run file, Fig. 7's input.
 """
 
 from __future__ import annotations
@@ -32,12 +36,20 @@ from ringsim.experiments.common import (
     add_variables,
     orbits_to_intervals,
     raw_dataset,
+    refit_dataset,
     run_attributes,
     run_diagnostics,
 )
 from ringsim.io import read_netcdf
 from ringsim.reduce import zone_profiles
-from ringsim.transport import fit_bulk_viscosity, steady_pressure_relation
+from ringsim.transport import (
+    ZETA_VARIANTS,
+    bulk_compression,
+    fit_pressure_response,
+    offset_variables,
+    steady_pressure_relation,
+    zeta_variables,
+)
 
 DEFAULT_AMPLITUDE = 2.0
 DEFAULT_KICK_EVERY = 5.0
@@ -200,57 +212,12 @@ def run_bulk(
     sel = slice(n_relax, total)
     kick_index = np.full(total, -1, dtype=np.int64)
     kick_index[sel] = (np.arange(n_avg)) // n_kick
-
-    def fit(**options):
-        return fit_bulk_viscosity(
-            prof["tau"][sel],
-            prof["p_local"][sel],
-            prof["p_nonlocal"][sel],
-            prof["du_x"][sel],
-            dx,
-            pcl,
-            pcnl,
-            groups=kick_index[sel],
-            **options,
-        )
-
-    plain = fit()
+    relaxation = np.full((n_relax, cfg.n_zones), np.nan)
 
     raw = raw_dataset(sim)
     config = {"run": cfg.to_dict(), **settings, "steady_source": steady_source}
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw
-    smoothed = fit(smooth_modes=SMOOTH_MODES)
-    units = "r^2 Omega"
-    low_passed = f"du_x low-passed to harmonics <= {SMOOTH_MODES}"
-    for name in ("zeta", "zeta_local", "zeta_nonlocal"):
-        what = name.replace("zeta", "kinematic bulk viscosity").replace("_", " ")
-        ds[f"{name}_plain"] = (
-            (),
-            plain[name],
-            {"units": units, "long_name": f"{what}, plain fit (diluted by zone noise)"},
-        )
-        ds[f"{name}_plain_err"] = (
-            (),
-            plain[f"{name}_err"],
-            {"units": units, "long_name": f"standard error of {name}_plain"},
-        )
-    add_fit_results(
-        ds,
-        smoothed,
-        {
-            "zeta": (units, f"kinematic bulk viscosity ({low_passed})"),
-            "zeta_local": (units, f"local kinematic bulk viscosity ({low_passed})"),
-            "zeta_nonlocal": (units, f"nonlocal kinematic bulk viscosity ({low_passed})"),
-        },
-    )
-    ds["smooth_modes"] = ((), SMOOTH_MODES, {"units": "1", "long_name": "harmonics kept in zeta*"})
-    for name in ("offset_local", "offset_nonlocal"):
-        ds[name] = (
-            (),
-            plain[name],
-            {"units": "(r Omega)^2", "long_name": f"fitted constant of p - p_c ({name[7:]})"},
-        )
     zone_vars = {
         "tau_zone": (prof["tau"], "1", "zone optical depth"),
         "T_zone": (prof["T"], "(r Omega)^2", "zone temperature (zone's own mean velocity)"),
@@ -259,14 +226,9 @@ def run_bulk(
         "du_x_zone": (prof["du_x"], "r Omega", "zone mean radial velocity"),
         "du_y_zone": (prof["du_y"], "r Omega", "zone mean azimuthal velocity minus shear"),
         "compression": (
-            np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), plain["compression"]]),
+            np.concatenate([relaxation, bulk_compression(prof["du_x"][sel], dx)]),
             "Omega",
             "compression d du_x / dx (periodic centred differences)",
-        ),
-        "compression_smoothed": (
-            np.concatenate([np.full((n_relax, cfg.n_zones), np.nan), smoothed["compression"]]),
-            "Omega",
-            f"compression of the estimate zeta*: du_x low-passed to harmonics <= {SMOOTH_MODES}",
         ),
         "p_c_local_zone": (pcl(prof["tau"]), "(r Omega)^2", "steady p_local at zone tau"),
         "p_c_nonlocal_zone": (pcnl(prof["tau"]), "(r Omega)^2", "steady p_nonlocal at zone tau"),
@@ -292,7 +254,6 @@ def run_bulk(
         "amplitude": (amplitude, "r Omega", "A_v of the kicks dv_x = A_v cos(2 pi x / L_x)"),
         "kick_every": (kick_every, "orbit", "orbits between kicks"),
         "n_kicks": (int(kick_index.max()) + 1, "1", "number of kicks"),
-        "n_points": (plain["n_points"], "1", "zone-interval points in the fit"),
         "T_mean": (
             float(np.nanmean(prof["T"][sel])),
             "(r Omega)^2",
@@ -301,4 +262,103 @@ def run_bulk(
         **run_diagnostics(sim),
     }
     add_variables(ds, scalars)
+    ds.update(fit_variables(ds))
     return ds, runner
+
+
+def fit_variables(ds: xr.Dataset) -> xr.Dataset:
+    """The bulk-viscosity fits of a bulk dataset's zone data, as variables.
+
+    Both variants of :data:`ringsim.transport.ZETA_VARIANTS`, each the least-squares lines
+    p - p_c = offset - tau zeta Delta (:func:`ringsim.transport.fit_pressure_response`)
+    over the zones of the intervals after the relaxation (``kick_index`` >= 0; jackknife
+    groups = the kick cycle), with p - p_c = ``p_*_zone`` - ``p_c_*_zone``, tau =
+    ``tau_zone`` and Delta the variant's compression: ``compression`` for the plain
+    fit; for the smoothed one ``compression_smoothed``, or,
+    for a file written before it was stored, the same compression rebuilt from
+    ``du_x_zone`` (low-passed to ``smooth_modes``, default :data:`SMOOTH_MODES`,
+    harmonics). The run (:func:`run_bulk`) and its refit (:func:`refit_run`) store the
+    same.
+
+    Returns
+    -------
+    xarray.Dataset
+        The slopes with their ``_err`` under the file's own names
+        (:func:`ringsim.transport.zeta_variables`: ``zeta*`` the smoothed fit,
+        ``zeta*_plain`` the plain one; an old file's names are kept), the intercepts
+        (:func:`ringsim.transport.offset_variables`: ``offset_local``,
+        ``offset_nonlocal`` of the plain fit, ``offset_*_smoothed`` of the smoothed one),
+        ``n_points``, ``smooth_modes`` and ``compression_smoothed``.
+    """
+    kick = ds["kick_index"].values
+    sel = kick >= 0
+    modes = int(ds["smooth_modes"]) if "smooth_modes" in ds else SMOOTH_MODES
+    low_passed = f"du_x low-passed to harmonics <= {modes}"
+    if "compression_smoothed" in ds:
+        smoothed = ds["compression_smoothed"].values.astype(float)
+    else:
+        dx = float(ds.attrs["lx"]) / ds.sizes["zone"]
+        smoothed = np.full(ds["compression"].shape, np.nan)
+        smoothed[sel] = bulk_compression(ds["du_x_zone"].values[sel], dx, modes)
+    compression = {"plain": ds["compression"].values.astype(float), "smoothed": smoothed}
+    tau = ds["tau_zone"].values[sel].astype(float)
+    dp = {
+        c: (ds[f"p_{c}_zone"].values - ds[f"p_c_{c}_zone"].values)[sel].astype(float)
+        for c in ("local", "nonlocal")
+    }
+    fits = {
+        variant: fit_pressure_response(
+            tau, compression[variant][sel], dp["local"], dp["nonlocal"], groups=kick[sel]
+        )
+        for variant in ZETA_VARIANTS
+    }
+    what = {"smoothed": f" ({low_passed})", "plain": ", plain fit (diluted by zone noise)"}
+    out = xr.Dataset()
+    for variant, fit in fits.items():
+        for comp, name in zeta_variables(ds, variant).items():
+            key = "zeta" if comp == "total" else f"zeta_{comp}"
+            long_name = "kinematic bulk viscosity" + what[variant]
+            if comp != "total":
+                long_name = f"{comp} {long_name}"
+            values = {name: fit[key], f"{name}_err": fit[f"{key}_err"]}
+            values["error_method"] = fit["error_method"]
+            add_fit_results(out, values, {name: ("r^2 Omega", long_name)})
+        for comp, name in offset_variables(variant).items():
+            long_name = f"fitted constant of p - p_c ({comp}), {variant} fit"
+            out[name] = (
+                (),
+                fit[f"offset_{comp}"],
+                {"units": "(r Omega)^2", "long_name": long_name},
+            )
+    out["n_points"] = (
+        (),
+        fits["plain"]["n_points"],
+        {"units": "1", "long_name": "zone-interval points in the fit"},
+    )
+    out["smooth_modes"] = ((), modes, {"units": "1", "long_name": "harmonics kept in zeta*"})
+    out["compression_smoothed"] = (
+        ("interval", "zone"),
+        smoothed,
+        {"units": "Omega", "long_name": f"compression of the estimate zeta*: {low_passed}"},
+    )
+    return out
+
+
+def refit_run(run: xr.Dataset, source: str = "") -> xr.Dataset:
+    """A ``ringsim bulk`` run file's fits, recomputed from its zone data.
+
+    The run's variables without its raw sums, with the fits of :func:`fit_variables`
+    (for a run written before the smoothed fit's intercepts and compression were stored,
+    these are added; the rest is recomputed to the same values); provenance as
+    :func:`ringsim.experiments.common.refit_dataset`.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        A bulk run file (``compression``, ``p_local_zone`` and the other zone data).
+    source : str
+        The run file's name, recorded as ``fitted_from``.
+    """
+    if "compression" not in run or "p_c_local_zone" not in run or "kick_index" not in run:
+        raise ValueError(f"{source or 'the file'} is not a `ringsim bulk` run file")
+    return refit_dataset(run, "bulk", fit_variables(run), source)

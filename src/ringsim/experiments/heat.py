@@ -20,6 +20,9 @@ available: the restitution kernels have no position-dependent constant law.
 
 from __future__ import annotations
 
+import json
+import warnings
+
 import numpy as np
 import xarray as xr
 
@@ -30,6 +33,7 @@ from ringsim.experiments.common import (
     add_variables,
     orbits_to_intervals,
     raw_dataset,
+    refit_dataset,
     run_attributes,
     run_diagnostics,
 )
@@ -131,38 +135,23 @@ def run_heat(
     mean = time_averaged_profiles(*args, start=n_relax, tau_box=sim.tau)
     blocks = time_averaged_profiles(*args, start=n_relax, block_intervals=n_block, tau_box=sim.tau)
     dx = sim.lx / cfg.n_zones
-    # the quoted values come from the whole window (ratios of sums), errors from blocks
-    fit, whole = (
-        fit_heat_conductivity(
-            prof["tau"],
-            prof["T"],
-            prof["q_local"],
-            prof["q_nonlocal"],
-            dx,
-            du_y=prof["du_y"],
-            pxy=prof["pxy"],
-            gamma=prof["gamma"],
-        )
-        for prof in (blocks, mean)
+    # the energy balance of the whole window's profiles with its kappa (the fit that
+    # fit_variables stores)
+    whole = fit_heat_conductivity(
+        mean["tau"],
+        mean["T"],
+        mean["q_local"],
+        mean["q_nonlocal"],
+        dx,
+        du_y=mean["du_y"],
+        pxy=mean["pxy"],
+        gamma=mean["gamma"],
     )
 
     raw = raw_dataset(sim)
     config = {"run": cfg.to_dict(), **settings, "block_orbits": block_orbits}
     raw.attrs = run_attributes(sim, cfg.seed, config)
     ds = raw
-    # values from the whole window (ratios of sums), errors from the blocks
-    units = "r^2 Omega"
-    names = ("kappa", "kappa_local", "kappa_nonlocal")
-    quoted = {**{n: whole[n] for n in names}, **{f"{n}_err": fit[f"{n}_err"] for n in names}}
-    add_fit_results(
-        ds,
-        {**quoted, "error_method": fit["error_method"]},
-        {
-            "kappa": (units, "kinematic heat conductivity"),
-            "kappa_local": (units, "local kinematic heat conductivity"),
-            "kappa_nonlocal": (units, "nonlocal kinematic heat conductivity"),
-        },
-    )
     window = np.array(sim.loc)[n_relax:].sum(axis=0)
     pot = potential_energy_terms(window, mean["tau"], cfg.box.omegaz, dx)
     net1 = first_harmonic(whole["balance_gain"] - mean["gamma"])
@@ -223,18 +212,8 @@ def run_heat(
     }
     add_variables(ds, zone_vars, ("zone",))
     # the zone profiles per error block, as the example figures (Figs. 8, 9) plot them
-    for key, units in BLOCK_PROFILES.items():
-        ds[f"{key}_zone_blocks"] = (
-            ("block", "zone"),
-            blocks[key],
-            {"units": units, "long_name": f"zone profile {key} per error block"},
-        )
-    ds["dTdx_zone_blocks"] = (
-        ("block", "zone"),
-        periodic_derivative(blocks["T"], dx),
-        {"units": "r Omega^2", "long_name": "d_x T per error block (periodic centred)"},
-    )
-    ds = ds.assign_coords(block=np.arange(blocks["T"].shape[0]))
+    blocks["dTdx"] = periodic_derivative(blocks["T"], dx)
+    ds = ds.merge(block_variables(blocks))
     scalars = {
         "balance_closure": (
             closure,
@@ -257,4 +236,137 @@ def run_heat(
         **run_diagnostics(sim),
     }
     add_variables(ds, scalars)
+    ds.update(fit_variables(ds))
     return ds, runner
+
+
+def block_variables(blocks: dict[str, np.ndarray]) -> xr.Dataset:
+    """The per-block zone profiles ``<name>_zone_blocks`` (dims block, zone) of
+    :data:`BLOCK_PROFILES` and ``dTdx`` from ``blocks`` (arrays (n_blocks, n_zones))."""
+    units = {**BLOCK_PROFILES, "dTdx": "r Omega^2"}
+    out = xr.Dataset(coords={"block": np.arange(blocks["T"].shape[0])})
+    for key, unit in units.items():
+        long_name = f"zone profile {key} per error block"
+        if key == "dTdx":
+            long_name = "d_x T per error block (periodic centred)"
+        out[f"{key}_zone_blocks"] = (
+            ("block", "zone"),
+            np.asarray(blocks[key], dtype=float),
+            {"units": unit, "long_name": long_name},
+        )
+    return out
+
+
+def block_profiles(ds: xr.Dataset) -> dict[str, np.ndarray]:
+    """The zone profiles of a heat dataset per error block (arrays (n_blocks, n_zones)).
+
+    The :data:`BLOCK_PROFILES` and ``dTdx``: stored as ``<name>_zone_blocks`` by
+    :func:`run_heat`; for files written before, the same reduction of the raw sums
+    (:func:`ringsim.reduce.time_averaged_profiles` over blocks of ``block_orbits`` after
+    the relaxation, from the run's configuration). ValueError when the file has neither.
+    """
+    names = (*BLOCK_PROFILES, "dTdx")
+    if all(f"{key}_zone_blocks" in ds for key in names):
+        return {key: ds[f"{key}_zone_blocks"].values.astype(float) for key in names}
+    try:
+        cfg = json.loads(str(ds.attrs.get("config", "{}")))
+    except ValueError:
+        cfg = {}
+    ipo = cfg.get("run", {}).get("intervals_per_orbit")
+    if "loc_sums" not in ds or "coll_sums" not in ds or not ipo or "relax" not in cfg:
+        raise ValueError("no block profiles: neither <name>_zone_blocks nor the raw sums")
+    lx, ly = float(ds.attrs["lx"]), float(ds.attrs["ly"])
+    prof = time_averaged_profiles(
+        ds["loc_sums"].values,
+        ds["coll_sums"].values,
+        ds["samples"].values,
+        int(ds["n"]),
+        lx,
+        ly,
+        TWO_PI / ipo,
+        start=int(round(float(cfg["relax"]) * ipo)),
+        block_intervals=int(round(float(cfg.get("block_orbits", DEFAULT_BLOCK_ORBITS)) * ipo)),
+        tau_box=float(ds["tau"]),
+    )
+    if "T_zone_blocks" in ds and ds["T_zone_blocks"].shape == prof["T"].shape:
+        if not np.allclose(ds["T_zone_blocks"].values, prof["T"], rtol=1e-8):
+            warnings.warn("recomputed block temperatures differ from T_zone_blocks", stacklevel=2)
+    prof["dTdx"] = periodic_derivative(prof["T"], lx / prof["T"].shape[-1])
+    return {key: prof[key] for key in names}
+
+
+def fit_variables(ds: xr.Dataset) -> xr.Dataset:
+    """The heat-conductivity fits of a heat dataset's zone profiles, as variables.
+
+    :func:`ringsim.transport.fit_heat_conductivity` of the time-averaged ``tau_zone``,
+    ``T_zone``, ``q_local_zone``, ``q_nonlocal_zone`` (the quoted values and the fitted
+    lines), with the errors of the same fits made on the error blocks
+    (:func:`block_profiles`). The run (:func:`run_heat`) and its refit
+    (:func:`refit_run`) store the same.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``kappa``, ``kappa_local``, ``kappa_nonlocal`` with ``_err`` (the slopes) and
+        ``offset_local``, ``offset_nonlocal`` (the intercepts: q_local and q_nonlocal
+        of the fitted lines at tau d_x T = 0, uniform flux offsets).
+    """
+    dx = float(ds.attrs["lx"]) / ds.sizes["zone"]
+    whole = fit_heat_conductivity(
+        *(ds[f"{key}_zone"].values.astype(float) for key in ("tau", "T", "q_local", "q_nonlocal")),
+        dx,
+    )
+    blocks = block_profiles(ds)
+    per_block = fit_heat_conductivity(
+        *(blocks[key] for key in ("tau", "T", "q_local", "q_nonlocal")), dx
+    )
+    # values from the whole window (ratios of sums), errors from the blocks
+    units = "r^2 Omega"
+    names = ("kappa", "kappa_local", "kappa_nonlocal")
+    quoted = {n: whole[n] for n in names}
+    quoted.update({f"{n}_err": per_block[f"{n}_err"] for n in names})
+    out = xr.Dataset()
+    add_fit_results(
+        out,
+        {**quoted, "error_method": per_block["error_method"]},
+        {
+            "kappa": (units, "kinematic heat conductivity"),
+            "kappa_local": (units, "local kinematic heat conductivity"),
+            "kappa_nonlocal": (units, "nonlocal kinematic heat conductivity"),
+        },
+    )
+    for comp in ("local", "nonlocal"):
+        out[f"offset_{comp}"] = (
+            (),
+            whole[f"offset_{comp}"],
+            {
+                "units": "(r Omega)^3",
+                "long_name": f"fitted uniform offset of q_{comp} (intercept of kappa_{comp})",
+            },
+        )
+    return out
+
+
+def refit_run(run: xr.Dataset, source: str = "") -> xr.Dataset:
+    """A ``ringsim heat`` run file's fits, recomputed from its zone profiles.
+
+    The run's variables without its raw sums, with the fits of :func:`fit_variables`
+    (for a run written before the intercepts were stored, these are added; the rest is
+    recomputed to the same values) and, for a run written before they were stored, the
+    per-block profiles (:func:`block_profiles`, :func:`block_variables`); provenance as
+    :func:`ringsim.experiments.common.refit_dataset`.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        A heat run file (``q_local_zone`` and the other time-averaged zone profiles).
+    source : str
+        The run file's name, recorded as ``fitted_from``.
+    """
+    if "q_local_zone" not in run or "T_zone" not in run or "dTdx_zone" not in run:
+        raise ValueError(f"{source or 'the file'} is not a `ringsim heat` run file")
+    fit = fit_variables(run)
+    blocks = block_variables(block_profiles(run))
+    missing = [v for v in blocks.data_vars if v not in run]
+    fit = fit.merge(blocks[missing]) if missing else fit
+    return refit_dataset(run, "heat", fit, source)
