@@ -50,8 +50,9 @@ PRODUCT_RULES = [
     "betacr",
 ]
 #: rules rerun with the products (not targets: they have wildcards) that make their inputs
-#: from results only: Fig. 10's input, the example tderiv run's fit
-INPUT_RULES = ["tderiv_fit"]
+#: from results only: the inputs of Figs. 7, 8 and 10, the example bulk, heat and tderiv
+#: runs' fits
+INPUT_RULES = ["transport_fit"]
 #: the text products (compared line by line)
 TEXT_SUFFIXES = (".csv", ".md", ".tex")
 #: provenance lines of the text products (commits, times, input lists)

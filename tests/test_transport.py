@@ -3,6 +3,7 @@ answers, and the zone profiles of a real tiny run against the box quantities."""
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -746,42 +747,129 @@ def test_heat_balance_closes_in_a_dense_confined_layer():
     assert float(ds["kappa_nonlocal"]) > 0.9 * float(ds["kappa"])
 
 
-def test_fig07_plots_the_stored_fits(tmp_path, monkeypatch):
-    """Fig. 7 of a (tiny) bulk run: the solid fit lines have the slope of the plain fit
-    and the dashed ones that of the estimate zeta*, both as stored in the run file."""
+def _load_figure(name: str, monkeypatch):
+    """workflow/scripts/NAME.py as a module, and the list that collects its saved figures."""
     import importlib.util
     import sys
 
-    import xarray as xr
     from matplotlib.figure import Figure
 
-    out = tmp_path / "bulk.nc"
-    args = _parse(
-        ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
-        + ["--aux-orbits", "4", "--out", str(out)]
-    )
-    assert args.func(args) == 0
     scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
     monkeypatch.syspath_prepend(str(scripts))
-    spec = importlib.util.spec_from_file_location("fig07_test", scripts / "fig07.py")
-    fig07 = importlib.util.module_from_spec(spec)
-    sys.modules["fig07_test"] = fig07
-    spec.loader.exec_module(fig07)
+    spec = importlib.util.spec_from_file_location(f"{name}_test", scripts / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[f"{name}_test"] = module
+    spec.loader.exec_module(module)
     saved = []
     original = Figure.savefig
     monkeypatch.setattr(
         Figure, "savefig", lambda self, *a, **k: (saved.append(self), original(self, *a, **k))[1]
     )
-    png = tmp_path / "fig07.png"
-    assert fig07.main(["--out", str(png), str(out)]) == 0
-    ds = xr.open_dataset(out)
+    return module, saved
+
+
+def test_bulk_fit_stores_the_lines_that_fig07_draws(tmp_path, monkeypatch):
+    """``ringsim bulk-fit`` (the cheap stage before Fig. 7) stores both fitted lines of
+    each pressure: its slopes and intercepts are a direct least-squares fit of its stored
+    zone data (p - p_c against -tau Delta after the relaxation, Delta the plain or the
+    low-passed compression), the fit equals the run's, a run written before the smoothed
+    intercepts and compression were stored gets them, and Fig. 7 draws exactly those
+    lines (it fits nothing itself)."""
+    import xarray as xr
+
+    from ringsim.cli import main
+
+    run, fit = tmp_path / "bulk.nc", tmp_path / "fit.nc"
+    argv = ["bulk", *TINY, "--relax", "3", "--orbits", "12", "--kick-every", "2"]
+    assert main([*argv, "--aux-orbits", "4", "--out", str(run)]) == 0
+    new = ["offset_local_smoothed", "offset_nonlocal_smoothed", "compression_smoothed"]
+    with xr.open_dataset(run) as ds:
+        old = ds.load().drop_vars([*new, "smooth_modes"])  # a run file written before
+    old.to_netcdf(tmp_path / "old.nc")
+    assert main(["bulk-fit", str(tmp_path / "old.nc"), "--out", str(fit)]) == 0
+    ds, r = xr.open_dataset(fit), xr.open_dataset(run)
+    assert "loc_sums" not in ds and "samples" not in ds and "loc_column" not in ds.dims
+    # the smoothed compression rebuilt from du_x_zone is the run's
+    np.testing.assert_allclose(ds["compression_smoothed"], r["compression_smoothed"], rtol=1e-12)
+    assert int(ds["smooth_modes"]) == 1
+    after = ds["kick_index"].values >= 0
+    tau = ds["tau_zone"].values[after]
+    for variant, compression in (("plain", "compression"), ("smoothed", "compression_smoothed")):
+        x = -tau * ds[compression].values[after]
+        slopes, offsets = tr.zeta_variables(ds, variant), tr.offset_variables(variant)
+        for comp in ("local", "nonlocal"):
+            y = (ds[f"p_{comp}_zone"] - ds[f"p_c_{comp}_zone"]).values[after]
+            direct = fitting.linear_fit(x, y)
+            assert float(ds[slopes[comp]]) == pytest.approx(direct["slope"], rel=1e-12)
+            assert float(ds[offsets[comp]]) == pytest.approx(direct["intercept"], rel=1e-12)
+    names = ["zeta", "zeta_err", "zeta_local_plain", "zeta_nonlocal_plain_err", "n_points"]
+    for name in (*names, "offset_local", *new):
+        np.testing.assert_array_equal(ds[name].values, r[name].values)  # the run's own fit
+    assert json.loads(ds.attrs["config"])["run_config"]["experiment"] == "bulk"
+    assert ds.attrs["input_git_commits"]
+
+    # Fig. 7 of the fit file: the stored lines, nothing refitted
+    fig07, saved = _load_figure("fig07", monkeypatch)
+    assert fig07.main(["--out", str(tmp_path / "fig07.png"), str(fit)]) == 0
+    with pytest.raises(SystemExit, match="bulk-fit"):
+        fig07.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
     fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
     assert len(fit_axes) == 2
     for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
-        slopes = {}
-        for line in ax.get_lines():
-            x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
-            if x.size == 20:  # the fit lines
-                slopes[line.get_linestyle()] = (y[-1] - y[0]) / (x[-1] - x[0])
-        assert slopes["-"] == pytest.approx(float(ds[f"zeta_{comp}_plain"]), rel=1e-9)
-        assert slopes["--"] == pytest.approx(float(ds[f"zeta_{comp}"]), rel=1e-9)
+        lines = {ln.get_linestyle(): ln for ln in ax.get_lines() if len(ln.get_xdata()) == 20}
+        for style, variant in (("-", "plain"), ("--", "smoothed")):
+            slope = float(ds[tr.zeta_variables(ds, variant)[comp]])
+            offset = float(ds[tr.offset_variables(variant)[comp]])
+            x, y = (np.asarray(v, float) for v in lines[style].get_data())
+            np.testing.assert_allclose(y, offset + slope * x, rtol=1e-12, atol=1e-15)
+        assert float(ds[f"zeta_{comp}"]) != float(ds[f"zeta_{comp}_plain"])
+
+
+def test_heat_fit_stores_the_lines_that_fig08_draws(tmp_path, monkeypatch):
+    """``ringsim heat-fit`` (the cheap stage before Fig. 8) stores the fitted lines of
+    both heat fluxes: slopes and intercepts a direct least-squares fit of its stored
+    time-averaged profiles (q against -tau d_x T), the fit equals the run's, a run
+    written before the intercepts and the block profiles were stored gets them (from its
+    raw sums), and Fig. 8 draws exactly those points and lines."""
+    import xarray as xr
+
+    from ringsim.cli import main
+
+    run, fit = tmp_path / "heat.nc", tmp_path / "fit.nc"
+    assert main(["heat", *TINY, "--relax", "4", "--orbits", "16", "--out", str(run)]) == 0
+    with xr.open_dataset(run) as ds:
+        blocks = [v for v in ds.data_vars if v.endswith("_zone_blocks") and v != "T_zone_blocks"]
+        old = ds.load().drop_vars(["offset_local", "offset_nonlocal", *blocks])
+    old.to_netcdf(tmp_path / "old.nc")
+    assert main(["heat-fit", str(tmp_path / "old.nc"), "--out", str(fit)]) == 0
+    ds, r = xr.open_dataset(fit), xr.open_dataset(run)
+    assert "loc_sums" not in ds and "samples" not in ds and "coll_column" not in ds.dims
+    for name in blocks:  # the block profiles, recomputed from the raw sums
+        np.testing.assert_allclose(ds[name].values, r[name].values, rtol=1e-12, atol=1e-15)
+    x = -ds["tau_zone"].values * ds["dTdx_zone"].values
+    for comp in ("local", "nonlocal"):
+        direct = fitting.linear_fit(x, ds[f"q_{comp}_zone"].values)
+        assert float(ds[f"kappa_{comp}"]) == pytest.approx(direct["slope"], rel=1e-12)
+        assert float(ds[f"offset_{comp}"]) == pytest.approx(direct["intercept"], rel=1e-12)
+    for name in ("kappa", "kappa_err", "kappa_local_err", "offset_local", "offset_nonlocal"):
+        np.testing.assert_array_equal(ds[name].values, r[name].values)  # the run's own fit
+    assert json.loads(ds.attrs["config"])["fitted_from"] == str(tmp_path / "old.nc")
+
+    # Fig. 8 of the fit file: the zones and the stored lines, nothing refitted
+    fig08, saved = _load_figure("fig08", monkeypatch)
+    assert fig08.main(["--out", str(tmp_path / "fig08.png"), str(fit)]) == 0
+    with pytest.raises(SystemExit, match="heat-fit"):
+        fig08.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
+    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
+    assert len(fit_axes) == 2
+    for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
+        (line,) = [ln for ln in ax.get_lines() if ln.get_label().startswith("fit: ")]
+        xx, yy = (np.asarray(v, float) for v in line.get_data())
+        slope, offset = float(ds[f"kappa_{comp}"]), float(ds[f"offset_{comp}"])
+        np.testing.assert_allclose(yy, offset + slope * xx, rtol=1e-12, atol=1e-15)
+        points = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == x.size]
+        assert any(
+            np.array_equal(ln.get_xdata(), x)
+            and np.array_equal(ln.get_ydata(), ds[f"q_{comp}_zone"].values)
+            for ln in points
+        )

@@ -171,8 +171,9 @@ TABLE2_STEADY_TAU = [fmt(v) for v in TABLE2["steady_tau"]]
 # transport runs: one file per run (fit + raw zone data), seeds combined per Omega_z
 TRANSPORT_RUN = "results/transport/vc{vc}/{experiment}/omegaz{oz}_tau{tau}_seed{seed}.nc"
 TRANSPORT_COMBINED = "results/transport/vc{vc}/{experiment}_omegaz{oz}.nc"
-# a tderiv run's fit with its fitted lines (ringsim tderiv-fit; Fig. 10's input)
-TDERIV_FIT = "results/transport/vc{vc}/tderiv_fit/omegaz{oz}_tau{tau}_seed{seed}.nc"
+# a run's fit with its fitted lines (ringsim bulk-fit | heat-fit | tderiv-fit; the input of
+# the example figures 7, 8 and 10)
+TRANSPORT_FIT = "results/transport/vc{vc}/{experiment}_fit/omegaz{oz}_tau{tau}_seed{seed}.nc"
 # steady runs at a v_c/v_B other than the main grid's (Table II's beta)
 VC_STEADY_RUN = "results/table2/steady/vc{vc}/runs/omegaz{oz}_tau{tau}_seed{seed}.nc"
 VC_STEADY_MEASURED = "results/table2/steady/vc{vc}/measured/omegaz{oz}_tau{tau}_seed{seed}.nc"
@@ -398,7 +399,7 @@ def table2_inputs():
 
 def example_run(experiment, pattern=TRANSPORT_RUN):
     """The run of the example figure of ``experiment`` (``pattern``: the run itself, or
-    a file made from it, e.g. TDERIV_FIT)."""
+    a file made from it, e.g. TRANSPORT_FIT)."""
     point = config["examples"][experiment]
     return pattern.format(
         vc=MAIN_VC,

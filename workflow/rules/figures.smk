@@ -26,10 +26,10 @@ FIGURES = {
         for name in ("fig06", "fig11", "fig12")
     },
     # single-run examples of each measurement (docs §5.2-5.4)
-    "fig07": ({"run": example_run("bulk")}, ["_examples.py"], "{input.run}"),
-    "fig08": ({"run": example_run("heat")}, ["_examples.py"], "{input.run}"),
+    "fig07": ({"fit": example_run("bulk", TRANSPORT_FIT)}, ["_examples.py"], "{input.fit}"),
+    "fig08": ({"fit": example_run("heat", TRANSPORT_FIT)}, ["_examples.py"], "{input.fit}"),
     "fig09": ({"run": example_run("heat")}, ["_examples.py"], "{input.run}"),
-    "fig10": ({"fit": example_run("tderiv", TDERIV_FIT)}, ["_examples.py"], "{input.fit}"),
+    "fig10": ({"fit": example_run("tderiv", TRANSPORT_FIT)}, ["_examples.py"], "{input.fit}"),
     # the coefficients against tau and w_c, and the kinetic theories
     **{
         name: (

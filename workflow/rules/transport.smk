@@ -7,9 +7,10 @@
 #   results/transport/vc{vc}/{experiment}_omegaz{oz}.nc
 #       (omegaz, tau) dataset of the fitted coefficients, seeds combined (ringsim combine
 #       --scalars-only)
-#   results/transport/vc{vc}/tderiv_fit/omegaz{oz}_tau{tau}_seed{seed}.nc
-#       a tderiv run's fit recomputed from its relaxation data, with the fitted lines and
-#       the fitted intervals (ringsim tderiv-fit; Fig. 10's input, made for its example run)
+#   results/transport/vc{vc}/{experiment}_fit/omegaz{oz}_tau{tau}_seed{seed}.nc
+#       a run's fit recomputed from its stored data, with the fitted lines (ringsim
+#       bulk-fit | heat-fit | tderiv-fit; the input of Figs. 7, 8 and 10, made for their
+#       example runs)
 #   results/table2/steady/vc{vc}/...   steady runs at v_c/v_B != steady.vc_ratio (Table II)
 #
 # ringsim bulk takes p_c(tau) from the combined steady dataset at the same v_c/v_B.
@@ -17,7 +18,7 @@
 
 localrules:
     transport_combine,
-    tderiv_fit,
+    transport_fit,
     table2_steady_combine,
 
 
@@ -107,23 +108,24 @@ rule tderiv_simulate:
         "--out {output.run} > {log} 2>&1"
 
 
-rule tderiv_fit:
+# the fit of a bulk, heat or tderiv run, recomputed from the run file (cheap: no simulation)
+rule transport_fit:
     input:
-        run="results/transport/vc{vc}/tderiv/omegaz{oz}_tau{tau}_seed{seed}.nc",
+        run=TRANSPORT_RUN,
     output:
-        fit=TDERIV_FIT,
+        fit=TRANSPORT_FIT,
     conda:
         "../envs/ringsim.yaml"
     log:
-        "logs/transport/tderiv_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.log",
+        "logs/transport/{experiment}_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.log",
     benchmark:
-        "logs/transport/tderiv_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.benchmark.tsv"
+        "logs/transport/{experiment}_fit/vc{vc}_omegaz{oz}_tau{tau}_seed{seed}.benchmark.tsv"
     threads: res("measure", "threads")
     resources:
         mem_mb=res("measure", "mem_mb"),
         runtime=runtime("measure"),
     shell:
-        "python -m ringsim tderiv-fit {input.run} --out {output.fit} > {log} 2>&1"
+        "python -m ringsim {wildcards.experiment}-fit {input.run} --out {output.fit} > {log} 2>&1"
 
 
 rule transport_combine:

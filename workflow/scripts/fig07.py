@@ -6,7 +6,9 @@ collection interval and each radial zone the run records tau, p_local, p_nonloca
 the mean radial velocity du_x, whose centred differences across the (periodic) zones
 give the compression Delta = d_x du_x. p_c is the steady-state pressure at the zone's
 instantaneous tau (quadratic interpolation of steady runs). Left column: local
-pressure, right column: nonlocal pressure.
+pressure, right column: nonlocal pressure. The input is the run's fit file
+(``ringsim bulk-fit RUN``; a run file written by this version of ``ringsim bulk`` holds
+the same): the figure only plots what it stores.
 
 (a), (b) one collection interval shortly after a kick (the interval with the largest
     rms compression within the first orbit after a kick): instantaneous zone pressure p
@@ -16,17 +18,18 @@ pressure, right column: nonlocal pressure.
     compression Delta (thick solid).
 (e), (f) all zone-interval points after the relaxation (density of points, logarithmic
     grey scale; binned means as symbols): p - p_c against the fit regressor -tau Delta,
-    with the run's least-squares line p - p_c = offset - tau zeta Delta (stored zeta and
-    offset; solid). The dashed line is the diagnostic fit with du_x low-passed to the
-    kicked harmonic before differencing (stored ``zeta*``, intercept recomputed
-    from its own regressor), drawn on the same axes for comparison: it is largely free
-    of the regression dilution of the plain fit by the noise of the zone means.
+    with the stored least-squares lines p - p_c = offset - tau zeta Delta: the plain fit
+    (solid; ``zeta*_plain``, ``offset_local``, ``offset_nonlocal``) and the estimate, the
+    fit with du_x low-passed to the kicked harmonic before differencing (dashed;
+    ``zeta*``, ``offset_*_smoothed``; its own regressor, ``compression_smoothed``, is
+    not drawn), on the same axes for comparison: the estimate is largely free of the
+    regression dilution of the plain fit by the noise of the zone means.
 
 Simulation quantities (sigma replaced by tau), units r and Omega: pressures in
 (r Omega)^2 (tau-weighted), Delta in Omega, zeta (kinematic) in r^2 Omega.
 
     python workflow/scripts/fig07.py --config CONFIG --label LABEL \
-        (--paper-quality|--not-paper-quality) --out fig07.pdf --out fig07.png BULK_RUN.nc
+        (--paper-quality|--not-paper-quality) --out fig07.pdf --out fig07.png BULK_FIT.nc
 """
 
 from __future__ import annotations
@@ -38,28 +41,22 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, save, setup_matplotlib, stamp  # noqa: E402
-from _examples import (  # noqa: E402
-    check_slope,
-    load_run,
-    ols_intercept,
-    panel_label,
-    pm,
-    run_config,
-    run_text,
-    scalar,
-)
+from _examples import load_run, panel_label, pm, run_config, run_text, scalar  # noqa: E402
 
-from ringsim.transport import zeta_variables  # noqa: E402
+from ringsim.transport import offset_variables, zeta_variables  # noqa: E402
 
 COMPONENTS = ("local", "nonlocal")
 COLOURS = {"local": "#1f77b4", "nonlocal": "#d62728"}
-#: harmonics ringsim bulk kept in the smoothed fit, for files that do not say (``smooth_modes``)
-SMOOTH_MODES = 1
 
 
 def zeta_name(ds, comp: str, smoothed: bool = False) -> str:
-    """The run file's variable of one fit (:func:`ringsim.transport.zeta_variables`)."""
+    """The file's slope of one fit (:func:`ringsim.transport.zeta_variables`)."""
     return zeta_variables(ds, "smoothed" if smoothed else "plain")[comp]
+
+
+def offset_name(comp: str, smoothed: bool = False) -> str:
+    """The file's intercept of one fit (:func:`ringsim.transport.offset_variables`)."""
+    return offset_variables("smoothed" if smoothed else "plain")[comp]
 
 
 def zeta_text(ds, comp: str, smoothed: bool = False) -> str:
@@ -83,22 +80,6 @@ def example_interval(ds, used: np.ndarray) -> int:
     return int(cand[np.nanargmax(rms)])
 
 
-def smoothed_regressor(ds) -> np.ndarray | None:
-    """-tau Delta of the smoothed ``zeta*`` fit: ringsim bulk stores its compression
-    (``compression_smoothed``); for files written before it did, it is rebuilt from the
-    zone velocities the same way (low-pass to ``smooth_modes`` harmonics, centred
-    difference)."""
-    tau = np.asarray(ds.tau_zone.values, float)
-    if "compression_smoothed" in ds:
-        return -tau * np.asarray(ds.compression_smoothed.values, float)
-    from ringsim.reduce import lowpass_profile, periodic_derivative
-
-    modes = int(ds["smooth_modes"]) if "smooth_modes" in ds else SMOOTH_MODES
-    dx = float(ds.attrs["lx"]) / ds.sizes["zone"]
-    du = lowpass_profile(np.asarray(ds.du_x_zone.values, float), modes)
-    return -tau * periodic_derivative(du, dx)
-
-
 def binned_means(x, y, nbins: int = 15):
     """Means of y in equally populated bins of x (centres, means, standard errors)."""
     order = np.argsort(x)
@@ -114,6 +95,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", action="append", required=True, help="output file(s)")
     args = parser.parse_args(argv)
     ds = load_run(args.inputs, "bulk")
+    missing = [offset_name(c, smoothed=True) for c in COMPONENTS]
+    missing = [v for v in missing if v not in ds]
+    if missing:
+        raise SystemExit(
+            f"{args.inputs[0]} has no {', '.join(missing)}: give the run's fit file "
+            "(ringsim bulk-fit RUN --out FIT.nc)"
+        )
     prov = Provenance(args, [ds])
     plt = setup_matplotlib()
     from matplotlib.colors import LogNorm
@@ -125,7 +113,6 @@ def main(argv: list[str] | None = None) -> int:
     delta = np.asarray(ds.compression.values, float)
     used = (np.asarray(ds.kick_index.values) >= 0) & np.all(np.isfinite(delta), axis=1)
     xfit = -tau_z * delta
-    xs = smoothed_regressor(ds)
     i0 = example_interval(ds, used)
     t0 = float(ds.t_end.values[i0])
     ipo = run_config(ds).get("run", {}).get("intervals_per_orbit", 20)
@@ -148,11 +135,10 @@ def main(argv: list[str] | None = None) -> int:
         pc = np.asarray(ds[f"p_c_{comp}_zone"].values, float)
         dp = p - pc
         dp_all[comp] = dp
-        zeta = scalar(ds, zeta_name(ds, comp))
-        off = scalar(ds, f"offset_{comp}")
-        check_slope(zeta_name(ds, comp), xfit[used], dp[used], zeta)
-        if not np.isfinite(off):
-            off = ols_intercept(xfit[used], dp[used], zeta)
+        # the stored lines: the plain fit (solid) and the estimate (dashed)
+        zeta, off = scalar(ds, zeta_name(ds, comp)), scalar(ds, offset_name(comp))
+        zs = scalar(ds, zeta_name(ds, comp, smoothed=True))
+        a_s = scalar(ds, offset_name(comp, smoothed=True))
 
         # (a), (b): p and p_c in the example interval
         ax = axes[0, j]
@@ -238,22 +224,15 @@ def main(argv: list[str] | None = None) -> int:
             label="fit: " + zeta_text(ds, comp),
             zorder=5,
         )
-        zs = scalar(ds, zeta_name(ds, comp, smoothed=True))
-        if np.isfinite(zs):
-            if xs is not None:
-                check_slope(zeta_name(ds, comp, smoothed=True), xs[used], dp[used], zs)
-                a_s = ols_intercept(xs[used], dp[used], zs)
-            else:
-                a_s = ols_intercept(xx, yy, zs)
-            ax.plot(
-                line,
-                a_s + zs * line,
-                "--",
-                color=col,
-                lw=1.3,
-                label="low-passed $\\Delta$: " + zeta_text(ds, comp, smoothed=True),
-                zorder=5,
-            )
+        ax.plot(
+            line,
+            a_s + zs * line,
+            "--",
+            color=col,
+            lw=1.3,
+            label="low-passed $\\Delta$: " + zeta_text(ds, comp, smoothed=True),
+            zorder=5,
+        )
         ax.set_xlim(extent[0], extent[1])
         ax.set_ylim(extent[2], extent[3])
         ax.set_xlabel(r"$-\tau\,\Delta$  $[\Omega]$")

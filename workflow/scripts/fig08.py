@@ -3,23 +3,25 @@
 One ``ringsim heat`` run (docs §5.3): the Bridges velocity scale varies across the box,
 v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)], which maintains a steady, non-uniform
 temperature profile; the time-averaged zone profiles give kappa from
-q = -kappa tau d_x T (local and nonlocal flux separately).
+q = -kappa tau d_x T (local and nonlocal flux separately). The input is the run's fit
+file (``ringsim heat-fit RUN``; a run file written by this version of ``ringsim heat``
+holds the same): the figure only plots what it stores.
 
 (a) steady temperature profile T(x) of the radial zones (error bars: standard error
     over the run's time blocks) and, on the right axis, the imposed v_c(x)/v_c.
 (b) radial temperature gradient d_x T (solid, left axis) and the local (dashed) and
     nonlocal (dotted) radial heat fluxes (right axis), shaded by their block errors.
-(c), (d) q_local and q_nonlocal of every zone against -tau d_x T with the fitted
-    lines: slope the run's kappa_local / kappa_nonlocal (fitted to the time-averaged
-    profiles; errors from the per-block fits), intercept the least-squares intercept
-    of the same points (the fits allow a uniform flux offset).
+(c), (d) q_local and q_nonlocal of every zone against -tau d_x T with the stored
+    least-squares lines, fitted to the time-averaged profiles: slopes ``kappa_local``,
+    ``kappa_nonlocal`` (errors from the per-block fits), intercepts ``offset_local``,
+    ``offset_nonlocal`` (the fits allow a uniform flux offset).
 
-The block errors are recomputed from the run's raw zone sums with the run's own block
-length. Simulation quantities (sigma replaced by tau), units r and Omega: T in
+The block errors are those of the stored per-block profiles (``<name>_zone_blocks``, the
+run's own blocks). Simulation quantities (sigma replaced by tau), units r and Omega: T in
 (r Omega)^2, d_x T in r Omega^2, q in (r Omega)^3 (tau-weighted), kappa in r^2 Omega.
 
     python workflow/scripts/fig08.py --config CONFIG --label LABEL \
-        (--paper-quality|--not-paper-quality) --out fig08.pdf --out fig08.png HEAT_RUN.nc
+        (--paper-quality|--not-paper-quality) --out fig08.pdf --out fig08.png HEAT_FIT.nc
 """
 
 from __future__ import annotations
@@ -33,10 +35,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Provenance, base_parser, save, setup_matplotlib, stamp  # noqa: E402
 from _examples import (  # noqa: E402
     block_error,
-    check_slope,
     heat_profiles,
     load_run,
-    ols_intercept,
     panel_label,
     pm,
     run_text,
@@ -60,6 +60,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", action="append", required=True, help="output file(s)")
     args = parser.parse_args(argv)
     ds = load_run(args.inputs, "heat")
+    missing = [v for v in ("offset_local", "offset_nonlocal") if v not in ds]
+    if missing:
+        raise SystemExit(
+            f"{args.inputs[0]} has no {', '.join(missing)}: give the run's fit file "
+            "(ringsim heat-fit RUN --out FIT.nc)"
+        )
     prov = Provenance(args, [ds])
     plt = setup_matplotlib()
     from matplotlib.ticker import MaxNLocator
@@ -164,10 +170,7 @@ def main(argv: list[str] | None = None) -> int:
     for k, comp in enumerate(("local", "nonlocal")):
         ax = axes[1, k]
         st = FLUX_STYLE[comp]
-        name = f"kappa_{comp}"
-        slope = scalar(ds, name)
-        check_slope(name, xfit, q[comp], slope)
-        a = ols_intercept(xfit, q[comp], slope)
+        slope, a = scalar(ds, f"kappa_{comp}"), scalar(ds, f"offset_{comp}")
         ax.errorbar(
             xfit,
             q[comp],
