@@ -8,7 +8,8 @@ options in :mod:`ringsim.cli.simulation`), ``measure``, the refits ``bulk-fit``,
 ``heat-fit`` and ``tderiv-fit``, ``onset``, ``combine``, ``stability`` and
 ``check-config``; only ``forces`` is registered elsewhere, by :mod:`ringsim.gravity.cli`
 (beside the solver it exposes). A subcommand module that fails to import is an error (a
-broken installation), never a command silently missing from ``--help``. Every subcommand's help shows each default once, from the parser
+broken installation), never a command silently missing from ``--help``. Every
+subcommand's help shows each default once, from the parser
 (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
