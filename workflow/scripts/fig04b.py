@@ -84,11 +84,14 @@ def figure(runs, fz=None):
     ax.set_ylabel(r"rms $\langle v_x^2\rangle^{1/2}$ [$r\Omega$]")
     d0 = runs[0]
     ax.set_title(
-        rf"(b) no self-gravity, $\tau$ = {float(d0['tau']):.3g}, "
-        f"$L_x \\times L_y$ = {float(d0['lx']):g} $r$ $\\times$ {float(d0['ly']):g} $r$",
+        rf"(b) $\tau$ = {float(d0['tau']):.3g}, "
+        f"$L_x \\times L_y$ = {float(d0['lx']):g} $r$ $\\times$ {float(d0['ly']):g} $r$"
+        " (no self-gravity unless stated)",
         fontsize=8,
     )
-    ax.legend(fontsize=7)
+    # below the axes: the curves fill the panel from the lower left to the upper right
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
+    fig.subplots_adjust(bottom=0.36)
     return fig
 
 
