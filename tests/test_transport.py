@@ -768,6 +768,18 @@ def _load_figure(name: str, monkeypatch):
     return module, saved
 
 
+def _fit_panels(figure, command, fit, tmp_path, monkeypatch):
+    """Draw ``figure`` from a fit file; a run file without the fits is refused (naming the
+    refit ``command``). Returns the two fit panels (x axis -tau ...)."""
+    module, saved = _load_figure(figure, monkeypatch)
+    assert module.main(["--out", str(tmp_path / f"{figure}.png"), str(fit)]) == 0
+    with pytest.raises(SystemExit, match=command):
+        module.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
+    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
+    assert len(fit_axes) == 2
+    return fit_axes
+
+
 def test_bulk_fit_stores_the_lines_that_fig07_draws(tmp_path, monkeypatch):
     """``ringsim bulk-fit`` (the cheap stage before Fig. 7) stores both fitted lines of
     each pressure: its slopes and intercepts are a direct least-squares fit of its stored
@@ -809,12 +821,7 @@ def test_bulk_fit_stores_the_lines_that_fig07_draws(tmp_path, monkeypatch):
     assert ds.attrs["input_git_commits"]
 
     # Fig. 7 of the fit file: the stored lines, nothing refitted
-    fig07, saved = _load_figure("fig07", monkeypatch)
-    assert fig07.main(["--out", str(tmp_path / "fig07.png"), str(fit)]) == 0
-    with pytest.raises(SystemExit, match="bulk-fit"):
-        fig07.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
-    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
-    assert len(fit_axes) == 2
+    fit_axes = _fit_panels("fig07", "bulk-fit", fit, tmp_path, monkeypatch)
     for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
         lines = {ln.get_linestyle(): ln for ln in ax.get_lines() if len(ln.get_xdata()) == 20}
         for style, variant in (("-", "plain"), ("--", "smoothed")):
@@ -856,12 +863,7 @@ def test_heat_fit_stores_the_lines_that_fig08_draws(tmp_path, monkeypatch):
     assert json.loads(ds.attrs["config"])["fitted_from"] == str(tmp_path / "old.nc")
 
     # Fig. 8 of the fit file: the zones and the stored lines, nothing refitted
-    fig08, saved = _load_figure("fig08", monkeypatch)
-    assert fig08.main(["--out", str(tmp_path / "fig08.png"), str(fit)]) == 0
-    with pytest.raises(SystemExit, match="heat-fit"):
-        fig08.main(["--out", str(tmp_path / "old.png"), str(tmp_path / "old.nc")])
-    fit_axes = [ax for ax in saved[0].axes if ax.get_xlabel().startswith(r"$-\tau")]
-    assert len(fit_axes) == 2
+    fit_axes = _fit_panels("fig08", "heat-fit", fit, tmp_path, monkeypatch)
     for ax, comp in zip(fit_axes, ("local", "nonlocal"), strict=True):
         (line,) = [ln for ln in ax.get_lines() if ln.get_label().startswith("fit: ")]
         xx, yy = (np.asarray(v, float) for v in line.get_data())

@@ -5,11 +5,11 @@ Every subcommand is a module with ``register(subparsers)``, which adds its parse
 commands live in this package, one module each, a parser and a thin handler over a
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
 options in :mod:`ringsim.cli.simulation`), ``measure``, the refits ``bulk-fit``,
-``heat-fit`` and ``tderiv-fit``, ``onset``, ``combine``, ``stability`` and
-``check-config``; only ``forces`` is registered elsewhere, by :mod:`ringsim.gravity.cli`
-(beside the solver it exposes). A subcommand module that fails to import is an error (a
-broken installation), never a command silently missing from ``--help``. Every
-subcommand's help shows each default once, from the parser
+``heat-fit`` and ``tderiv-fit`` (one module, :mod:`ringsim.cli.refit`), ``onset``,
+``combine``, ``stability`` and ``check-config``; only ``forces`` is registered elsewhere,
+by :mod:`ringsim.gravity.cli` (beside the solver it exposes). A subcommand module that
+fails to import is an error (a broken installation), never a command silently missing
+from ``--help``. Every subcommand's help shows each default once, from the parser
 (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
@@ -21,15 +21,16 @@ import importlib
 import sys
 
 #: modules that provide subcommands, in the order shown by ``--help``
+#: (``module:function`` names a registering function other than ``register``)
 SUBCOMMAND_MODULES = (
     "ringsim.cli.steady",
     "ringsim.cli.measure",
     "ringsim.cli.bulk",
-    "ringsim.cli.bulk_fit",
+    "ringsim.cli.refit:register_bulk_fit",
     "ringsim.cli.heat",
-    "ringsim.cli.heat_fit",
+    "ringsim.cli.refit:register_heat_fit",
     "ringsim.cli.tderiv",
-    "ringsim.cli.tderiv_fit",
+    "ringsim.cli.refit:register_tderiv_fit",
     "ringsim.cli.overstability",
     "ringsim.cli.selfgravity",
     "ringsim.cli.onset",
@@ -54,8 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"ringsim {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in SUBCOMMAND_MODULES:
+        module, _, function = name.partition(":")
         # a subcommand module that fails to import is a broken installation: let it raise
-        importlib.import_module(name).register(sub)
+        getattr(importlib.import_module(module), function or "register")(sub)
     from ringsim.cli.formatting import HelpFormatter
 
     for command in sub.choices.values():

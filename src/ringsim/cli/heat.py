@@ -6,6 +6,7 @@ import argparse
 import math
 
 from ringsim.cli.simulation import (
+    add_block_orbits,
     add_simulation_parser,
     fit_summary,
     publish_and_report,
@@ -35,12 +36,7 @@ def register(sub) -> None:
         help="A_eps, the relative amplitude of v_c(x) = v_c [1 + A_eps cos(2 pi x / L_x)] "
         "(dimensionless, in (0, 1))",
     )
-    g.add_argument(
-        "--block-orbits",
-        type=float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]",
-    )
+    add_block_orbits(g, DEFAULT_BLOCK_ORBITS)
     p.set_defaults(func=_main)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 from ringsim.cli.formatting import HelpFormatter
-from ringsim.cli.simulation import positive_float
+from ringsim.cli.simulation import add_block_orbits
 from ringsim.experiments.steady import DEFAULT_BLOCK_ORBITS, measure_run
 from ringsim.io import read_netcdf, write_netcdf
 
@@ -24,12 +24,7 @@ def register(sub) -> None:
     m.add_argument(
         "--relax", type=float, default=None, help="orbits to skip (default: the run's own --relax)"
     )
-    m.add_argument(
-        "--block-orbits",
-        type=positive_float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]",
-    )
+    add_block_orbits(m, DEFAULT_BLOCK_ORBITS)
     m.set_defaults(func=_main)
 
 

@@ -15,12 +15,16 @@ from ringsim.config import BoxConfig, RunConfig
 from ringsim.experiments.common import MIN_PARTICLES, Runner
 
 
-def positive_float(text: str) -> float:
-    """argparse type: a finite number > 0."""
+def _number(text: str) -> float:
     try:
-        value = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
     if not value > 0:
@@ -30,10 +34,7 @@ def positive_float(text: str) -> float:
 
 def nonneg_float(text: str) -> float:
     """argparse type: a finite number >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    value = _number(text)
     if not math.isfinite(value) or not value >= 0:
         raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
     return value
@@ -134,6 +135,16 @@ def add_common_options(
         type=nonneg_float,
         default=30.0,
         help="wall seconds between progress lines on stderr, 0 = quiet",
+    )
+
+
+def add_block_orbits(group, default: float, note: str = "") -> None:
+    """The ``--block-orbits`` option: block length of the block-average standard errors."""
+    group.add_argument(
+        "--block-orbits",
+        type=positive_float,
+        default=default,
+        help=f"block length for the standard errors [orbits]{note}",
     )
 
 

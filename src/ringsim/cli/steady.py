@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 
 from ringsim.cli.simulation import (
+    add_block_orbits,
     add_simulation_parser,
-    positive_float,
     publish_and_report,
     run_config_from_args,
 )
@@ -26,12 +26,7 @@ def register(sub) -> None:
             "(with block-average standard errors). Total simulated time = relax + orbits."
         ),
     )
-    p.add_argument(
-        "--block-orbits",
-        type=positive_float,
-        default=DEFAULT_BLOCK_ORBITS,
-        help="block length for the standard errors [orbits]; --orbits must hold two",
-    )
+    add_block_orbits(p, DEFAULT_BLOCK_ORBITS, "; --orbits must hold two")
     p.set_defaults(func=_main)
 
 
