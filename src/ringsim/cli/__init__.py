@@ -6,11 +6,10 @@ commands live in this package, one module each, a parser and a thin handler over
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
 options in :mod:`ringsim.cli.simulation`), ``measure``, the refits ``bulk-fit``,
 ``heat-fit`` and ``tderiv-fit`` (one module, :mod:`ringsim.cli.refit`), ``onset``,
-``combine``, ``stability`` and ``check-config``; only ``forces`` is registered elsewhere,
-by :mod:`ringsim.gravity.cli` (beside the solver it exposes). A subcommand module that
-fails to import is an error (a broken installation), never a command silently missing
-from ``--help``. Every subcommand's help shows each default once, from the parser
-(:class:`ringsim.cli.formatting.HelpFormatter`).
+``combine``, ``stability``, ``forces`` (the self-gravity force check) and
+``check-config``. A subcommand module that fails to import is an error (a broken
+installation), never a command silently missing from ``--help``. Every subcommand's help
+shows each default once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
 
 from __future__ import annotations
@@ -36,7 +35,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.cli.onset",
     "ringsim.cli.combine",
     "ringsim.cli.stability",
-    "ringsim.gravity.cli",
+    "ringsim.cli.forces",
     "ringsim.cli.check_config",
 )
 
