@@ -310,10 +310,10 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
             allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
             build_neighbour_lists(
                 ref[:, :3].copy(), sim.radius, allowance, sim.lx, sim.ly, sim.offset, h,
-                sim._nb, sim._nbimg, sim._nbcount, diag,
+                sim._nb, sim._nbimg, sim._nbcount, diag, sim._work.build,
             )  # fmt: skip
             t1 = time.process_time()
-            status, _ = start_frame(ref, sim.radius, box, h, lists, diag)
+            status, _ = start_frame(ref, sim.radius, box, h, lists, sim._work, diag)
             t2 = time.process_time()
             ref = sim.state.copy()
             diag = np.zeros(N_DIAG)
@@ -322,7 +322,7 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
             status = advance_frame(
                 ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
                 sim.law_params, sim.last_impact.copy(), sim._nb, sim._nbimg, sim._nbcount,
-                coll, diag,
+                coll, diag, sim._work,
             )  # fmt: skip
             t4 = time.process_time()
             if status != 0:

@@ -75,6 +75,7 @@ def test_frame_conserves_momentum_and_canonical_y_momentum():
         sim._nbcount,
         coll,
         diag,
+        sim._work,
     )
     assert status == 0
     assert diag[2] > 100

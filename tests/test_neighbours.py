@@ -16,6 +16,7 @@ from ringsim.kernels.neighbours import (
     OUTLIER_FACTOR,
     allowance_limit,
     build_neighbour_lists,
+    build_work,
     frame_allowance,
 )
 
@@ -48,7 +49,18 @@ def listed_pairs(state, radius, lx, ly, offset, h, omegaz, allowance=None):
     assert allowance.max() <= allowance_limit(lx, ly, h, radius.max())
     diag = np.zeros(N_DIAG)
     status, _, _, ncx, ncy = build_neighbour_lists(
-        state[:, :3].copy(), radius, allowance, lx, ly, offset, h, nb, nbimg, nbcount, diag
+        state[:, :3].copy(),
+        radius,
+        allowance,
+        lx,
+        ly,
+        offset,
+        h,
+        nb,
+        nbimg,
+        nbcount,
+        diag,
+        build_work(n),
     )
     assert status == 0
     entries = [(i, int(nb[i, k]), int(nbimg[i, k])) for i in range(n) for k in range(nbcount[i])]

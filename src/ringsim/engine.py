@@ -22,7 +22,16 @@ from numba import njit
 
 from ringsim.config import TWO_PI, RunConfig
 from ringsim.kernels.boundary import advance_offset, minimal_image, shear_velocity, wrap_state
-from ringsim.kernels.frame import advance_frame
+from ringsim.kernels.frame import (
+    STATUS_NON_FINITE,
+    Box,
+    Lists,
+    Sums,
+    advance_frame,
+    frame_backup,
+    frame_work,
+    run_frames,
+)
 from ringsim.kernels.layout import (
     DIAG_IMPACTS,
     DIAG_MAX_IMPACT_DEPTH,
@@ -237,6 +246,10 @@ class Simulation:
         self._nb = np.empty((n, self._capacity), dtype=np.int32)
         self._nbimg = np.empty((n, self._capacity), dtype=np.int8)
         self._nbcount = np.zeros(n, dtype=np.int64)
+        if getattr(self, "_work", None) is None:
+            # per-frame work arrays, reused by every frame (no allocation per frame)
+            self._work = frame_work(n)
+            self._backup = frame_backup(n, self.cfg.n_zones)
 
     #: cell side [r] of the spatial ordering of particles in memory
     SORT_CELL = 2.0
@@ -309,6 +322,7 @@ class Simulation:
                 self._nbcount,
                 self._coll,
                 self.diag,
+                self._work,
             )
             if status == STATUS_OK:
                 self.offset = advance_offset(self.offset, self.lx, self.ly, h)
@@ -336,11 +350,17 @@ class Simulation:
         self.frame += 1
         self._kick(0.5 * h)
         if not np.all(np.isfinite(self.state)):
-            raise FloatingPointError(
-                f"non-finite particle state at t = {self.orbits:.4f} orbits; run stopped"
-            )
+            self._raise_non_finite()
         sample_local(self.state, self.radius, self.mass, self.lx, self._loc)
         self._samples += 1
+        self._close_interval_if_due()
+
+    def _raise_non_finite(self) -> None:
+        raise FloatingPointError(
+            f"non-finite particle state at t = {self.orbits:.4f} orbits; run stopped"
+        )
+
+    def _close_interval_if_due(self) -> None:
         if self.frame % self.cfg.frames_per_interval == 0:
             self.loc.append(self._loc)
             self.coll.append(self._coll)
@@ -349,6 +369,37 @@ class Simulation:
             self._coll = np.zeros_like(self._coll)
             self._samples = 0
             self._sort_spatially()
+
+    def _free_frames(self, n_frames: int) -> None:
+        """``n_frames`` frames without external forces (not past an interval end).
+
+        The same frames as ``n_frames`` calls of :meth:`step_frame` (bit for bit), in one
+        kernel call (:func:`ringsim.kernels.frame.run_frames`); a frame that needs
+        splitting or longer lists is redone here through :meth:`_drift`.
+        """
+        h = self.cfg.frame_length
+        while n_frames > 0:
+            status, done, self.offset = run_frames(
+                n_frames, self.state, self.radius, self.mass,
+                Box(self.lx, self.ly, self.offset, self.cfg.box.omegaz), h, self.law_id,
+                self.law_params, self.last_impact, Lists(self._nb, self._nbimg, self._nbcount),
+                Sums(self._coll, self._loc, self.diag), self._work, self._backup,
+            )  # fmt: skip
+            self.frame += done
+            self._samples += done
+            n_frames -= done
+            if status == STATUS_NON_FINITE:
+                self._raise_non_finite()
+            if status != STATUS_OK:
+                # the careful path for this one frame: halves, or longer lists
+                self._drift(h)
+                self.frame += 1
+                if not np.all(np.isfinite(self.state)):
+                    self._raise_non_finite()
+                sample_local(self.state, self.radius, self.mass, self.lx, self._loc)
+                self._samples += 1
+                n_frames -= 1
+        self._close_interval_if_due()
 
     def run_intervals(
         self,
@@ -364,8 +415,15 @@ class Simulation:
         fpi = self.cfg.frames_per_interval
         for _ in range(n_intervals):
             t0 = time.perf_counter()
-            for _ in range(fpi):
-                self.step_frame()
+            if self.acceleration is None:
+                remaining = fpi
+                while remaining > 0:
+                    chunk = min(remaining, fpi - self.frame % fpi)
+                    self._free_frames(chunk)
+                    remaining -= chunk
+            else:
+                for _ in range(fpi):
+                    self.step_frame()
             spent = time.perf_counter() - t0
             self.wall_time += spent
             self.interval_wall.append(spent)

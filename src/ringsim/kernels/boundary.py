@@ -13,6 +13,8 @@ import math
 
 from numba import njit
 
+from ringsim.kernels.jit import no_refcount
+
 #: Keplerian shear rate q = -dln Omega/dln r: the mean flow is v_y = -q Omega x
 SHEAR_RATE = 1.5
 
@@ -72,7 +74,7 @@ def image_shift(n, lx, offset):
     return n * lx, -n * offset, -n * shear_speed(lx)
 
 
-@njit(cache=True)
+@no_refcount
 def wrap_state(state, lx, ly, offset):
     """Put every particle back into the box at a time whose shear offset is ``offset``.
 

@@ -28,7 +28,14 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ringsim.kernels.boundary import image_shift, image_y_drift, minimal_image, shear_velocity
+from ringsim.kernels.boundary import (
+    advance_offset,
+    image_shift,
+    image_y_drift,
+    minimal_image,
+    shear_velocity,
+    wrap_state,
+)
 from ringsim.kernels.heap import queue_build, queue_update
 from ringsim.kernels.hill import (
     acceleration_bound,
@@ -37,6 +44,7 @@ from ringsim.kernels.hill import (
     relative_acceleration_bound_sq,
 )
 from ringsim.kernels.impact import resolve_impact
+from ringsim.kernels.jit import no_refcount
 from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's old home)
     COLL_ELOSS,
     COLL_EPS,
@@ -62,11 +70,16 @@ from ringsim.kernels.neighbours import (
     STATUS_OK,
     allowance_limit,
     build_neighbour_lists,
-    frame_allowance,
+    build_work,
+    fill_allowance,
     search_neighbours,
 )
 from ringsim.kernels.predict import CONTACT_TOLERANCE, contact_time, no_contact_within
 from ringsim.kernels.restitution import restitution_coefficient, within_contact_time
+from ringsim.kernels.sampling import sample_local
+
+#: a frame left a non-finite particle state (run_frames)
+STATUS_NON_FINITE = 3
 
 #: accepted contact at an event: gap below this (a few times the predictor tolerance)
 ACCEPT_GAP = 4.0 * CONTACT_TOLERANCE
@@ -91,6 +104,21 @@ Queue = namedtuple("Queue", ["time", "id", "where"])
 Frame = namedtuple(
     "Frame", ["r0", "allowance", "radius_max", "max_allowance", "grid", "events", "queue"]
 )
+#: work arrays of a frame, allocated once per particle number and reused by every frame
+#: (:func:`frame_work`): frame-start positions (N, 3), allowances (N,), the per-particle
+#: predictions, the event queue and the build's work arrays
+FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "build"])
+
+
+def frame_work(n: int) -> FrameWork:
+    """Work arrays of :func:`start_frame` and :func:`advance_frame` for ``n`` particles."""
+    return FrameWork(
+        np.empty((n, 3)),
+        np.empty(n),
+        Events(np.empty(n), *(np.empty(n, dtype=np.int64) for _ in range(4))),
+        Queue(np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)),
+        build_work(n),
+    )
 
 
 @njit(cache=True, inline="always")
@@ -174,7 +202,7 @@ def predict_particle(i, clk, h, ref, radius, lists, box, ev):
     return steps
 
 
-@njit(cache=True)
+@no_refcount
 def predict_all_pairs(h, ref, radius, lists, box, ev):
     """First events of all particles at frame start, every listed pair examined once.
 
@@ -386,7 +414,7 @@ def _keep_lists_complete(i, j, clk, h, ref, radius, box, lists, fr, allowance_ma
 
 
 @njit(cache=True)
-def start_frame(ref, radius, box, h, lists, diag):
+def start_frame(ref, radius, box, h, lists, work, diag):
     """Set up a frame from the states at its start: the whole cost of a frame restart.
 
     Allowances, cell grid and neighbour lists (which also count overlapping pairs),
@@ -405,6 +433,8 @@ def start_frame(ref, radius, box, h, lists, diag):
         Frame length [1/Omega].
     lists : Lists
         Work arrays, filled with the frame's neighbour lists.
+    work : FrameWork
+        Work arrays (:func:`frame_work`), filled with the frame's set-up.
     diag : ndarray, shape (N_DIAG,)
         Diagnostics: overlaps found and root-finder steps are added.
 
@@ -412,34 +442,29 @@ def start_frame(ref, radius, box, h, lists, diag):
     -------
     (status, Frame)
         STATUS_OK, or STATUS_FRAME_TOO_LONG / STATUS_LIST_FULL (then the frame is
-        unusable; see :func:`advance_frame`).
+        unusable; see :func:`advance_frame`).  The Frame's arrays are those of ``work``.
     """
     n_part = ref.shape[0]
-    r0 = ref[:, 0:3].copy()
-    allowance = frame_allowance(ref, h, box.omegaz, ALLOWANCE_GROWTH)
+    r0 = work.r0
+    allowance = work.allowance
+    ev = work.events
+    queue = work.queue
+    _reset_frame(ref, h, box.omegaz, r0, allowance, ev)
     radius_max = radius.max()
     max_allowance = allowance_limit(box.lx, box.ly, h, radius_max)
-    ev = Events(
-        np.full(n_part, h),
-        np.full(n_part, -1, dtype=np.int64),
-        np.zeros(n_part, dtype=np.int64),
-        np.zeros(n_part, dtype=np.int64),
-        np.zeros(n_part, dtype=np.int64),
-    )
-    queue = Queue(
-        np.empty(n_part), np.empty(n_part, dtype=np.int64), np.empty(n_part, dtype=np.int64)
-    )
     status = STATUS_OK
     start = np.zeros(2, dtype=np.int64)
-    order = np.arange(n_part)
+    order = work.build.order
     ncx = 1
     ncy = 1
     if allowance.max() > max_allowance:
         status = STATUS_FRAME_TOO_LONG
+        for i in range(n_part):
+            order[i] = i
     else:
         status, start, order, ncx, ncy = build_neighbour_lists(
             r0, radius, allowance, box.lx, box.ly, box.offset0, h, lists.nb, lists.nbimg,
-            lists.nbcount, diag,
+            lists.nbcount, diag, work.build,
         )  # fmt: skip
     fr = Frame(r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue)
     if status != STATUS_OK:
@@ -449,10 +474,25 @@ def start_frame(ref, radius, box, h, lists, diag):
     return STATUS_OK, fr
 
 
+@no_refcount
+def _reset_frame(ref, h, omegaz, r0, allowance, ev):
+    """Frame-start positions, allowances, and every particle without an event yet."""
+    for i in range(ref.shape[0]):
+        r0[i, 0] = ref[i, 0]
+        r0[i, 1] = ref[i, 1]
+        r0[i, 2] = ref[i, 2]
+        ev.time[i] = h
+        ev.partner[i] = -1
+        ev.img[i] = 0
+        ev.pcount[i] = 0
+        ev.count[i] = 0
+    fill_allowance(ref, h, omegaz, ALLOWANCE_GROWTH, allowance)
+
+
 @njit(cache=True)
 def advance_frame(
     ref, radius, mass, lx, ly, omegaz, offset0, h, law_id, law_params, last_impact, nb, nbimg,
-    nbcount, coll, diag,
+    nbcount, coll, diag, work,
 ):  # fmt: skip
     """Advance all particles by one frame of length ``h`` with every impact in time order.
 
@@ -483,6 +523,8 @@ def advance_frame(
         Collisional zone sums, accumulated.
     diag : ndarray, shape (N_DIAG,)
         Diagnostic counters, accumulated.
+    work : FrameWork
+        Work arrays (:func:`frame_work`).
 
     Returns
     -------
@@ -495,7 +537,7 @@ def advance_frame(
     """
     box = Box(lx, ly, offset0, omegaz)
     lists = Lists(nb, nbimg, nbcount)
-    status, fr = start_frame(ref, radius, box, h, lists, diag)
+    status, fr = start_frame(ref, radius, box, h, lists, work, diag)
     if status != STATUS_OK:
         return status
     status = _run_events(
@@ -503,9 +545,15 @@ def advance_frame(
     )
     if status != STATUS_OK:
         return status
+    _finish_frame(ref, last_impact, h, omegaz)
+    return STATUS_OK
+
+
+@no_refcount
+def _finish_frame(ref, last_impact, h, omegaz):
+    """Bring everybody to the frame end; last impact times refer to the next frame."""
     for i in range(last_impact.shape[0]):
         last_impact[i] -= h
-    # bring everybody to the frame end
     clk = clock_at(h, omegaz)
     for i in range(ref.shape[0]):
         x, y, z, u, v, w = _state_at(ref, i, clk, omegaz)
@@ -515,10 +563,9 @@ def advance_frame(
         ref[i, 3] = u
         ref[i, 4] = v
         ref[i, 5] = w
-    return STATUS_OK
 
 
-@njit(cache=True)
+@no_refcount
 def _run_events(ref, radius, mass, box, h, law_id, law_params, last_impact, lists, fr, coll, diag):
     """Pop and process the events of a started frame up to frame time h.
 
@@ -567,3 +614,98 @@ def _run_events(ref, radius, mass, box, h, law_id, law_params, last_impact, list
     diag[DIAG_PREDICTIONS] += predictions
     diag[DIAG_STALE] += stale
     return status
+
+
+#: what a run of frames accumulates: collisional zone sums (n_zones, N_COLL), sampled
+#: local zone sums (n_zones, N_LOC) and the diagnostics (N_DIAG,)
+Sums = namedtuple("Sums", ["coll", "loc", "diag"])
+#: copies of what a frame changes, to undo a failed frame: state, coll, diag, last impacts
+Backup = namedtuple("Backup", ["state", "coll", "diag", "last_impact"])
+
+
+def frame_backup(n: int, n_zones: int) -> Backup:
+    """Backup arrays for :func:`run_frames`: N particles, ``n_zones`` radial zones."""
+    return Backup(np.empty((n, 6)), np.empty((n_zones, N_COLL)), np.empty(N_DIAG), np.empty(n))
+
+
+@njit(cache=True)
+def run_frames(n_frames, ref, radius, mass, box, h, law_id, law_params, last_impact, lists, sums,
+               work, backup):  # fmt: skip
+    """Up to ``n_frames`` frames in a row without external forces, each one then wrapped
+    into the box and sampled: the engine's loop for runs without self-gravity, in one call.
+
+    Parameters
+    ----------
+    n_frames : int
+    ref : ndarray, shape (N, 6)
+        State at the start, inside the box; on return the state after the frames done.
+    radius, mass, last_impact, law_id, law_params, h
+        As in :func:`advance_frame`.
+    box : Box
+        Geometry at the start (``box.offset0``: the shear offset now).
+    lists : Lists
+    sums : Sums
+        Accumulated: ``coll`` by the impacts, ``loc`` by one sample after every frame,
+        ``diag``.
+    work : FrameWork
+    backup : Backup
+        Scratch copies (:func:`frame_backup`).
+
+    Returns
+    -------
+    (status, frames_done, offset)
+        STATUS_OK after all frames; otherwise the status of the frame that failed,
+        which has been undone (the caller redoes it with split frames or longer lists),
+        or STATUS_NON_FINITE after a frame that left a non-finite state (counted as done).
+        ``offset`` is the shear offset after the frames done.
+    """
+    lx, ly, offset, omegaz = box
+    for k in range(n_frames):
+        _copy_into(ref, sums.coll, sums.diag, last_impact, backup)
+        status = advance_frame(
+            ref, radius, mass, lx, ly, omegaz, offset, h, law_id, law_params, last_impact,
+            lists.nb, lists.nbimg, lists.nbcount, sums.coll, sums.diag, work,
+        )  # fmt: skip
+        if status != STATUS_OK:
+            _copy_back(ref, sums.coll, sums.diag, last_impact, backup)
+            return status, k, offset
+        offset = advance_offset(offset, lx, ly, h)
+        wrap_state(ref, lx, ly, offset)
+        if not _all_finite(ref):
+            return STATUS_NON_FINITE, k + 1, offset
+        sample_local(ref, radius, mass, lx, sums.loc)
+    return STATUS_OK, n_frames, offset
+
+
+@no_refcount
+def _copy_into(ref, coll, diag, last_impact, backup):
+    _copy_frame(ref, coll, diag, last_impact, backup.state, backup.coll, backup.diag,
+                backup.last_impact)  # fmt: skip
+
+
+@no_refcount
+def _copy_back(ref, coll, diag, last_impact, backup):
+    _copy_frame(backup.state, backup.coll, backup.diag, backup.last_impact, ref, coll, diag,
+                last_impact)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _copy_frame(ref, coll, diag, last_impact, ref_to, coll_to, diag_to, last_to):
+    for i in range(ref.shape[0]):
+        for c in range(6):
+            ref_to[i, c] = ref[i, c]
+        last_to[i] = last_impact[i]
+    for z in range(coll.shape[0]):
+        for c in range(coll.shape[1]):
+            coll_to[z, c] = coll[z, c]
+    for k in range(diag.shape[0]):
+        diag_to[k] = diag[k]
+
+
+@no_refcount
+def _all_finite(ref):
+    for i in range(ref.shape[0]):
+        for c in range(6):
+            if not math.isfinite(ref[i, c]):
+                return False
+    return True

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 from numba import njit
 
+from ringsim.kernels.jit import no_refcount
 
-@njit(cache=True)
+
+@no_refcount
 def _sift_up(heap, where, key, k):
     i = heap[k]
     t = key[i]
@@ -26,7 +28,7 @@ def _sift_up(heap, where, key, k):
     where[i] = k
 
 
-@njit(cache=True)
+@no_refcount
 def _sift_down(heap, where, key, k):
     n = heap.shape[0]
     i = heap[k]
@@ -48,7 +50,7 @@ def _sift_down(heap, where, key, k):
     where[i] = k
 
 
-@njit(cache=True)
+@no_refcount
 def heap_build(heap, where, key):
     """Arrange all particle ids into a valid heap ordered by ``key``."""
     n = heap.shape[0]
@@ -59,7 +61,7 @@ def heap_build(heap, where, key):
         _sift_down(heap, where, key, k)
 
 
-@njit(cache=True)
+@no_refcount
 def heap_update(heap, where, key, i):
     """Restore the heap after ``key[i]`` changed."""
     k = where[i]
@@ -104,7 +106,7 @@ def _earliest_child(qtime, qid, first, n):
     return best
 
 
-@njit(cache=True)
+@no_refcount
 def _queue_sift_up(qtime, qid, where, k, t, i):
     while k > 0:
         parent = (k - 1) >> 2
@@ -119,7 +121,7 @@ def _queue_sift_up(qtime, qid, where, k, t, i):
     where[i] = k
 
 
-@njit(cache=True)
+@no_refcount
 def _queue_sift_down(qtime, qid, where, k, t, i):
     n = qtime.shape[0]
     while True:
@@ -138,7 +140,7 @@ def _queue_sift_down(qtime, qid, where, k, t, i):
     where[i] = k
 
 
-@njit(cache=True)
+@no_refcount
 def queue_build(qtime, qid, where, key):
     """Arrange all particles into the event queue ordered by (``key``, id)."""
     n = qtime.shape[0]
@@ -150,7 +152,7 @@ def queue_build(qtime, qid, where, key):
         _queue_sift_down(qtime, qid, where, k, qtime[k], qid[k])
 
 
-@njit(cache=True)
+@no_refcount
 def queue_update(qtime, qid, where, i, t):
     """Give particle i the new key t and restore the queue."""
     k = where[i]

@@ -27,11 +27,13 @@ The frame build (:func:`build_neighbour_lists`) works in two passes:
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
 from ringsim.kernels.boundary import image_shift, pair_shrink, shear_velocity
+from ringsim.kernels.jit import no_refcount
 from ringsim.kernels.layout import DIAG_MAX_OVERLAP, DIAG_OVERLAP_PAIRS
 
 #: pairs closer than sigma - OVERLAP_TOLERANCE [r] count as overlapping
@@ -39,9 +41,21 @@ OVERLAP_TOLERANCE = 1e-9
 #: particles whose allowance exceeds this multiple of the mean are searched alone
 OUTLIER_FACTOR = 2.0
 
+#: work arrays of the frame build, allocated once per particle number (:func:`build_work`):
+#: cell of each particle and particle ids sorted by cell (N,), and the cell-sorted copy
+#: of positions and b = r + l (N,) each
+BuildWork = namedtuple("BuildWork", ["cell_of", "order", "xs", "ys", "zs", "bs", "full_b"])
+
 STATUS_OK = 0
 STATUS_LIST_FULL = 1
 STATUS_FRAME_TOO_LONG = 2
+
+
+def build_work(n: int) -> BuildWork:
+    """Work arrays for :func:`build_neighbour_lists` with ``n`` particles."""
+    return BuildWork(
+        np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), *(np.empty(n) for _ in range(5))
+    )
 
 
 @njit(cache=True)
@@ -68,10 +82,31 @@ def build_cells(r0, lx, ly, cell_size):
     ncx, ncy : int
     """
     n = r0.shape[0]
+    order = np.empty(n, dtype=np.int64)
+    start, ncx, ncy = sort_into_cells(r0, lx, ly, cell_size, np.empty(n, dtype=np.int64), order)
+    return start, order, ncx, ncy
+
+
+@njit(cache=True)
+def sort_into_cells(r0, lx, ly, cell_size, cell_of, order):
+    """:func:`build_cells` into given work arrays ``cell_of`` and ``order`` (shape (N,)).
+
+    Returns
+    -------
+    (start, ncx, ncy)
+        ``start`` (shape (ncx * ncy + 1,)) is the one array allocated.
+    """
+    n = r0.shape[0]
     ncx = max(1, int(lx / cell_size))
     ncy = max(1, int(ly / cell_size))
-    cell_of = np.empty(n, dtype=np.int64)
     start = np.zeros(ncx * ncy + 1, dtype=np.int64)
+    _count_into_cells(r0, lx, ly, ncx, ncy, cell_of, order, start)
+    return start, ncx, ncy
+
+
+@no_refcount
+def _count_into_cells(r0, lx, ly, ncx, ncy, cell_of, order, start):
+    n = r0.shape[0]
     for i in range(n):
         ix = int((r0[i, 0] + 0.5 * lx) / lx * ncx)
         iy = int((r0[i, 1] + 0.5 * ly) / ly * ncy)
@@ -82,16 +117,18 @@ def build_cells(r0, lx, ly, cell_size):
         start[c + 1] += 1
     for c in range(ncx * ncy):
         start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
+    # stable counting sort, start[c] as the fill pointer of cell c ...
     for i in range(n):
         c = cell_of[i]
-        order[fill[c]] = i
-        fill[c] += 1
-    return start, order, ncx, ncy
+        order[start[c]] = i
+        start[c] += 1
+    # ... which leaves start[c] at the old start[c + 1]: shift back
+    for c in range(ncx * ncy - 1, -1, -1):
+        start[c + 1] = start[c]
+    start[0] = 0
 
 
-@njit(cache=True)
+@no_refcount
 def _has_entry(nb, nbimg, nbcount, i, j, n):
     for k in range(nbcount[i]):
         if nb[i, k] == j and nbimg[i, k] == n:
@@ -117,7 +154,7 @@ def _list_pair(nb, nbimg, nbcount, i, j, n):
     return True
 
 
-@njit(cache=True)
+@no_refcount
 def search_neighbours(
     i,
     r0,
@@ -233,8 +270,15 @@ def frame_allowance(state, h, omegaz, growth):
     acceleration bound; the allowance is ``growth`` times that, floored at the mean,
     so that most impacts do not force a list extension.
     """
+    out = np.empty(state.shape[0])
+    fill_allowance(state, h, omegaz, growth, out)
+    return out
+
+
+@no_refcount
+def fill_allowance(state, h, omegaz, growth, out):
+    """:func:`frame_allowance` into a given array ``out`` (shape (N,))."""
     n = state.shape[0]
-    out = np.empty(n)
     total = 0.0
     for i in range(n):
         x = state[i, 0]
@@ -251,10 +295,9 @@ def frame_allowance(state, h, omegaz, growth):
     mean = total / n
     for i in range(n):
         out[i] = max(growth * out[i], mean)
-    return out
 
 
-@njit(cache=True)
+@no_refcount
 def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
                   nb, nbimg, nbcount, diag):  # fmt: skip
     """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
@@ -275,45 +318,51 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
         at_edge = ix + 1 == ncx
         for iy in range(ncy):
             c = ix * ncy + iy
-            for k in range(start[c], start[c + 1]):
-                bi = bs[k]
-                if math.isnan(bi):
-                    continue  # outlier: pass 2
-                i = ids[k]
-                xi = xs[k]
-                yi = ys[k]
-                zi = zs[k]
-                for q in range(6):
-                    # the q-th partner cell of the half stencil, its shift and image n
-                    n = 0
-                    dxs = 0.0
-                    if q == 0:  # the same cell, later entries
-                        k0 = k + 1
-                        k1 = start[c + 1]
-                        dys = 0.0
-                    else:
-                        if q == 1:  # (ix, iy + 1)
-                            jyy = iy + 1
-                            cx = ix
-                        elif not at_edge:  # (ix + 1, iy - 1 .. iy + 1)
-                            if q == 5:
-                                continue
-                            jyy = iy + q - 3
-                            cx = ix + 1
-                        else:  # column 0 as image n = +1, four cells
-                            jyy = iy + q - 3 + shift_cells
-                            cx = 0
-                            n = 1
-                            dxs = edge_dx
-                        m = jyy // ncy
-                        cj = cx * ncy + (jyy - m * ncy)
-                        k0 = start[cj]
-                        k1 = start[cj + 1]
-                        dys = m * ly + (edge_dy if n == 1 else 0.0)
-                    for kk in range(k0, k1):
+            c0 = start[c]
+            c1 = start[c + 1]
+            if c0 == c1:
+                continue
+            for q in range(6):
+                # the q-th partner cell of the half stencil, its shift and image n
+                n = 0
+                dxs = 0.0
+                if q == 0:  # the same cell, later entries
+                    k0 = c0
+                    k1 = c1
+                    dys = 0.0
+                else:
+                    if q == 1:  # (ix, iy + 1)
+                        jyy = iy + 1
+                        cx = ix
+                    elif not at_edge:  # (ix + 1, iy - 1 .. iy + 1)
+                        if q == 5:
+                            continue
+                        jyy = iy + q - 3
+                        cx = ix + 1
+                    else:  # column 0 as image n = +1, four cells
+                        jyy = iy + q - 3 + shift_cells
+                        cx = 0
+                        n = 1
+                        dxs = edge_dx
+                    m = jyy // ncy
+                    cj = cx * ncy + (jyy - m * ncy)
+                    k0 = start[cj]
+                    k1 = start[cj + 1]
+                    dys = m * ly + (edge_dy if n == 1 else 0.0)
+                if k0 == k1:
+                    continue
+                for k in range(c0, c1):
+                    bi = bs[k]
+                    if math.isnan(bi):
+                        continue  # outlier: pass 2
+                    i = ids[k]
+                    xi = xs[k] - dxs
+                    yi = ys[k] - dys
+                    zi = zs[k]
+                    for kk in range(k + 1 if q == 0 else k0, k1):
                         lim = (bi + bs[kk]) * inv_shrink
-                        dx = xs[kk] + dxs - xi
-                        dy = ys[kk] + dys - yi
+                        dx = xs[kk] - xi
+                        dy = ys[kk] - yi
                         dz = zs[kk] - zi
                         d2 = dx * dx + dy * dy + dz * dz
                         # one rarely taken branch per candidate; NaN b (outlier): never
@@ -334,7 +383,7 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
     return STATUS_OK
 
 
-@njit(cache=True)
+@no_refcount
 def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset, inv_shrink,
                    b_max, radius, nb, nbimg, nbcount, diag):  # fmt: skip
     """Pass 2 of the build: every pair with an outlier, searched from the outlier.
@@ -401,7 +450,7 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
 
 
 @njit(cache=True)
-def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, nbcount, diag):
+def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, nbcount, diag, work):
     """Neighbour lists of all particles for one frame; also checks all pairs for overlap.
 
     Parameters
@@ -410,21 +459,35 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
         Frame-start positions, inside the box [r].
     nb, nbimg, nbcount : ndarrays, shapes (N, cap), (N, cap), (N,)
         Output: partner ids, their radial image index n, list lengths.
+    work : BuildWork
+        Work arrays (:func:`build_work`); ``work.order`` is the grid's id order.
 
     Returns
     -------
     (status, start, order, ncx, ncy)
         The grid (:func:`build_cells`) stays valid for list extensions in the frame.
     """
-    n_part = r0.shape[0]
     shrink = pair_shrink(h)
-    inv_shrink = 1.0 / shrink
     amax = allowance.max()
     rmax = radius.max()
     ordinary_max = min(amax, OUTLIER_FACTOR * allowance.mean())
     cell = (2.0 * rmax + 2.0 * ordinary_max) / shrink
-    start, order, ncx, ncy = build_cells(r0, lx, ly, cell)
-    nbcount[:] = 0
+    order = work.order
+    start, ncx, ncy = sort_into_cells(r0, lx, ly, cell, work.cell_of, order)
+    st = _build_lists(
+        r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset, h, start, order, ncx,
+        ncy, nb, nbimg, nbcount, diag, work,
+    )  # fmt: skip
+    return st, start, order, ncx, ncy
+
+
+@no_refcount
+def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset, h, start,
+                 order, ncx, ncy, nb, nbimg, nbcount, diag, work):  # fmt: skip
+    n_part = r0.shape[0]
+    inv_shrink = 1.0 / pair_shrink(h)
+    for i in range(n_part):
+        nbcount[i] = 0
     if ncx < 3 or ncy < 3:
         # tiny box: no distinct neighbour cells, every particle searches on its own
         for i in range(n_part):
@@ -433,21 +496,19 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
                 ncx, ncy, nb, nbimg, nbcount, False, diag,
             )  # fmt: skip
             if st != STATUS_OK:
-                return st, start, order, ncx, ncy
-        return STATUS_OK, start, order, ncx, ncy
+                return st
+        return STATUS_OK
     # cell-sorted copy: positions and b = r + l (NaN marks an outlier in bs)
-    xs = np.empty(n_part)
-    ys = np.empty(n_part)
-    zs = np.empty(n_part)
-    bs = np.empty(n_part)
-    full_b = np.empty(n_part)
+    xs, ys, zs, bs, full_b = work.xs, work.ys, work.zs, work.bs, work.full_b
     n_out = 0
+    b_max = 0.0
     for k in range(n_part):
         i = order[k]
         xs[k] = r0[i, 0]
         ys[k] = r0[i, 1]
         zs[k] = r0[i, 2]
         full_b[k] = radius[i] + allowance[i]
+        b_max = max(b_max, full_b[k])
         if allowance[i] <= ordinary_max:
             bs[k] = full_b[k]
         else:
@@ -460,6 +521,6 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
     if st == STATUS_OK and n_out > 0:
         st = _outlier_pairs(
             xs, ys, zs, bs, full_b, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
-            full_b.max(), radius, nb, nbimg, nbcount, diag,
+            b_max, radius, nb, nbimg, nbcount, diag,
         )  # fmt: skip
-    return st, start, order, ncx, ncy
+    return st

@@ -45,6 +45,20 @@ def _advance_step(gap, ddot, amax):
 
 
 @njit(cache=True, inline="always")
+def _lands_in_contact(step, u, v, w, amax, sigma):
+    """True if a step to the root of the lower bound ends within CONTACT_TOLERANCE of contact.
+
+    At the step's end the lower bound d + d' t - a_max t^2 / 2 is exactly sigma, and
+    d'' <= |R'|^2 / d + a_max <= (|G| + a_max t)^2 / sigma + a_max as long as d >= sigma,
+    so the true gap there is at most ((|G| + a_max t)^2 / sigma + 2 a_max) t^2 / 2: when
+    that is below the tolerance the last evaluation (trigonometry, a square root) can
+    be skipped. Saves about one of the four to five iterations of a found contact.
+    """
+    g = math.sqrt(u * u + v * v + w * w) + amax * step
+    return (g * g / sigma + 2.0 * amax) * step * step <= 2.0 * CONTACT_TOLERANCE
+
+
+@njit(cache=True, inline="always")
 def no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
     """True if a pair at (x, y, z, u, v, w) cannot touch within ``window``.
 
@@ -59,9 +73,12 @@ def no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
     d2 = x * x + y * y + z * z
     d = math.sqrt(d2)
     gap = d - sigma
+    rg = x * u + y * v + z * w  # d d'
     if gap <= CONTACT_TOLERANCE:
-        return False
-    p = gap * d + (x * u + y * v + z * w) * window  # (gap + d' W) d
+        # touching (the partners of the impact just resolved): if separating, the
+        # distance stays above contact until 2 d' / a_max at least
+        return rg > 0.0 and 4.0 * rg * rg >= amax2 * window * window * d2
+    p = gap * d + rg * window  # (gap + d' W) d
     if p <= 0.0:
         return False
     w2 = window * window
@@ -122,6 +139,8 @@ def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_lim
                 step = 1e-12
         else:
             step = _advance_step(gap, ddot, amax)
+            if _lands_in_contact(step, u, v, w, amax, sigma) and s + step < s_limit:
+                return s + step, it + 1
         s += step
         if s >= s_limit:
             return math.inf, it + 1

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from ringsim.kernels.boundary import shear_velocity
+from ringsim.kernels.jit import no_refcount
 from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's old home)
     LOC_AREA,
     LOC_C,
@@ -28,7 +27,7 @@ from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's o
 )
 
 
-@njit(cache=True)
+@no_refcount
 def sample_local(state, radius, mass, lx, loc):
     """Add one sample of every particle to the zone sums ``loc`` (shape (n_zones, N_LOC))."""
     n_zones = loc.shape[0]
