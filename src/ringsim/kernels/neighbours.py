@@ -96,7 +96,6 @@ def sort_into_cells(r0, lx, ly, cell_size, cell_of, order):
     (start, ncx, ncy)
         ``start`` (shape (ncx * ncy + 1,)) is the one array allocated.
     """
-    n = r0.shape[0]
     ncx = max(1, int(lx / cell_size))
     ncy = max(1, int(ly / cell_size))
     start = np.zeros(ncx * ncy + 1, dtype=np.int64)
