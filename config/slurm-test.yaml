@@ -3,7 +3,7 @@
 # The smallest run of Table I that exercises the SLURM profile in scripts/slurm-local.sh
 # (a one-node SLURM on localhost): two steady runs (N = 300, Omega_z/Omega = 3.6, tau =
 # 0.5 and 1.0) and one bulk, heat and tderiv run each at tau = 1.0. The heat run is long
-# on purpose (2400 orbits, about 2 min on 2 quiet cores) and the transport rules get a
+# on purpose (5000 orbits, about 2 min on 2 quiet cores) and the transport rules get a
 # 1-minute time limit in their first attempt, so SLURM stops it with SIGTERM (60-90 s:
 # slurmctld checks the limits every 30 s): it writes its checkpoint, and its retry
 # (10 min) resumes and finishes. Only Table I is made:
@@ -36,7 +36,7 @@ transport:
   n: 300
   seeds: [1]
   bulk: {relax: 2, orbits: 6, amplitude: 2.0, kick_every: 2}
-  heat: {relax: 2, orbits: 2400, amplitude: 0.2, block_orbits: 100}
+  heat: {relax: 2, orbits: 5000, amplitude: 0.2, block_orbits: 100}
   tderiv: {relax: 2, steady_orbits: 2, perturbations: 2, cycle_orbits: 1, factors: [0.7, 1.3]}
 
 table2:

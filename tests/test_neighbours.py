@@ -60,7 +60,7 @@ def listed_pairs(state, radius, lx, ly, offset, h, omegaz, allowance=None):
         nbimg,
         nbcount,
         diag,
-        build_work(n),
+        build_work(n, cap),
     )
     assert status == 0
     entries = [(i, int(nb[i, k]), int(nbimg[i, k])) for i in range(n) for k in range(nbcount[i])]

@@ -246,10 +246,9 @@ class Simulation:
         self._nb = np.empty((n, self._capacity), dtype=np.int32)
         self._nbimg = np.empty((n, self._capacity), dtype=np.int8)
         self._nbcount = np.zeros(n, dtype=np.int64)
-        if getattr(self, "_work", None) is None:
-            # per-frame work arrays, reused by every frame (no allocation per frame)
-            self._work = frame_work(n)
-            self._backup = frame_backup(n, self.cfg.n_zones)
+        # per-frame work arrays, reused by every frame (no allocation per frame)
+        self._work = frame_work(n, self._capacity)
+        self._backup = frame_backup(n, self.cfg.n_zones)
 
     #: cell side [r] of the spatial ordering of particles in memory
     SORT_CELL = 2.0

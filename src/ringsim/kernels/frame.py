@@ -110,14 +110,15 @@ Frame = namedtuple(
 FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "build"])
 
 
-def frame_work(n: int) -> FrameWork:
-    """Work arrays of :func:`start_frame` and :func:`advance_frame` for ``n`` particles."""
+def frame_work(n: int, capacity: int) -> FrameWork:
+    """Work arrays of :func:`start_frame` and :func:`advance_frame`: ``n`` particles,
+    neighbour lists of ``capacity``."""
     return FrameWork(
         np.empty((n, 3)),
         np.empty(n),
         Events(np.empty(n), *(np.empty(n, dtype=np.int64) for _ in range(4))),
         Queue(np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)),
-        build_work(n),
+        build_work(n, capacity),
     )
 
 
@@ -203,7 +204,7 @@ def predict_particle(i, clk, h, ref, radius, lists, box, ev):
 
 
 @no_refcount
-def predict_all_pairs(h, ref, radius, lists, box, ev):
+def predict_all_pairs(h, ref, radius, pairs, box, ev):
     """First events of all particles at frame start, every listed pair examined once.
 
     ``ev.time`` must hold h (no event) on entry; a pair's search window ends at the
@@ -216,7 +217,10 @@ def predict_all_pairs(h, ref, radius, lists, box, ev):
         Frame length [1/Omega].
     ref, radius : ndarrays
         Frame-start states (N, 6) and radii (N,).
-    lists : Lists
+    pairs : BuildWork
+        The build's record of the listed pairs (``pair_i``, ``pair_j``, ``pair_img``,
+        ``pair_count``; :func:`ringsim.kernels.neighbours.build_neighbour_lists`), read
+        in one sequential pass.
     box : Box
     ev : Events
         Receives every particle's first event (time ``inf``, partner -1 if none).
@@ -226,34 +230,31 @@ def predict_all_pairs(h, ref, radius, lists, box, ev):
     int
         Root-finder steps taken (rejections count one).
     """
-    nb, nbimg, nbcount = lists
     ev_time = ev.time
     ev_partner = ev.partner
     ev_img = ev.img
     steps = 0
-    for i in range(ref.shape[0]):
-        for k in range(nbcount[i]):
-            j = nb[i, k]
-            if j < i:
-                continue
-            n = nbimg[i, k]
-            x, y, z, u, v, w = _relative_reference(ref, i, j, n, box)
-            limit = max(ev_time[i], ev_time[j])
-            sigma = radius[i] + radius[j]
-            amax2 = relative_acceleration_bound_sq(x, u, v, z, w, box.omegaz)
-            if no_contact_within(x, y, z, u, v, w, amax2, sigma, limit):
-                steps += 1
-                continue
-            t, it = contact_time(x, y, z, u, v, w, x, y, z, u, v, w, sigma, 0.0, limit, box.omegaz)
-            steps += it
-            if t < ev_time[i]:
-                ev_time[i] = t
-                ev_partner[i] = j
-                ev_img[i] = n
-            if t < ev_time[j]:
-                ev_time[j] = t
-                ev_partner[j] = i
-                ev_img[j] = -n
+    for k in range(pairs.pair_count[0]):
+        i = pairs.pair_i[k]
+        j = pairs.pair_j[k]
+        n = pairs.pair_img[k]
+        x, y, z, u, v, w = _relative_reference(ref, i, j, n, box)
+        limit = max(ev_time[i], ev_time[j])
+        sigma = radius[i] + radius[j]
+        amax2 = relative_acceleration_bound_sq(x, u, v, z, w, box.omegaz)
+        if no_contact_within(x, y, z, u, v, w, amax2, sigma, limit):
+            steps += 1
+            continue
+        t, it = contact_time(x, y, z, u, v, w, x, y, z, u, v, w, sigma, 0.0, limit, box.omegaz)
+        steps += it
+        if t < ev_time[i]:
+            ev_time[i] = t
+            ev_partner[i] = j
+            ev_img[i] = n
+        if t < ev_time[j]:
+            ev_time[j] = t
+            ev_partner[j] = i
+            ev_img[j] = -n
     for i in range(ref.shape[0]):
         if ev_partner[i] < 0:
             ev_time[i] = math.inf
@@ -469,7 +470,7 @@ def start_frame(ref, radius, box, h, lists, work, diag):
     fr = Frame(r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue)
     if status != STATUS_OK:
         return status, fr
-    diag[DIAG_ROOT_ITER] += predict_all_pairs(h, ref, radius, lists, box, ev)
+    diag[DIAG_ROOT_ITER] += predict_all_pairs(h, ref, radius, work.build, box, ev)
     queue_build(queue.time, queue.id, queue.where, ev.time)
     return STATUS_OK, fr
 

@@ -42,19 +42,33 @@ OVERLAP_TOLERANCE = 1e-9
 OUTLIER_FACTOR = 2.0
 
 #: work arrays of the frame build, allocated once per particle number (:func:`build_work`):
-#: cell of each particle and particle ids sorted by cell (N,), and the cell-sorted copy
+#: cell of each particle and particle ids sorted by cell (N,), the cell-sorted copy
 #: of positions and b = r + l (N,) each
-BuildWork = namedtuple("BuildWork", ["cell_of", "order", "xs", "ys", "zs", "bs", "full_b"])
+#: of positions and b = r + l (N,) each; and every listed pair once, in the order the
+#: build found it (partner ids i, j and the image n of j, capacity N cap / 2), with
+#: ``pair_count[0]`` pairs, for a first prediction in one sequential pass
+BuildWork = namedtuple(
+    "BuildWork",
+    ["cell_of", "order", "xs", "ys", "zs", "bs", "full_b", "pair_i", "pair_j", "pair_img",
+     "pair_count"],
+)  # fmt: skip
 
 STATUS_OK = 0
 STATUS_LIST_FULL = 1
 STATUS_FRAME_TOO_LONG = 2
 
 
-def build_work(n: int) -> BuildWork:
-    """Work arrays for :func:`build_neighbour_lists` with ``n`` particles."""
+def build_work(n: int, capacity: int) -> BuildWork:
+    """Work arrays for :func:`build_neighbour_lists`: ``n`` particles, lists of ``capacity``."""
+    n_pairs = n * capacity // 2 + 1  # every pair takes a slot in two lists
     return BuildWork(
-        np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), *(np.empty(n) for _ in range(5))
+        np.empty(n, dtype=np.int64),
+        np.empty(n, dtype=np.int64),
+        *(np.empty(n) for _ in range(5)),
+        np.empty(n_pairs, dtype=np.int32),
+        np.empty(n_pairs, dtype=np.int32),
+        np.empty(n_pairs, dtype=np.int8),
+        np.zeros(1, dtype=np.int64),
     )
 
 
@@ -253,6 +267,22 @@ def search_neighbours(
 
 
 @njit(cache=True, inline="always")
+def _record_pair(work, i, j, n):
+    """Append the listed pair (i, image n of j) to the build's pair record.
+
+    Stored from the smaller id, (j, image -n of i) if j < i: a pair's relative state is
+    then computed in the same floating-point order whichever particle found it.
+    """
+    k = work.pair_count[0]
+    if j < i:
+        i, j, n = j, i, -n
+    work.pair_i[k] = i
+    work.pair_j[k] = j
+    work.pair_img[k] = n
+    work.pair_count[0] = k + 1
+
+
+@njit(cache=True, inline="always")
 def _record_overlap(depth, diag):
     if depth > OVERLAP_TOLERANCE:
         diag[DIAG_OVERLAP_PAIRS] += 1.0
@@ -298,7 +328,7 @@ def fill_allowance(state, h, omegaz, growth, out):
 
 @no_refcount
 def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
-                  nb, nbimg, nbcount, diag):  # fmt: skip
+                  nb, nbimg, nbcount, diag, work):  # fmt: skip
     """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
 
     ``xs, ys, zs, bs, ids`` is the cell-sorted copy: positions, b = r + l (NaN for an
@@ -376,6 +406,7 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
                         nb[j, nbcount[j]] = i
                         nbimg[j, nbcount[j]] = -n
                         nbcount[j] += 1
+                        _record_pair(work, i, j, n)
                         sigma = radius[i] + radius[j]
                         if d2 < sigma * sigma:
                             _record_overlap(sigma - math.sqrt(d2), diag)
@@ -384,7 +415,7 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
 
 @no_refcount
 def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset, inv_shrink,
-                   b_max, radius, nb, nbimg, nbcount, diag):  # fmt: skip
+                   b_max, radius, nb, nbimg, nbcount, diag, work):  # fmt: skip
     """Pass 2 of the build: every pair with an outlier, searched from the outlier.
 
     Each outlier (NaN in ``bs``) is searched with its own reach against the whole
@@ -442,6 +473,7 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
                         nb[j, nbcount[j]] = i
                         nbimg[j, nbcount[j]] = -n
                         nbcount[j] += 1
+                        _record_pair(work, i, j, n)
                         sigma = radius[i] + radius[j]
                         if d2 < sigma * sigma:
                             _record_overlap(sigma - math.sqrt(d2), diag)
@@ -487,6 +519,7 @@ def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset
     inv_shrink = 1.0 / pair_shrink(h)
     for i in range(n_part):
         nbcount[i] = 0
+    work.pair_count[0] = 0
     if ncx < 3 or ncy < 3:
         # tiny box: no distinct neighbour cells, every particle searches on its own
         for i in range(n_part):
@@ -496,6 +529,10 @@ def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset
             )  # fmt: skip
             if st != STATUS_OK:
                 return st
+        for i in range(n_part):
+            for k in range(nbcount[i]):
+                if nb[i, k] >= i:  # each pair once (i's own images never get listed)
+                    _record_pair(work, i, nb[i, k], nbimg[i, k])
         return STATUS_OK
     # cell-sorted copy: positions and b = r + l (NaN marks an outlier in bs)
     xs, ys, zs, bs, full_b = work.xs, work.ys, work.zs, work.bs, work.full_b
@@ -515,11 +552,11 @@ def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset
             n_out += 1
     st = _half_stencil(
         xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, nb, nbimg,
-        nbcount, diag,
+        nbcount, diag, work,
     )  # fmt: skip
     if st == STATUS_OK and n_out > 0:
         st = _outlier_pairs(
             xs, ys, zs, bs, full_b, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
-            b_max, radius, nb, nbimg, nbcount, diag,
+            b_max, radius, nb, nbimg, nbcount, diag, work,
         )  # fmt: skip
     return st
