@@ -20,6 +20,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ringsim.kernels.jit import no_refcount
+
 
 @njit(cache=True, inline="always")
 def _plane_weights(u, order, w):
@@ -57,7 +59,7 @@ def _z_weights(u, zorder, w):
     return k0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _particle_weights(pos, i, lx, ly, hx, hy, s, z0, dz, order, zorder, wx, wy, wz):
     """First node (ix0, iy0, iz0) of particle i on the sheared grid; fills wx, wy, wz.
 
@@ -92,13 +94,17 @@ def deposit(pos, mass, lx, ly, s, z0, dz, order, zorder, rho):
     rho : ndarray, shape (n_z, n_x, n_y)
         Output: mass per node [kg] (overwritten).
     """
-    nz, nx, ny = rho.shape
     rho[:] = 0.0
+    _deposit_particles(
+        pos, mass, lx, ly, s, z0, dz, order, zorder, rho, np.empty(3), np.empty(3), np.empty(4)
+    )
+
+
+@no_refcount
+def _deposit_particles(pos, mass, lx, ly, s, z0, dz, order, zorder, rho, wx, wy, wz):
+    nz, nx, ny = rho.shape
     hx = lx / nx
     hy = ly / ny
-    wx = np.empty(3)
-    wy = np.empty(3)
-    wz = np.empty(4)
     npx = 3 if order == 3 else 2
     npz = 4 if zorder == 4 else 2
     for i in range(pos.shape[0]):
@@ -128,12 +134,16 @@ def interpolate(pos, lx, ly, s, z0, dz, order, zorder, field, out):
     out : ndarray, shape (N, 3)
         Output accelerations [m s^-2] (overwritten).
     """
+    _interpolate_particles(
+        pos, lx, ly, s, z0, dz, order, zorder, field, out, np.empty(3), np.empty(3), np.empty(4)
+    )
+
+
+@no_refcount
+def _interpolate_particles(pos, lx, ly, s, z0, dz, order, zorder, field, out, wx, wy, wz):
     nx, ny = field.shape[2], field.shape[3]
     hx = lx / nx
     hy = ly / ny
-    wx = np.empty(3)
-    wy = np.empty(3)
-    wz = np.empty(4)
     npx = 3 if order == 3 else 2
     npz = 4 if zorder == 4 else 2
     for i in range(pos.shape[0]):
