@@ -10,7 +10,7 @@ from ringsim.config import BoxConfig, RunConfig
 from ringsim.engine import Simulation, initial_state
 from ringsim.kernels.boundary import wrap_state
 from ringsim.kernels.frame import N_COLL, N_DIAG, advance_frame
-from ringsim.kernels.layout import COLL_EPS, DIAG_IMPACTS, DIAG_TC_ELASTIC
+from ringsim.kernels.layout import COLL_EPS, DIAG_IMPACTS, DIAG_SPLITS, DIAG_TC_ELASTIC
 
 
 def make(tau=1.0, omegaz=3.6, n=300, seed=1, fpo=100, **kw):
@@ -216,6 +216,46 @@ def test_nan_stops_the_run():
     sim.state[3, 3] = np.nan
     with pytest.raises(FloatingPointError, match="non-finite"):
         sim.step_frame()
+    sim = Simulation(make(n=200))
+    sim.state[3, 3] = np.nan
+    with pytest.raises(FloatingPointError, match="non-finite"):
+        sim.run_intervals(1)  # the one-call path of runs without external forces
+
+
+def _frame_by_frame(sim, frames):
+    for _ in range(frames):
+        sim.step_frame()
+
+
+@pytest.mark.parametrize("capacity,hot", [(24, 0.0), (3, 0.0), (24, 400.0)])
+def test_one_kernel_call_per_interval_is_the_frame_by_frame_loop(capacity, hot):
+    """run_intervals without external forces runs the frames of an interval in one kernel
+    call (kernels.frame.run_frames); it must give the frame-by-frame loop bit for bit,
+    also when a frame has to be redone with longer lists (capacity 3) or in halves (a
+    particle too fast for the frame, hot)."""
+    runs = []
+    for one_call in (True, False):
+        sim = Simulation(make(tau=1.0, n=300))
+        sim._capacity = capacity
+        sim._alloc_lists()
+        sim.state[7, 3] += hot  # r Omega: several box sides per frame
+        if one_call:
+            sim.run_intervals(3)
+        else:
+            _frame_by_frame(sim, 3 * sim.cfg.frames_per_interval)
+        runs.append(sim)
+    a, b = runs
+    assert a.n_impacts > 500
+    assert np.array_equal(a.state, b.state)
+    assert np.array_equal(a.diag, b.diag)
+    assert a.offset == b.offset and a.frame == b.frame
+    assert a.samples == b.samples
+    for x, y in zip(a.loc + a.coll, b.loc + b.coll, strict=True):
+        assert np.array_equal(x, y)
+    if capacity < 24:
+        assert a._capacity > capacity  # the lists had to grow
+    if hot:
+        assert a.diag[DIAG_SPLITS] > 0  # and a frame was split
 
 
 @pytest.mark.parametrize(

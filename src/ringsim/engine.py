@@ -1,5 +1,9 @@
 """The event-driven engine's driver: one plain-Python loop over frames calling kernels.
 
+Runs without external forces hand each interval's frames to one kernel call
+(:func:`ringsim.kernels.frame.run_frames`, bit-identical to stepping frame by frame);
+runs with them (self-gravity) step frame by frame, a Python force call in between.
+
 A :class:`Simulation` holds the state at a frame boundary (all particles at the same
 time, inside the box) and everything accumulated so far.  That is the whole state:
 a checkpoint written at a frame boundary and resumed gives bit-identical results.

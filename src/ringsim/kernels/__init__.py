@@ -12,4 +12,6 @@ One physical concern per module:
 - :mod:`heap`         the event queue (4-ary heap, (time, id) slots) and an indexed heap
 - :mod:`frame`        frame start (lists, first predictions, queue) and the event loop
 - :mod:`sampling`     zone-resolved instantaneous (local) sums at frame ends
+- :mod:`jit`          the two ways kernels are compiled: with numba's reference counting
+                      (kernels that allocate) or without it (hot loops, ``no_refcount``)
 """
