@@ -424,6 +424,16 @@ PLOTTED_QUANTITIES = {
 }
 
 
+def _is_plotted(series, x, y) -> bool:
+    """True if one of the plotted (x, y) series is ``x`` against ``y`` (NaN where y is)."""
+    return any(
+        xs.shape == x.shape
+        and np.allclose(xs, x)
+        and np.allclose(ys, y, rtol=1e-12, equal_nan=True)
+        for xs, ys in series
+    )
+
+
 def _plotted_series(fig) -> list[tuple[np.ndarray, np.ndarray]]:
     """(x, y) of every line drawn in the figure's axes (error-bar lines included)."""
     out = []
@@ -479,13 +489,7 @@ def test_figures_written_with_provenance(name, steady_files, tmp_path, monkeypat
     for quantity, of in PLOTTED_QUANTITIES[name].items():
         for oz in ds.omegaz.values:
             want = np.asarray(of(ds).sel(omegaz=oz).values, float)
-            tau = ds.tau.values
-            found = any(
-                x.shape == tau.shape
-                and np.allclose(x, tau)
-                and np.allclose(y, want, rtol=1e-12, equal_nan=True)
-                for x, y in series
-            )
+            found = _is_plotted(series, ds.tau.values, want)
             assert found, f"{name}: {quantity} at Omega_z/Omega = {oz} is not plotted"
 
 
@@ -966,10 +970,5 @@ def test_coefficient_figures_plot_the_gathered_datasets(name, variant, tmp_path,
         for oz in omegaz:
             want = np.asarray(of(ds).sel(omegaz=oz).values, float)
             x = ds.tau.values if x_name is None else ds[x_name].sel(omegaz=oz).values
-            found = any(
-                xs.shape == x.shape
-                and np.allclose(xs, x)
-                and np.allclose(ys, want, rtol=1e-12, equal_nan=True)
-                for xs, ys in series
-            )
+            found = _is_plotted(series, x, want)
             assert found, f"{name}: a series at Omega_z/Omega = {oz} is not plotted"
