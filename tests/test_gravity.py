@@ -30,6 +30,7 @@ from ringsim.gravity.checks import (
     force_errors,
 )
 from ringsim.gravity.ewald import ewald_accelerations, reciprocal_vectors
+from ringsim.gravity.pairs import kernel_polynomial
 from ringsim.gravity.special import erfcx, sheet_kernels, short_range_factor
 from ringsim.kernels.hill import propagate
 
@@ -270,6 +271,57 @@ def test_vertical_and_cut_variants(rcut):
         sel = (r > 0) & (r < rcut)
         ref[i] = -(G_SI * m[sel, None] * d[sel] / r[sel, None] ** 3).sum(axis=0)
     np.testing.assert_allclose(cut, ref, rtol=1e-9, atol=1e-12 * abs(ref).max())
+
+
+def _brute_pairs(pos, m, lx, ly, off, rcut, rs):
+    """Pair part by brute force: nearest image within r_cut, exact S(r / 2 r_s)."""
+    ref = np.zeros_like(pos)
+    for i in range(len(m)):
+        d = pos[i] - pos
+        nimg = np.round(d[:, 0] / lx)
+        d[:, 0] -= nimg * lx
+        d[:, 1] += nimg * off
+        d[:, 1] -= ly * np.round(d[:, 1] / ly)
+        r = np.linalg.norm(d, axis=1)
+        sel = (r > 0) & (r < rcut)
+        s = np.array([short_range_factor(x / (2 * rs)) for x in r[sel]])
+        ref[i] = -(G_SI * (m[sel] * s)[:, None] * d[sel] / r[sel, None] ** 3).sum(axis=0)
+    return ref
+
+
+@pytest.mark.parametrize(("lx", "ly", "rcut"), [(LX, LY, 14.6), (120.0, 31.0, 15.5)])
+def test_pair_part_against_brute_force(lx, ly, rcut):
+    """The SIMD pair search finds every pair once, across both wraps, with exact S.
+
+    (120 m x 31 m with r_cut = L_y / 2: the reach covers whole azimuthal columns.)
+    """
+    rng = np.random.default_rng(3)
+    n = 400
+    pos = np.column_stack(
+        [rng.uniform(-lx / 2, lx / 2, n), rng.uniform(-ly / 2, ly / 2, n), rng.normal(0, 2, n)]
+    )
+    m = rng.uniform(0.5, 2.0, n) * 5e5
+    for off in (0.0, 0.37 * ly, 0.9999 * ly):
+        solver = SelfGravity(lx, ly, (16, 16, 8), rcut / 4.5, rcut)
+        acc = solver.pair_accelerations(solver.in_box(pos, off), m, off)
+        ref = _brute_pairs(solver.in_box(pos, off), m, lx, ly, off, rcut, rcut / 4.5)
+        np.testing.assert_allclose(acc, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+
+
+def test_pair_kernel_polynomial():
+    """G S / r^3 = G (1 / r^3 - Q(v)): the fit meets S to 1e-12 at the split ratios in
+    use and refuses ratios it cannot fit."""
+    for ratio in (4.5, 5.5):
+        rcut = 14.6
+        poly = np.array(kernel_polynomial(rcut, rcut / ratio, False))
+        r = np.linspace(1e-3, rcut, 3001)
+        q = np.polynomial.polynomial.polyval(2 * r**2 / rcut**2 - 1, poly)
+        s_fit = 1 - r**3 * q
+        s_true = np.array([short_range_factor(x * ratio / (2 * rcut)) for x in r])
+        assert np.max(np.abs(s_fit - s_true)) < 1e-12
+    assert kernel_polynomial(10.0, 10.0, True) == (0.0,) * len(poly)
+    with pytest.raises(ValueError, match="r_cut / r_s"):
+        kernel_polynomial(12.0, 1.0, False)
 
 
 def test_settings_defaults():

@@ -30,6 +30,8 @@ from ringsim.gravity.special import sheet_kernels
 A_MAX = 6.0
 #: intervals of the K table
 N_TABLE = 2048
+#: mode kinds in :func:`apply_green`: dropped, the mean (k = 0), an ordinary wave
+DEAD, MEAN, WAVE = 0, 1, 2
 
 
 @njit(cache=True)
@@ -60,6 +62,29 @@ def _sinc(x):
 
 
 @njit(cache=True)
+def _plane_sums(pj, dj, rr, a, sp, sd):
+    """Plane a's sums over the planes b of one grid row, all columns at once.
+
+    sp[m] = sum_b P(|a - b|)[m] rr[b, m], sd[m] = sum_b sign(a - b) D(|a - b|)[m]
+    rr[b, m] (sign(0) = +1), each taken in the order b = 0 .. n_z - 1.
+    """
+    nz, m2 = rr.shape
+    for m in range(m2):
+        sp[m] = 0.0
+        sd[m] = 0.0
+    for b in range(a + 1):
+        for m in range(m2):
+            sp[m] += pj[a - b, m] * rr[b, m]
+        for m in range(m2):
+            sd[m] += dj[a - b, m] * rr[b, m]
+    for b in range(a + 1, nz):
+        for m in range(m2):
+            sp[m] += pj[b - a, m] * rr[b, m]
+        for m in range(m2):
+            sd[m] -= dj[b - a, m] * rr[b, m]
+
+
+@njit(cache=True)
 def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out):
     """Multiply the plane spectra by the Green's matrices.
 
@@ -77,6 +102,14 @@ def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out)
     out : ndarray complex, shape (3, n_z, n_x, n_y // 2 + 1)
         Spectra of the accelerations, such that the unit-normalised inverse FFT
         gives them in m s^-2 on the grid nodes.
+
+    Notes
+    -----
+    The work is done one grid row (fixed kappa_x) at a time, with the modes of the
+    row as the innermost loop: every mode of a row goes through the same plane sums,
+    so that loop runs over contiguous memory in SIMD lanes.  Each mode's sums are
+    still taken in plane order, so the result is bit for bit that of a loop over
+    modes with the plane sums innermost.
     """
     nz, nx, nyh = rhohat.shape
     ny = 2 * (nyh - 1)
@@ -84,11 +117,22 @@ def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out)
     hy = ly / ny
     pref = g * math.pi / (hx * hy)
     kmax = A_MAX / rs
-    pj = np.empty(nz)
-    dj = np.empty(nz)
-    phi = np.empty(nz, dtype=np.complex128)
-    rre = np.empty(nz)
-    rim = np.empty(nz)
+    # per row, with real and imaginary parts side by side (column 2q, 2q + 1 for
+    # mode q): the interpolated kernels P, D [plane separation, column], the plane
+    # spectra [plane, column] and the plane sums; each inner loop touches only three
+    # arrays, which is what lets LLVM vectorise it
+    m2 = 2 * nyh
+    pj = np.empty((nz, m2))
+    dj = np.empty((nz, m2))
+    rr = np.empty((nz, m2))
+    sp = np.empty(m2)
+    sd = np.empty(m2)
+    fac = np.empty(nyh)
+    cx = np.empty(nyh, dtype=np.complex128)
+    cy = np.empty(nyh, dtype=np.complex128)
+    kind = np.empty(nyh, dtype=np.int64)  # DEAD, MEAN or WAVE
+    t0s = np.empty(nyh, dtype=np.int64)
+    cw = np.empty((4, nyh))
     for p in range(nx):
         pp = p if p < nx // 2 else p - nx
         kapx = 2.0 * math.pi * pp / lx
@@ -97,74 +141,70 @@ def apply_green(rhohat, lx, ly, s, rs, g, ptab, dtab, h, order, deconvolve, out)
             kx = kapx + s * kapy
             ky = kapy
             k = math.sqrt(kx * kx + ky * ky)
+            # Nyquist rows (keep the ik gradient odd) and filtered-out modes vanish
             if p == nx // 2 or q == ny // 2 or k >= kmax:
-                for c in range(3):
-                    for z in range(nz):
-                        out[c, z, p, q] = 0.0
-                continue
-            fac = pref
+                kind[q] = DEAD
+                k = 0.0
+            else:
+                kind[q] = WAVE if k > 0.0 else MEAN
+            f = pref
             if deconvolve:
                 w = _sinc(0.5 * kapx * hx) * _sinc(0.5 * kapy * hy)
                 w2 = w * w
                 wp = 1.0
                 for _ in range(order):
                     wp *= w2
-                fac /= wp
-            # cubic Lagrange interpolation of the tables at k
+                f /= wp
+            fac[q] = f
+            if kind[q] == WAVE:
+                cx[q] = 1j * f * kx / k
+                cy[q] = 1j * f * ky / k
+            # cubic Lagrange weights of the K table at k
             u = k / h
             t0 = int(math.floor(u))
             if t0 < 1:
                 t0 = 1
             t = u - t0
-            c0 = -t * (t - 1.0) * (t - 2.0) / 6.0
-            c1 = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0
-            c2 = -(t + 1.0) * t * (t - 2.0) / 2.0
-            c3 = (t + 1.0) * t * (t - 1.0) / 6.0
-            for j in range(nz):
-                pj[j] = (
-                    c0 * ptab[j, t0 - 1]
-                    + c1 * ptab[j, t0]
-                    + c2 * ptab[j, t0 + 1]
-                    + c3 * ptab[j, t0 + 2]
+            t0s[q] = t0
+            cw[0, q] = -t * (t - 1.0) * (t - 2.0) / 6.0
+            cw[1, q] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0
+            cw[2, q] = -(t + 1.0) * t * (t - 2.0) / 2.0
+            cw[3, q] = (t + 1.0) * t * (t - 1.0) / 6.0
+        for j in range(nz):
+            for q in range(nyh):
+                t0 = t0s[q]
+                pv = (
+                    cw[0, q] * ptab[j, t0 - 1]
+                    + cw[1, q] * ptab[j, t0]
+                    + cw[2, q] * ptab[j, t0 + 1]
+                    + cw[3, q] * ptab[j, t0 + 2]
                 )
-                dj[j] = (
-                    c0 * dtab[j, t0 - 1]
-                    + c1 * dtab[j, t0]
-                    + c2 * dtab[j, t0 + 1]
-                    + c3 * dtab[j, t0 + 2]
+                dv = (
+                    cw[0, q] * dtab[j, t0 - 1]
+                    + cw[1, q] * dtab[j, t0]
+                    + cw[2, q] * dtab[j, t0 + 1]
+                    + cw[3, q] * dtab[j, t0 + 2]
                 )
-            for b in range(nz):
+                pj[j, 2 * q] = pv
+                pj[j, 2 * q + 1] = pv
+                dj[j, 2 * q] = dv
+                dj[j, 2 * q + 1] = dv
+        for b in range(nz):
+            for q in range(nyh):
                 r = rhohat[b, p, q]
-                rre[b] = r.real
-                rim[b] = r.imag
-            for a in range(nz):
-                spr = 0.0
-                spi = 0.0
-                sdr = 0.0
-                sdi = 0.0
-                for b in range(a + 1):
-                    pv = pj[a - b]
-                    dv = dj[a - b]
-                    spr += pv * rre[b]
-                    spi += pv * rim[b]
-                    sdr += dv * rre[b]
-                    sdi += dv * rim[b]
-                for b in range(a + 1, nz):
-                    pv = pj[b - a]
-                    dv = dj[b - a]
-                    spr += pv * rre[b]
-                    spi += pv * rim[b]
-                    sdr -= dv * rre[b]
-                    sdi -= dv * rim[b]
-                phi[a] = complex(spr, spi)
-                out[2, a, p, q] = complex(fac * sdr, fac * sdi)
-            if p == 0 and q == 0:
-                for a in range(nz):
+                rr[b, 2 * q] = r.real
+                rr[b, 2 * q + 1] = r.imag
+        for a in range(nz):
+            _plane_sums(pj, dj, rr, a, sp, sd)
+            for q in range(nyh):
+                if kind[q] == WAVE:
+                    phi = complex(sp[2 * q], sp[2 * q + 1])
+                    out[0, a, p, q] = cx[q] * phi
+                    out[1, a, p, q] = cy[q] * phi
+                else:  # the mean field has no in-plane part
                     out[0, a, p, q] = 0.0
                     out[1, a, p, q] = 0.0
-            else:
-                cx = 1j * fac * kx / k
-                cy = 1j * fac * ky / k
-                for a in range(nz):
-                    out[0, a, p, q] = cx * phi[a]
-                    out[1, a, p, q] = cy * phi[a]
+                if kind[q] == DEAD:
+                    out[2, a, p, q] = 0.0
+                else:
+                    out[2, a, p, q] = complex(fac[q] * sd[2 * q], fac[q] * sd[2 * q + 1])

@@ -23,7 +23,7 @@ import numpy as np
 
 from ringsim.gravity.ewald import ewald_accelerations, reduce_offset
 from ringsim.gravity.mesh import MeshGravity
-from ringsim.gravity.pairs import N_TABLE, kernel_table, pair_accelerations
+from ringsim.gravity.pairs import kernel_polynomial, pair_accelerations
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr
 from ringsim.kernels.boundary import wrap_state
 
@@ -212,7 +212,7 @@ class SelfGravity:
                 lx, ly, grid, rs, g, order, zorder, deconvolve, threads, planner, dz_max
             )
         )
-        self._table = kernel_table(self.rcut, self.rs, variant == "cut", N_TABLE)
+        self._poly = kernel_polynomial(self.rcut, self.rs, variant == "cut")
         self.last_pairs = 0
 
     @classmethod
@@ -255,7 +255,7 @@ class SelfGravity:
         out = np.zeros((pos.shape[0], 3))
         off = reduce_offset(offset, self.ly) % self.ly
         self.last_pairs = pair_accelerations(
-            pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._table, out
+            pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._poly, out
         )
         return out
 

@@ -102,6 +102,21 @@ def build_cells(r0, lx, ly, cell_size):
 
 
 @njit(cache=True)
+def build_grid(r0, lx, ly, ncx, ncy):
+    """:func:`build_cells` on a given ncx x ncy grid (cells need not be square).
+
+    Returns
+    -------
+    (start, order) as in :func:`build_cells`.
+    """
+    n = r0.shape[0]
+    order = np.empty(n, dtype=np.int64)
+    start = np.zeros(ncx * ncy + 1, dtype=np.int64)
+    _count_into_cells(r0, lx, ly, ncx, ncy, np.empty(n, dtype=np.int64), order, start)
+    return start, order
+
+
+@njit(cache=True)
 def sort_into_cells(r0, lx, ly, cell_size, cell_of, order):
     """:func:`build_cells` into given work arrays ``cell_of`` and ``order`` (shape (N,)).
 
