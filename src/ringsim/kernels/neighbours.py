@@ -349,12 +349,13 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
     ``xs, ys, zs, bs, ids`` is the cell-sorted copy: positions, b = r + l (NaN for an
     outlier) and particle id.  For cell (ix, iy) the partners are the later entries
     of the same cell, cell (ix, iy + 1) and the three cells (ix + 1, iy - 1 .. iy + 1).
-    Past the radial edge column ix + 1 is column 0 seen as its image n = +1, shifted
-    azimuthally by the shear offset, so it is not cell-aligned: four cells cover the
-    window there.  Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
+    Away from the box edges these are two runs of consecutive entries (cells of one
+    column follow each other in memory), scanned as such.  Past the radial edge
+    column ix + 1 is column 0 seen as its image n = +1, shifted azimuthally by the
+    shear offset, so it is not cell-aligned: four cells cover the window there.
+    Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
     Plain array arguments only: the loop runs without reference counting.
     """
-    cap = nb.shape[1]
     cwy = ly / ncy
     shift_cells = int(math.floor(offset / cwy))
     edge_dx, edge_dy, _ = image_shift(1, lx, offset)
@@ -365,6 +366,24 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
             c0 = start[c]
             c1 = start[c + 1]
             if c0 == c1:
+                continue
+            if not at_edge and 1 <= iy and iy + 2 <= ncy:
+                # interior: (later entries of c, then cell c + 1) and the three cells
+                # (ix + 1, iy - 1 .. iy + 1), each one run of the sorted arrays
+                a1 = start[c + 2]
+                b0 = start[c + ncy - 1]
+                b1 = start[c + ncy + 2]
+                for k in range(c0, c1):
+                    if math.isnan(bs[k]):
+                        continue  # outlier: pass 2
+                    st = _scan_run(k, k + 1, a1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink,
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    if st != STATUS_OK:
+                        return st
+                    st = _scan_run(k, b0, b1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink,
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    if st != STATUS_OK:
+                        return st
                 continue
             for q in range(6):
                 # the q-th partner cell of the half stencil, its shift and image n
@@ -396,35 +415,50 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
                 if k0 == k1:
                     continue
                 for k in range(c0, c1):
-                    bi = bs[k]
-                    if math.isnan(bi):
+                    if math.isnan(bs[k]):
                         continue  # outlier: pass 2
-                    i = ids[k]
-                    xi = xs[k] - dxs
-                    yi = ys[k] - dys
-                    zi = zs[k]
-                    for kk in range(k + 1 if q == 0 else k0, k1):
-                        lim = (bi + bs[kk]) * inv_shrink
-                        dx = xs[kk] - xi
-                        dy = ys[kk] - yi
-                        dz = zs[kk] - zi
-                        d2 = dx * dx + dy * dy + dz * dz
-                        # one rarely taken branch per candidate; NaN b (outlier): never
-                        if not d2 <= lim * lim:
-                            continue
-                        j = ids[kk]
-                        if nbcount[i] >= cap or nbcount[j] >= cap:
-                            return STATUS_LIST_FULL
-                        nb[i, nbcount[i]] = j
-                        nbimg[i, nbcount[i]] = n
-                        nbcount[i] += 1
-                        nb[j, nbcount[j]] = i
-                        nbimg[j, nbcount[j]] = -n
-                        nbcount[j] += 1
-                        _record_pair(work, i, j, n)
-                        sigma = radius[i] + radius[j]
-                        if d2 < sigma * sigma:
-                            _record_overlap(sigma - math.sqrt(d2), diag)
+                    st = _scan_run(k, k + 1 if q == 0 else k0, k1, n, dxs, dys, xs, ys, zs, bs,
+                                   ids, inv_shrink, radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    if st != STATUS_OK:
+                        return st
+    return STATUS_OK
+
+
+@no_refcount
+def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, radius,
+              nb, nbimg, nbcount, diag, work):  # fmt: skip
+    """List every partner kk in kk0 .. kk1 - 1 of sorted entry k that can touch.
+
+    The partners are seen as image ``n``, i.e. entry k is shifted by (-dxs, -dys).
+    """
+    cap = nb.shape[1]
+    bi = bs[k]
+    i = ids[k]
+    xi = xs[k] - dxs
+    yi = ys[k] - dys
+    zi = zs[k]
+    for kk in range(kk0, kk1):
+        lim = (bi + bs[kk]) * inv_shrink
+        dx = xs[kk] - xi
+        dy = ys[kk] - yi
+        dz = zs[kk] - zi
+        d2 = dx * dx + dy * dy + dz * dz
+        # one rarely taken branch per candidate; NaN b (outlier): never
+        if not d2 <= lim * lim:
+            continue
+        j = ids[kk]
+        if nbcount[i] >= cap or nbcount[j] >= cap:
+            return STATUS_LIST_FULL
+        nb[i, nbcount[i]] = j
+        nbimg[i, nbcount[i]] = n
+        nbcount[i] += 1
+        nb[j, nbcount[j]] = i
+        nbimg[j, nbcount[j]] = -n
+        nbcount[j] += 1
+        _record_pair(work, i, j, n)
+        sigma = radius[i] + radius[j]
+        if d2 < sigma * sigma:
+            _record_overlap(sigma - math.sqrt(d2), diag)
     return STATUS_OK
 
 
