@@ -417,8 +417,9 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
                 for k in range(c0, c1):
                     if math.isnan(bs[k]):
                         continue  # outlier: pass 2
-                    st = _scan_run(k, k + 1 if q == 0 else k0, k1, n, dxs, dys, xs, ys, zs, bs,
-                                   ids, inv_shrink, radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    kk0 = k + 1 if q == 0 else k0
+                    st = _scan_run(k, kk0, k1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink,
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
                     if st != STATUS_OK:
                         return st
     return STATUS_OK
