@@ -248,6 +248,23 @@ def test_momentum_conservation_all_variants():
         assert np.all(total < 1e-14 * np.sum(m[:, None] * np.abs(acc)))
 
 
+def _brute_pairs(pos, m, lx, ly, off, rcut, rs=None):
+    """Pair sum by brute force: nearest image within r_cut, exact S(r / 2 r_s) (S = 1,
+    plain Newton, without ``rs``)."""
+    ref = np.zeros_like(pos)
+    for i in range(len(m)):
+        d = pos[i] - pos
+        nimg = np.round(d[:, 0] / lx)
+        d[:, 0] -= nimg * lx
+        d[:, 1] += nimg * off
+        d[:, 1] -= ly * np.round(d[:, 1] / ly)
+        r = np.linalg.norm(d, axis=1)
+        sel = (r > 0) & (r < rcut)
+        s = np.array([1.0 if rs is None else short_range_factor(x / (2 * rs)) for x in r[sel]])
+        ref[i] = -(G_SI * (m[sel] * s)[:, None] * d[sel] / r[sel, None] ** 3).sum(axis=0)
+    return ref
+
+
 @pytest.mark.parametrize("rcut", [40.0, 0.5 * min(LX, LY)])
 def test_vertical_and_cut_variants(rcut):
     pos, m = contract_layer(5)
@@ -260,33 +277,8 @@ def test_vertical_and_cut_variants(rcut):
     # cut: plain Newton from the nearest image within r_cut (up to half the box), nothing
     # else
     cut = SelfGravity(LX, LY, (0, 0, 0), rcut, rcut, variant="cut").accelerations(pos, m, off)
-    ref = np.zeros_like(pos)
-    for i in range(len(m)):
-        d = pos[i] - pos
-        nimg = np.round(d[:, 0] / LX)
-        d[:, 0] -= nimg * LX
-        d[:, 1] += nimg * off
-        d[:, 1] -= LY * np.round(d[:, 1] / LY)
-        r = np.linalg.norm(d, axis=1)
-        sel = (r > 0) & (r < rcut)
-        ref[i] = -(G_SI * m[sel, None] * d[sel] / r[sel, None] ** 3).sum(axis=0)
+    ref = _brute_pairs(pos, m, LX, LY, off, rcut)
     np.testing.assert_allclose(cut, ref, rtol=1e-9, atol=1e-12 * abs(ref).max())
-
-
-def _brute_pairs(pos, m, lx, ly, off, rcut, rs):
-    """Pair part by brute force: nearest image within r_cut, exact S(r / 2 r_s)."""
-    ref = np.zeros_like(pos)
-    for i in range(len(m)):
-        d = pos[i] - pos
-        nimg = np.round(d[:, 0] / lx)
-        d[:, 0] -= nimg * lx
-        d[:, 1] += nimg * off
-        d[:, 1] -= ly * np.round(d[:, 1] / ly)
-        r = np.linalg.norm(d, axis=1)
-        sel = (r > 0) & (r < rcut)
-        s = np.array([short_range_factor(x / (2 * rs)) for x in r[sel]])
-        ref[i] = -(G_SI * (m[sel] * s)[:, None] * d[sel] / r[sel, None] ** 3).sum(axis=0)
-    return ref
 
 
 @pytest.mark.parametrize(("lx", "ly", "rcut"), [(LX, LY, 14.6), (120.0, 31.0, 15.5)])

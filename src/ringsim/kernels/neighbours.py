@@ -432,7 +432,6 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, radius,
 
     The partners are seen as image ``n``, i.e. entry k is shifted by (-dxs, -dys).
     """
-    cap = nb.shape[1]
     bi = bs[k]
     i = ids[k]
     xi = xs[k] - dxs
@@ -447,20 +446,24 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, radius,
         # one rarely taken branch per candidate; NaN b (outlier): never
         if not d2 <= lim * lim:
             continue
-        j = ids[kk]
-        if nbcount[i] >= cap or nbcount[j] >= cap:
+        if not _enter_pair(i, ids[kk], n, d2, radius, nb, nbimg, nbcount, diag, work):
             return STATUS_LIST_FULL
-        nb[i, nbcount[i]] = j
-        nbimg[i, nbcount[i]] = n
-        nbcount[i] += 1
-        nb[j, nbcount[j]] = i
-        nbimg[j, nbcount[j]] = -n
-        nbcount[j] += 1
-        _record_pair(work, i, j, n)
-        sigma = radius[i] + radius[j]
-        if d2 < sigma * sigma:
-            _record_overlap(sigma - math.sqrt(d2), diag)
     return STATUS_OK
+
+
+@no_refcount
+def _enter_pair(i, j, n, d2, radius, nb, nbimg, nbcount, diag, work):
+    """:func:`_list_pair` of the build: also into the pair record, with an overlap check.
+
+    ``d2`` is the pair's squared distance at frame start.  False if a list is full.
+    """
+    if not _list_pair(nb, nbimg, nbcount, i, j, n):
+        return False
+    _record_pair(work, i, j, n)
+    sigma = radius[i] + radius[j]
+    if d2 < sigma * sigma:
+        _record_overlap(sigma - math.sqrt(d2), diag)
+    return True
 
 
 @no_refcount
@@ -474,7 +477,6 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
     smaller id.
     """
     n_part = xs.shape[0]
-    cap = nb.shape[1]
     cwx = lx / ncx
     cwy = ly / ncy
     half_ly = 0.5 * ly
@@ -515,18 +517,8 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
                         d2 = dx * dx + dy * dy + dz * dz
                         if not d2 <= lim * lim:
                             continue
-                        if nbcount[i] >= cap or nbcount[j] >= cap:
+                        if not _enter_pair(i, j, n, d2, radius, nb, nbimg, nbcount, diag, work):
                             return STATUS_LIST_FULL
-                        nb[i, nbcount[i]] = j
-                        nbimg[i, nbcount[i]] = n
-                        nbcount[i] += 1
-                        nb[j, nbcount[j]] = i
-                        nbimg[j, nbcount[j]] = -n
-                        nbcount[j] += 1
-                        _record_pair(work, i, j, n)
-                        sigma = radius[i] + radius[j]
-                        if d2 < sigma * sigma:
-                            _record_overlap(sigma - math.sqrt(d2), diag)
     return STATUS_OK
 
 
