@@ -141,6 +141,7 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
 
 @_pair_kernel
 def _gather(pos, mass, order, soa):
+    """soa[:, k] = (x, y, z, m, 0, 0, 0) of particle order[k]: the cell-sorted copy."""
     for k in range(order.shape[0]):
         j = order[k]
         soa[0, k] = pos[j, 0]
@@ -154,6 +155,7 @@ def _gather(pos, mass, order, soa):
 
 @_pair_kernel
 def _scatter_add(soa, order, out):
+    """out[order[k]] += the accelerations soa[4:7, k] summed in cell order."""
     for k in range(order.shape[0]):
         j = order[k]
         out[j, 0] += soa[4, k]
