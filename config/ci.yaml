@@ -50,7 +50,7 @@ examples:
 # Analysis choices of the products (no simulation depends on them).
 analysis:
   zeta_variant: smoothed          # bulk viscosity: smoothed (the estimate) or plain
-  betacr_band: {samples: 40, seed: 1}   # beta_cr bands: coefficient tables sampled within their errors
+  betacr_band: {samples: 10, seed: 1}   # beta_cr bands: coefficient tables sampled within their errors (10: the rule runs, bands are coarse)
 
 overstability:
   ly: 12

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from ringsim.cli import main
+from ringsim.selfgravity_runs import selfgravity_runs
 from ringsim.workflow_config import cross_key_errors, grid_name, load_config, os_run_specs
 
 REPO = Path(__file__).resolve().parents[1]
@@ -126,3 +127,20 @@ def test_figure_rules_come_from_one_mapping():
             continue
         for name in ("fig06", "fig07", "fig13", "fig17", "fig02c", "fig03", "onset"):
             assert f"rule {name}:" not in path.read_text(), (path.name, name)
+
+
+def test_gravity_cut_runs_take_their_own_radial_box(ci):
+    """selfgravity.gravity_cut.lx_lambda sets the cut runs' box (default: the common one)."""
+    sg = ci["selfgravity"]
+    assert "lx_lambda" not in sg["gravity_cut"]
+    runs = selfgravity_runs(ci)
+    cut = [r for r in runs if r.gravity == "cut"]
+    assert cut and all(r.lx_lambda == float(sg["lx_lambda"]) for r in cut)
+    cfg = copy.deepcopy(ci)
+    cfg["selfgravity"]["gravity_cut"]["lx_lambda"] = 3
+    runs3 = selfgravity_runs(cfg)
+    assert sorted(r.lx_lambda for r in runs3 if r.gravity == "cut") == [3.0] * len(cut)
+    # the other runs keep theirs
+    assert {r: n for r, n in runs3.items() if r.gravity != "cut"} == {
+        r: n for r, n in runs.items() if r.gravity != "cut"
+    }

@@ -63,7 +63,8 @@ def selfgravity_runs(cfg: dict) -> dict[SelfGravityRun, float]:
     for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
         specs.append((_run(sg, rho), sg["orbits"]))
     for rho in sg["gravity_cut"]["rho"]:
-        specs.append((_run(sg, rho, gravity="cut"), sg["gravity_cut"]["orbits"]))
+        cut = sg["gravity_cut"]
+        specs.append((_run(sg, rho, gravity="cut", lx_lambda=cut.get("lx_lambda")), cut["orbits"]))
     for gravity in ("full", "vertical"):
         specs.append((_run(sg, sg["fig02ab"]["rho"], gravity=gravity), sg["orbits"]))
     specs.append((_run(sg, sg["fig04b"]["rho"], gravity="vertical"), sg["orbits"]))

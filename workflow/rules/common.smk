@@ -197,6 +197,8 @@ OS_SURVEYS = [
 ]
 
 SELFGRAVITY = config["selfgravity"]
+#: the gravity-cut runs (Fig. 4a), which may have a radial box of their own
+SG_CUT = SELFGRAVITY["gravity_cut"]
 #: a run: internal density, tau, impact law (vc{v_c/v_B}: Bridges; eps{e}: constant
 #: eps_n), sizes (mono: identical r = r_rho / rho; powerlaw: selfgravity.sizes), gravity
 #: variant (full | vertical | cut), radial box in lambda_cr

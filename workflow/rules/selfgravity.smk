@@ -100,7 +100,10 @@ rule fig01:
 rule fig04a:
     input:
         analyses=[sg_file(SG_ANALYSIS, rho) for rho in SELFGRAVITY["fig04a"]["rho"]]
-        + [sg_file(SG_ANALYSIS, rho, gravity="cut") for rho in SELFGRAVITY["gravity_cut"]["rho"]],
+        + [
+            sg_file(SG_ANALYSIS, rho, gravity="cut", lx_lambda=SG_CUT.get("lx_lambda"))
+            for rho in SG_CUT["rho"]
+        ],
         script=script("fig04a.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),

@@ -465,6 +465,9 @@ properties:
             exclusiveMinimum: 0
             maximum: 50
             description: "r_cut in lambda_cr (the paper: 1); at most half of L_y"
+          lx_lambda:
+            $ref: "#/$defs/lambda_box"
+            description: "radial box of the cut runs in lambda_cr (default: selfgravity.lx_lambda)"
       fig04b:
         type: object
         additionalProperties: false
