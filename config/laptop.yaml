@@ -73,13 +73,15 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
-# Self-gravity (docs §6.2): a quarter of the paper's box (5 x 2 lambda_cr = 293 m x 117 m;
-# the paper's 10 x 4 lambda_cr is in config/config.yaml), 50 orbits after the seed (the
-# paper's Fig. 1 time); N = 3,813 (rho = 225) to 15,168 (rho = 450).
+# Self-gravity (docs §6.2): the paper's radial box and half its azimuthal one
+# (10 x 2 lambda_cr = 585 m x 117 m; the paper's 10 x 4 lambda_cr is in config/config.yaml),
+# 50 orbits after the seed (the paper's Fig. 1 time); N = 7,626 (rho = 225) to 30,506
+# (rho = 450). The onset survey and the size distributions of Fig. 5 and the gravity cut
+# stay in a quarter of the paper's box (5 x 2 lambda_cr), for their cost.
 selfgravity:
   tau: 1.4
   r_rho: 450
-  lx_lambda: 5
+  lx_lambda: 10
   ly_lambda: 2
   relax: 5
   orbits: 50
@@ -95,7 +97,7 @@ selfgravity:
   elastic_below: 1.0          # constant eps_n: elastic below v_B, as in Bridges' law (no collapse)
   contact_time_s: 0.05        # constant eps_n: impacts within 0.05 s of a partner's last are elastic (TC model; ~ a metre-sized ice impact)
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3
-  gravity_cut: {rho: [450], orbits: 30, rcut_lambda: 1.0}   # gravity from within one lambda_cr only (costly)
+  gravity_cut: {rho: [450], orbits: 30, rcut_lambda: 1.0, lx_lambda: 5}   # gravity from within one lambda_cr only (costly)
   fig04b: {rho: 300}              # the F_z-only curve of Fig. 4b
 
 resources:
