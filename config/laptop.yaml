@@ -76,8 +76,8 @@ overstability:
 # Self-gravity (docs §6.2): the paper's radial box and half its azimuthal one
 # (10 x 2 lambda_cr = 585 m x 117 m; the paper's 10 x 4 lambda_cr is in config/config.yaml),
 # 50 orbits after the seed (the paper's Fig. 1 time); N = 7,626 (rho = 225) to 30,506
-# (rho = 450). The onset survey and the size distributions of Fig. 5 and the gravity cut
-# stay in a quarter of the paper's box (5 x 2 lambda_cr), for their cost.
+# (rho = 450); the size distributions of Fig. 5 too (N = 25,047). The onset survey of Fig. 5
+# and the gravity cut stay in a quarter of the paper's box (5 x 2 lambda_cr), for their cost.
 selfgravity:
   tau: 1.4
   r_rho: 450
@@ -93,7 +93,7 @@ selfgravity:
   fig03: {rho: 225, lx_lambda: 20, orbits: 20}
   # fig05.size_distribution: the paper's two size-distribution runs, Bridges' law and eps_n = 0.1;
   # the latter needs the contact-time model (contact_time_s below) against inelastic collapse
-  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: [0.1]}}
+  fig05: {rho: 225, tau: [1.0, 1.2, 1.4, 1.6], vc_ratio: [1.0, 2.0, 5.0], lx_lambda: 5, orbits: 50, size_distribution: {tau: 1.4, vc_ratio: [1.0], epsilon: [0.1], lx_lambda: 10}}
   elastic_below: 1.0          # constant eps_n: elastic below v_B, as in Bridges' law (no collapse)
   contact_time_s: 0.05        # constant eps_n: impacts within 0.05 s of a partner's last are elastic (TC model; ~ a metre-sized ice impact)
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3

@@ -144,3 +144,17 @@ def test_gravity_cut_runs_take_their_own_radial_box(ci):
     assert {r: n for r, n in runs3.items() if r.gravity != "cut"} == {
         r: n for r, n in runs.items() if r.gravity != "cut"
     }
+
+
+def test_size_distribution_runs_take_their_own_radial_box(ci):
+    """selfgravity.fig05.size_distribution.lx_lambda sets the size runs' box (default:
+    fig05.lx_lambda); the onset survey keeps fig05's."""
+    f5 = ci["selfgravity"]["fig05"]
+    cfg = copy.deepcopy(ci)
+    cfg["selfgravity"]["fig05"]["size_distribution"]["lx_lambda"] = 3
+    for conf, lx_sizes in ((ci, float(f5["lx_lambda"])), (cfg, 3.0)):
+        runs = list(selfgravity_runs(conf))
+        sizes = [r for r in runs if r.sizes == "powerlaw"]
+        survey = [r for r in runs if r.sizes == "mono" and r.tau in f5["tau"]]
+        assert sizes and all(r.lx_lambda == lx_sizes for r in sizes)
+        assert any(r.lx_lambda == float(f5["lx_lambda"]) for r in survey)

@@ -50,9 +50,8 @@ def fig05_runs(cfg: dict) -> list[SelfGravityRun]:
     ]
     sd = f5["size_distribution"]
     laws = [law_tag("vc", v) for v in sd["vc_ratio"]] + [law_tag("eps", e) for e in sd["epsilon"]]
-    runs += [
-        _run(sg, f5["rho"], sd["tau"], law, "powerlaw", "full", f5["lx_lambda"]) for law in laws
-    ]
+    lx_sizes = sd.get("lx_lambda", f5["lx_lambda"])
+    runs += [_run(sg, f5["rho"], sd["tau"], law, "powerlaw", "full", lx_sizes) for law in laws]
     return runs
 
 

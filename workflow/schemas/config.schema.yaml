@@ -537,6 +537,9 @@ properties:
                 type: array
                 uniqueItems: true
                 items: {type: number, minimum: 0, maximum: 1}
+              lx_lambda:
+                $ref: "#/$defs/lambda_box"
+                description: "radial box of the size-distribution runs in lambda_cr (default: fig05.lx_lambda)"
 
   resources:
     type: object
