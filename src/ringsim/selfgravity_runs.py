@@ -61,8 +61,8 @@ def selfgravity_runs(cfg: dict) -> dict[SelfGravityRun, float]:
     specs: list[tuple[SelfGravityRun, float]] = []
     for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
         specs.append((_run(sg, rho), sg["orbits"]))
-    for rho in sg["gravity_cut"]["rho"]:
-        cut = sg["gravity_cut"]
+    cut = sg["gravity_cut"]
+    for rho in cut["rho"]:
         specs.append((_run(sg, rho, gravity="cut", lx_lambda=cut.get("lx_lambda")), cut["orbits"]))
     for gravity in ("full", "vertical"):
         specs.append((_run(sg, sg["fig02ab"]["rho"], gravity=gravity), sg["orbits"]))
