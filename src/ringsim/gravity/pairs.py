@@ -208,23 +208,14 @@ def _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef):
                 iy1 = int(math.floor((qy + reach + 0.5 * ly) / cwy))
                 base = ix * ncy
                 if iy1 - iy0 + 1 > ncy:
-                    # the reach covers the whole column: minimal image per candidate
-                    lo = max(start[base], i + 1)
-                    for j in range(lo, start[base + ncy]):
-                        dx = qx - px[j]
-                        dy = minimal_image(qy - py[j], ly)
-                        dz = zi - pz[j]
-                        c = _coefficient(dx * dx + dy * dy + dz * dz, rc2, g, poly)
-                        if c != 0.0:
-                            npairs += 1
-                            cj = c * pm[j]
-                            axi -= cj * dx
-                            ayi -= cj * dy
-                            azi -= cj * dz
-                            soa[4, j] += c * mi * dx
-                            soa[5, j] += c * mi * dy
-                            soa[6, j] += c * mi * dz
-                    continue
+                    # the reach covers the whole column (r_cut near L_y / 2, as for the
+                    # "cut" variant): take the one box length of cells from qy - L_y/2 to
+                    # qy + L_y/2 instead, which holds every minimal image.  Its first and
+                    # last cells are one cell seen twice, with shifts differing by L_y;
+                    # at most one of the two images is within r_cut <= L_y / 2, so no
+                    # pair is counted twice.
+                    iy0 = int(math.floor(qy / cwy))
+                    iy1 = iy0 + ncy
                 # stencil cells iy < 0 are the column's top cells seen across the
                 # azimuthal wrap (their particles at y - L_y), iy >= ncy its bottom ones
                 for part in range(3):
@@ -254,7 +245,7 @@ def _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef):
 
 
 @_pair_inline
-def _coefficient(r2, rc2, g, poly):
+def _coefficient(r2, rc2, g, poly, newton):
     """G S(r) / r^3 [s^-2 kg^-1] at squared separation r2 < rc2, else 0 (also at r = 0).
 
     Branch-free: outside, the kernel is evaluated at r_cut and discarded.
@@ -263,6 +254,8 @@ def _coefficient(r2, rc2, g, poly):
     r2s = r2 if inside else rc2
     r = math.sqrt(r2s)
     v = 2.0 * r2s / rc2 - 1.0
+    if newton:
+        return g / (r2s * r) if inside else 0.0
     return g * (1.0 / (r2s * r) - _horner(v, poly)) if inside else 0.0
 
 
@@ -299,6 +292,14 @@ def _horner(v, c):
 
 @_pair_inline
 def _run_sum(lo, hi, qx, qy, zi, mi, rc2, g, poly, soa, coef):
+    """:func:`_run_sum_kernel`, without the polynomial for plain Newton (Q = 0)."""
+    if poly[DEGREE] == 0.0 and poly[0] == 0.0:
+        return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, True, soa, coef)
+    return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, False, soa, coef)
+
+
+@_pair_inline
+def _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, newton, soa, coef):
     """Pairs of the query point (qx, qy, zi) with sorted particles lo .. hi - 1.
 
     Two branch-free passes that LLVM runs in SIMD lanes: the first gives every
@@ -323,7 +324,7 @@ def _run_sum(lo, hi, qx, qy, zi, mi, rc2, g, poly, soa, coef):
         dx = qx - px[k]
         dy = qy - py[k]
         dz = zi - pz[k]
-        c = _coefficient(dx * dx + dy * dy + dz * dz, rc2, g, poly)
+        c = _coefficient(dx * dx + dy * dy + dz * dz, rc2, g, poly, newton)
         cnt += 1 if c != 0.0 else 0
         coef[k] = c
         cj = c * pm[k]
