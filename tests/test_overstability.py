@@ -14,6 +14,7 @@ from ringsim.overstability_analysis import (
     dominant_k,
     growth_rates,
     lomb_periodogram,
+    mode_amplification,
     onset_decision,
     oscillation_frequencies,
 )
@@ -84,6 +85,31 @@ def test_onset_decision_growing_and_not():
     assert abs(g["rate"] - 0.003) < 4 * g["rate_err"]
     assert not f["growing"]
     assert "3 standard errors" in g["criterion"]
+
+
+def test_mode_amplification_sees_a_saturated_wave_that_the_onset_test_misses():
+    rng = np.random.default_rng(4)
+    t = np.arange(0, 50, 0.05)
+    # grows by e^2 over the first 12 orbits, then flat at that level (saturated)
+    level = np.exp(np.minimum(t, 12.0) / 6.0)
+    sat = level * (1 + 0.05 * rng.standard_normal(t.size))
+    flat = 1.0 + 0.05 * rng.standard_normal(t.size)
+    assert not onset_decision(t, sat)["growing"]
+    per = 20
+    sat_orbit = sat.reshape(-1, per).mean(axis=1)[:, None]
+    flat_orbit = flat.reshape(-1, per).mean(axis=1)[:, None]
+    m = mode_amplification(np.hstack([flat_orbit, sat_orbit]), column=1)
+    # baseline: mean of exp(t/6) over orbits 0-5 (= 1.56); plateau e^2
+    base = 6.0 * (np.exp(5.0 / 6.0) - 1.0) / 5.0
+    assert m["factor"] == pytest.approx(np.exp(2.0) / base, rel=0.05)
+    assert 12 <= m["orbit"] <= 49
+    assert m["final_factor"] == pytest.approx(np.exp(2.0) / base, rel=0.05)
+    f = mode_amplification(np.hstack([flat_orbit, sat_orbit]), column=0)
+    assert f["factor"] < 1.1
+    # a short run: the first half is the baseline; under two orbits, nothing to say
+    short = mode_amplification(sat_orbit[:4], column=0)
+    assert short["factor"] == pytest.approx(sat_orbit[2:4].max() / sat_orbit[:2].mean())
+    assert math.isnan(mode_amplification(sat_orbit[:1], column=0)["factor"])
 
 
 # ---- the seed and the Fourier normalisation ------------------------------------------

@@ -433,6 +433,8 @@ def check_ci_products(work: Path) -> None:
         assert float(r["wake_lambda_m"]) > 0 and 0 <= float(r["wake_pitch_deg"]) <= 90
         if r["net_force_max"]:
             assert float(r["net_force_max"]) < 1e-10  # gravity conserves momentum
+        if r["mode_growth"]:  # blank for runs under two orbits
+            assert float(r["mode_growth"]) > 0
 
 
 def test_the_default_run_includes_the_slow_tests():

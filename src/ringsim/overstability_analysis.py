@@ -189,6 +189,45 @@ def onset_decision(
     }
 
 
+def mode_amplification(amp_orbit, column: int, baseline_orbits: int = 5) -> dict:
+    """How far one mode rose above its seeded level: the saturation-blind spot's check.
+
+    :func:`onset_decision` asks whether the rms is still growing in the second half of
+    the run, so a wave that grew early and saturated (self-gravity: e-folding in ten
+    orbits, flat afterwards) reads "not growing". This measures the rise itself.
+
+    Parameters
+    ----------
+    amp_orbit : ndarray, shape (n_orbits, n_k)
+        |A_k| averaged over each orbit after the seed.
+    column : int
+        The mode's column (e.g. the dominant k at the end).
+    baseline_orbits : int
+        The first orbits after the seed, whose mean is the reference level (the
+        seed's amplitude, or the noise where that is larger); at most half the run.
+
+    Returns
+    -------
+    dict
+        ``factor``: the largest later orbit mean over the baseline mean; ``orbit``:
+        its index; ``final_factor``: the last orbit's mean over the baseline mean
+        (NaN and -1 for a run of less than two orbits).
+    """
+    a = np.asarray(amp_orbit, dtype=float)[:, column]
+    if a.size < 2:
+        return {"factor": math.nan, "orbit": -1, "final_factor": math.nan}
+    # a short run (a test configuration): its first half is the baseline
+    baseline_orbits = max(1, min(baseline_orbits, a.size // 2))
+    base = float(a[:baseline_orbits].mean())
+    later = a[baseline_orbits:]
+    j = int(np.argmax(later))
+    return {
+        "factor": float(later[j] / base),
+        "orbit": baseline_orbits + j,
+        "final_factor": float(later[-1] / base),
+    }
+
+
 def analyse(ds, t_fit: tuple[float, float] | None = None, t_lomb: float = 20.0) -> dict:
     """Convenience summary of an ``overstability`` dataset (post-seed intervals only)."""
     t = ds["t"].values

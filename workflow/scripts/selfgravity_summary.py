@@ -4,7 +4,11 @@ Columns: rho [kg m^-3], radius [m], n, tau, vc_ratio, gravity (full | vertical |
 size_distribution, epsilon_law, lx and ly [m], orbits (after the seed), lambda_cr [m],
 Q_T (last orbit), growing (the onset decision of ``ringsim onset``), dominant_k (at the
 end), dominant_lambda_m, growth_rate [Omega] (fastest-growing k, early window, of
-|A_k|) and frequency [Omega] (Lomb peak of the dominant k); then the wake analysis of the
+|A_k|), frequency [Omega] (Lomb peak of the dominant k) and mode_growth (the dominant
+k's largest orbit-mean |A_k| over its mean in the first 5 orbits after the seed: a wave
+that grew and saturated early, which the onset test reads as "not growing", shows here;
+blank for a run under two orbits,
+:func:`ringsim.overstability_analysis.mode_amplification`); then the wake analysis of the
 final snapshot (:func:`ringsim.wakes.wake_analysis`, wavelengths 0.3-3 lambda_cr):
 wake_lambda_m and wake_pitch_deg of the strongest non-axisymmetric mode, whether it
 trails, and the power ratio of non-axisymmetric to axisymmetric modes; and the momentum
@@ -32,6 +36,7 @@ from _common import Provenance  # noqa: E402
 
 from ringsim.kernels.boundary import SHEAR_RATE  # noqa: E402
 from ringsim.kernels.restitution import engine_to_physical_vc  # noqa: E402
+from ringsim.overstability_analysis import mode_amplification  # noqa: E402
 from ringsim.wakes import wake_analysis  # noqa: E402
 
 COLUMNS = [
@@ -53,6 +58,7 @@ COLUMNS = [
     "dominant_lambda_m",
     "growth_rate",
     "frequency",
+    "mode_growth",
     "wake_lambda_m",
     "wake_pitch_deg",
     "wake_trailing",
@@ -118,6 +124,7 @@ def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
         "dominant_lambda_m": float(run["lx_m"]) / k,
         "growth_rate": float(analysis["rate_early"].values[j]),
         "frequency": float(analysis["frequency"].values[j]),
+        "mode_growth": mode_amplification(analysis["amp_orbit"].values, j)["factor"],
         "wake_lambda_m": w["wavelength_m"],
         "wake_pitch_deg": w["pitch_deg"],
         "wake_trailing": bool(w["trailing"]),
@@ -132,7 +139,7 @@ def _fmt(value) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return f"{value:.6g}"
+        return f"{value:.6g}" if np.isfinite(value) else ""
     return str(value)
 
 

@@ -181,7 +181,8 @@ def progress_reporter(seconds: float, total_intervals: int | None, stream=None):
             )
         else:
             line += " orbits"
-        line += f", impacts = {sim.n_impacts:,} ({rate:,.0f}/s), overlaps = {int(sim.diag[0])}"
+        overlaps = int(sim.diag[DIAG_OVERLAP_PAIRS])
+        line += f", impacts = {sim.n_impacts:,} ({rate:,.0f}/s), overlaps = {overlaps}"
         print(line, file=stream or sys.stderr, flush=True)
 
     return report
