@@ -205,11 +205,29 @@ def write_text(path: str | os.PathLike, text: str) -> None:
 
 
 def plain_log_ticks(ax, axis: str = "y") -> None:
-    """Plain-number labels (2, 3, 5, ...) on a logarithmic axis spanning little range."""
-    from matplotlib.ticker import FuncFormatter
+    """Plain-number labels (2, 3, 5, ...) on a logarithmic axis spanning little range.
+
+    Call it after plotting: within less than a decade the labels are picked from 1,
+    1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 7, 8 times a power of ten, so that the data's whole
+    range is labelled (the default log ticks may label nothing between 1 and 2).
+    """
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
     target = ax.yaxis if axis == "y" else ax.xaxis
     plain = FuncFormatter(lambda v, _pos: f"{v:g}")
+    lo, hi = ax.get_ylim() if axis == "y" else ax.get_xlim()
+    if lo > 0 and hi / lo < 10.0:
+        nice = np.array([1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 7, 8])
+        decades = 10.0 ** np.arange(np.floor(np.log10(lo)) - 1, np.ceil(np.log10(hi)) + 1)
+        ticks = np.outer(decades, nice).ravel()
+        ticks = ticks[(ticks >= lo) & (ticks <= hi)]
+        while ticks.size > 7:
+            ticks = ticks[::2]
+        if ticks.size >= 2:
+            target.set_major_locator(FixedLocator(ticks))
+            target.set_major_formatter(plain)
+            target.set_minor_formatter(NullFormatter())
+            return
     target.set_major_formatter(plain)
     target.set_minor_formatter(plain)
 

@@ -45,6 +45,12 @@ def law_label(d) -> str:
     return rf"$v_c/v_B$ = {vc:.3g}"
 
 
+def box_label(d) -> str:
+    """'5 x 2 lambda_cr': the run's box in units of its lambda_cr."""
+    lam = float(d["lambda_cr_m"])
+    return rf"{float(d['lx_m']) / lam:.3g} $\times$ {float(d['ly_m']) / lam:.3g} $\lambda_{{cr}}$"
+
+
 def is_sized(d) -> bool:
     return d.attrs.get("size_distribution", "identical") != "identical"
 
@@ -79,7 +85,8 @@ def figure(analyses, runs=()):
         ax.set_yscale("log")
         plain_log_ticks(ax)
         ax.set_xlabel("time after the seed [orbits]")
-        ax.set_title(f"identical particles, {law}", fontsize=8)
+        boxes = sorted({box_label(d) for d in groups[law]})
+        ax.set_title(f"identical particles, {law}\nbox {', '.join(boxes)}", fontsize=8)
         ax.legend(fontsize=6.5)
     if groups:
         axes[0, 0].set_ylabel(r"rms $\langle v_x^2\rangle^{1/2}$ [mm s$^{-1}$]")
@@ -109,8 +116,8 @@ def figure(analyses, runs=()):
         plain_log_ticks(ax)
         ax.set_xlabel("time after the seed [orbits]")
         ax.set_title(
-            f"{d.attrs['size_distribution']}, {law_label(d)}, "
-            rf"$\tau$ = {float(d['tau']):.2f}",
+            f"{d.attrs['size_distribution']}, {law_label(d)}\n"
+            rf"$\tau$ = {float(d['tau']):.2f}, box {box_label(d)}",
             fontsize=8,
         )
         ax.legend(fontsize=6, ncol=2)
@@ -118,10 +125,9 @@ def figure(analyses, runs=()):
         axes[-1, 0].set_ylabel(r"rms $v_x$ per size bin [mm s$^{-1}$]")
     d0 = analyses[0]
     fig.suptitle(
-        rf"Onset with self-gravity: $\rho$ = {float(d0['rho']):g} kg m$^{{-3}}$, "
-        rf"box {float(d0['lx_m']) / float(d0['lambda_cr_m']):.3g} $\times$ "
-        rf"{float(d0['ly_m']) / float(d0['lambda_cr_m']):.3g} $\lambda_{{cr}}$ "
-        r"($\lambda_{cr}$ follows $\sigma$, which follows $\tau$)",
+        rf"Onset with self-gravity: $\rho$ = {float(d0['rho']):g} kg m$^{{-3}}$"
+        "\n"
+        r"(boxes in units of $\lambda_{cr}$, which follows $\sigma$, which follows $\tau$)",
         fontsize=8,
     )
     return fig
