@@ -274,10 +274,14 @@ def save(fig, outputs: Sequence[str], prov: Provenance) -> None:
 
 
 def finish(fig, prov: Provenance, outputs: Sequence[str], rect=(0, 0.05, 1, 1)) -> None:
-    """Lay out the figure inside ``rect`` (room for the footer), stamp provenance, save."""
+    """Lay out the figure inside ``rect`` (room for the footer), stamp provenance, save,
+    and release it from pyplot (scripts run in one process in the tests)."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout(rect=rect)
     stamp(fig, prov)
     save(fig, outputs, prov)
+    plt.close(fig)
 
 
 def figure_main(
