@@ -3,8 +3,10 @@
 The whole-box rms <v_x^2>^(1/2) (one-orbit means, mm/s) after the seed for each internal
 density rho of the self-gravity runs (solid: full gravity; dashed: gravity only from
 within r_cut = lambda_cr, the paper's gravity cut for rho = 450); the legend gives the
-onset decision of ``ringsim onset`` and the dominant radial wavenumber (wavelength in
-m) at the end.
+onset decision of ``ringsim onset`` and the dominant radial wavenumber at the end, with
+its wavelength in m and how far it rose above its seeded level (its largest orbit mean
+over that of the first 5 orbits: a wave that grew and saturated early reads "not
+growing" in the onset test, which looks at the second half only).
 
     python workflow/scripts/fig04a.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out fig04a.pdf --out fig04a.png ANALYSIS.nc ...
@@ -15,15 +17,29 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import figure_main, setup_matplotlib  # noqa: E402
 from _overstability import load_analyses, plain_log_ticks  # noqa: E402
+
+from ringsim.overstability_analysis import mode_amplification  # noqa: E402
+
+
+def _rise(d, k: int) -> str:
+    """', x3.2': how far mode k rose above its seeded level (blank for short runs)."""
+    j = int(np.nonzero(d["k"].values == k)[0][0])
+    factor = mode_amplification(d["amp_orbit"].values, j)["factor"]
+    return rf", $\times${factor:.1f}" if np.isfinite(factor) else ""
 
 
 def figure(runs):
     plt = setup_matplotlib()
     fig, ax = plt.subplots(figsize=(5.2, 4.0))
     densities = sorted({float(d["rho"]) for d in runs})
+    # the title names the box of the full-gravity runs; a run in another box says its own
+    d0 = min(runs, key=lambda d: (d.attrs.get("gravity") == "cut", float(d["rho"])))
+    box0 = (round(float(d0["lx_m"])), round(float(d0["ly_m"])))
     for d in sorted(runs, key=lambda d: (d.attrs.get("gravity") == "cut", float(d["rho"]))):
         i = densities.index(float(d["rho"]))
         cut = d.attrs.get("gravity") == "cut"
@@ -40,13 +56,17 @@ def figure(runs):
             label=rf"$\rho$ = {float(d['rho']):g} kg m$^{{-3}}$"
             + (rf", gravity within {float(d['rcut_m']):.0f} m" if cut else "")
             + (" (growing)" if int(d["growing"]) else "")
-            + f", k = {k_end} ({lam_k:.0f} m) at the end",
+            + f", k = {k_end} ({lam_k:.0f} m{_rise(d, k_end)}) at the end"
+            + (
+                ""
+                if (round(float(d["lx_m"])), round(float(d["ly_m"]))) == box0
+                else f", box {float(d['lx_m']):.0f} m $\\times$ {float(d['ly_m']):.0f} m"
+            ),
         )
     ax.set_yscale("log")
     plain_log_ticks(ax)
     ax.set_xlabel("time after the seed [orbits]")
     ax.set_ylabel(r"rms $\langle v_x^2\rangle^{1/2}$ [mm s$^{-1}$]")
-    d0 = runs[0]
     ax.set_title(
         rf"(a) self-gravity, $\tau$ = {float(d0['tau']):.2f}, "
         rf"$L_x \times L_y$ = {float(d0['lx_m']):.0f} m $\times$ {float(d0['ly_m']):.0f} m",
