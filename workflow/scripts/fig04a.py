@@ -35,7 +35,7 @@ def _rise(d, k: int) -> str:
 
 def figure(runs):
     plt = setup_matplotlib()
-    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    fig, ax = plt.subplots(figsize=(5.2, 4.8))
     densities = sorted({float(d["rho"]) for d in runs})
     # the title names the box of the full-gravity runs; a run in another box says its own
     d0 = min(runs, key=lambda d: (d.attrs.get("gravity") == "cut", float(d["rho"])))
@@ -55,13 +55,13 @@ def figure(runs):
             ls="--" if cut else "-",
             label=rf"$\rho$ = {float(d['rho']):g} kg m$^{{-3}}$"
             + (rf", gravity within {float(d['rcut_m']):.0f} m" if cut else "")
-            + (" (growing)" if int(d["growing"]) else "")
-            + f", k = {k_end} ({lam_k:.0f} m{_rise(d, k_end)}) at the end"
             + (
                 ""
                 if (round(float(d["lx_m"])), round(float(d["ly_m"]))) == box0
-                else f", box {float(d['lx_m']):.0f} m $\\times$ {float(d['ly_m']):.0f} m"
-            ),
+                else f" (box {float(d['lx_m']):.0f} m $\\times$ {float(d['ly_m']):.0f} m)"
+            )
+            + (" growing" if int(d["growing"]) else "")
+            + f"; k = {k_end} ({lam_k:.0f} m{_rise(d, k_end)}) at the end",
         )
     ax.set_yscale("log")
     plain_log_ticks(ax)
@@ -72,7 +72,8 @@ def figure(runs):
         rf"$L_x \times L_y$ = {float(d0['lx_m']):.0f} m $\times$ {float(d0['ly_m']):.0f} m",
         fontsize=8,
     )
-    ax.legend(fontsize=7)
+    # below the axes: the curves fill the whole panel
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.15), frameon=False)
     return fig
 
 
