@@ -69,7 +69,7 @@ def figure(d: xr.Dataset):
     ax.set_title(
         rf"self-gravity ({d.attrs.get('gravity', 'full')}), $\rho$ = {float(d['rho']):g} "
         rf"kg m$^{{-3}}$, $\tau$ = {float(d['tau']):.2f}, $L_x$ = {float(d['lx_m']):.0f} m "
-        f"(first {min(20.0, float(d['t_end'])):g} orbits)",
+        f"(first {min(20.0, float(d['t_end'])):.3g} orbits)",
         fontsize=8,
     )
     ax.text(
