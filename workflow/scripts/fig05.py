@@ -120,7 +120,22 @@ def figure(analyses, runs=()):
             rf"$\tau$ = {float(d['tau']):.2f}, box {box_label(d)}",
             fontsize=8,
         )
-        ax.legend(fontsize=6, ncol=2)
+    spare = len(sized) < ncol  # an empty slot in the bottom row takes the size-bin legend
+    for ax in axes[-1, : len(sized)] if sized else ():
+        handles, labels = ax.get_legend_handles_labels()
+        if spare:
+            ax.legend(handles[-1:], labels[-1:], fontsize=6.5)  # the whole box only
+        else:
+            ax.legend(fontsize=6, ncol=2)
+    if sized and spare:
+        handles, labels = axes[-1, 0].get_legend_handles_labels()
+        key = axes[-1, len(sized)]
+        key.set_visible(True)
+        key.axis("off")
+        key.legend(
+            handles[:-1], labels[:-1], title="size bin (particle radius)", loc="center left",
+            fontsize=7, title_fontsize=7, frameon=False,
+        )  # fmt: skip
     if sized:
         axes[-1, 0].set_ylabel(r"rms $v_x$ per size bin [mm s$^{-1}$]")
     d0 = analyses[0]
