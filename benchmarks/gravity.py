@@ -13,17 +13,37 @@ Settings measured: the production defaults (``resolve_settings`` with nothing gi
 the paper's setting (256 x 64 x 8, r_cut = lambda_cr / 5) with r_s = r_cut / 5.5 and
 TSC / cubic-z weights ("paper"), with CIC / linear-z weights ("paper-cic"), and with
 r_s = r_cut / 4.5 ("paper-4.5"); plus any ``--extra GRID:RCUT`` pairs.
-Single-threaded (NUMBA_NUM_THREADS = 1, one FFTW thread).
+Single-threaded (NUMBA_NUM_THREADS = 1, one FFTW thread); ``--threads 1,2`` also times
+the default pair part on 1 and 2 threads (wall time; numba then gets 2).
 
-    python benchmarks/gravity.py [--repeat 5] [--extra 256x128x8:15] [--json out.json]
+    python benchmarks/gravity.py [--repeat 5] [--extra 256x128x8:15] [--threads 1,2] \\
+        [--json out.json]
 """
 
 from __future__ import annotations
 
 import os
+import sys
+
+
+def _most_threads(argv: list[str]) -> int:
+    """The largest count of ``--threads A,B`` (1 without it): numba's pool size, which
+    must be fixed before numba is imported."""
+    for k, a in enumerate(argv):
+        value = a.split("=", 1)[1] if a.startswith("--threads=") else None
+        if a == "--threads" and k + 1 < len(argv):
+            value = argv[k + 1]
+        if value:
+            try:
+                return max(1, *(int(t) for t in value.split(",")))
+            except ValueError:
+                return 1
+    return 1
+
 
 for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
+os.environ["NUMBA_NUM_THREADS"] = str(_most_threads(sys.argv[1:]))
 
 import argparse  # noqa: E402
 import json  # noqa: E402
@@ -136,6 +156,24 @@ def time_kick(solver: SelfGravity, pos, mass, offset: float, repeat: int) -> dic
     return out
 
 
+def time_pairs_threads(st, pos, mass, offset: float, threads: list[int], repeat: int) -> dict:
+    """Best-of-``repeat`` *wall* times [ms] of the pair part per thread count (CPU time
+    would add the threads up); run it on an otherwise idle machine."""
+    lx, ly = CONTRACT_LX, CONTRACT_LY
+    out = {}
+    for t in threads:
+        solver = SelfGravity.from_settings(lx, ly, st, threads=t)
+        p = solver.in_box(pos, offset)
+        solver.pair_accelerations(p, mass, offset)  # compile and warm up
+        best = float("inf")
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            solver.pair_accelerations(p, mass, offset)
+            best = min(best, time.perf_counter() - t0)
+        out[t] = 1e3 * best
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=30, help="best of this many calls")
@@ -143,6 +181,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--offsets", default="0.3,0.4999", help="shear offsets / L_y")
     ap.add_argument("--extra", default="", help="comma list GRID:RCUT, e.g. 256x128x8:15")
     ap.add_argument("--json", default=None, help="write the results here")
+    ap.add_argument(
+        "--threads",
+        default="",
+        help="comma list of thread counts: also time the default pair part with each (wall "
+        "time, best of --repeat; numba uses at most NUMBA_NUM_THREADS)",
+    )
     args = ap.parse_args(argv)
 
     lx, ly = CONTRACT_LX, CONTRACT_LY
@@ -197,6 +241,16 @@ def main(argv: list[str] | None = None) -> int:
                 + ", ".join(f"{k} {v:.2f}" for k, v in row["stages_ms"].items())
                 + " ms"
             )
+    if args.threads:
+        counts = [int(t) for t in args.threads.split(",")]
+        wall = time_pairs_threads(
+            cases["default"], big_pos, big_mass, 0.3 * ly, counts, args.repeat
+        )
+        results["pairs_wall_ms_by_threads"] = wall
+        print(
+            "pairs (default settings), wall time: "
+            + ", ".join(f"{t} thread(s) {ms:.1f} ms" for t, ms in wall.items())
+        )
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=1)

@@ -300,6 +300,38 @@ def test_pair_part_against_brute_force(lx, ly, rcut):
         np.testing.assert_allclose(acc, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
 
 
+@pytest.mark.parametrize("variant", ["full", "cut"])
+def test_pair_sum_split_over_threads_is_the_same_sum(variant):
+    """threads > 1 splits the query particles into ranges with private accumulators:
+    the same pairs and forces to round-off, momentum still conserved, deterministic."""
+    lx, ly = 120.0, 31.0
+    rng = np.random.default_rng(8)
+    n = 600
+    pos = np.column_stack(
+        [rng.uniform(-lx / 2, lx / 2, n), rng.uniform(-ly / 2, ly / 2, n), rng.normal(0, 2, n)]
+    )
+    m = rng.uniform(0.5, 2.0, n) * 5e5
+    rcut = 15.5 if variant == "cut" else 12.0
+    off = 0.61 * ly
+
+    def solve(threads):
+        solver = SelfGravity(
+            lx, ly, (16, 16, 8), rcut / 4.5, rcut, variant=variant, threads=threads
+        )
+        acc = solver.pair_accelerations(solver.in_box(pos, off), m, off)
+        return acc, solver.last_pairs
+
+    one, pairs_one = solve(1)
+    for threads in (2, 3, 7):
+        acc, pairs = solve(threads)
+        assert pairs == pairs_one > 0
+        np.testing.assert_allclose(acc, one, rtol=0, atol=1e-13 * np.abs(one).max())
+        net = np.abs((m[:, None] * acc).sum(axis=0)).max() / (m[:, None] * np.abs(acc)).sum()
+        assert net < 1e-14
+        again, _ = solve(threads)
+        np.testing.assert_array_equal(again, acc)
+
+
 def test_pair_kernel_polynomial():
     """G S / r^3 = G (1 / r^3 - Q(v)): the fit meets S to 1e-12 at the split ratios in
     use and refuses ratios it cannot fit."""

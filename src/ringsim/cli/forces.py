@@ -64,7 +64,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         default=OMEGA_SATURN,
         help=f"orbital frequency [1/s] for lambda_cr (default {OMEGA_SATURN})",
     )
-    p.add_argument("--threads", type=int, default=1, help="FFTW threads (default 1)")
+    p.add_argument(
+        "--threads", type=int, default=1, help="threads of the FFTs and the pair sum (default 1)"
+    )
     p.add_argument("--out", required=True, metavar="FORCES.csv", help="output CSV (atomic)")
     p.set_defaults(func=main)
     return p

@@ -68,7 +68,9 @@ def register(sub) -> None:
         default=None,
         help="pair cutoff in lambda_cr (instead of --rcut)",
     )
-    g.add_argument("--threads", type=int, default=1, help="FFTW threads")
+    g.add_argument(
+        "--threads", type=int, default=1, help="threads of the FFTs and the gravity pair sum"
+    )
     g.add_argument(
         "--seed-velocity-m-s",
         type=nonneg_float,

@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ringsim.gravity.special import short_range_factor
 from ringsim.kernels.boundary import image_shift, minimal_image
@@ -103,6 +103,7 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
 
     The particles are gathered in cell order so that the inner loops read contiguous
     memory; pair (i, j, n) is taken once, for j > i in that order, and applied to both.
+    :func:`pair_accelerations_threads` is the same sum split over threads.
 
     Parameters
     ----------
@@ -130,49 +131,78 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
     ncx = max(1, int(lx * CELLS_X / rcut))
     ncy = max(1, int(ly * CELLS_Y / rcut))
     start, order = build_grid(pos, lx, ly, ncx, ncy)
-    # structure of arrays in cell order: x, y, z, m and the accelerations
-    soa = np.empty((7, n))
+    # structure of arrays in cell order: x, y, z, m; the accelerations beside it
+    soa = np.empty((4, n))
     _gather(pos, mass, order, soa)
+    acc = np.zeros((1, 3, n))
     coef = np.empty(n)  # the candidates' coefficients within one run
-    npairs = _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef)
-    _scatter_add(soa, order, out)
+    npairs = _pair_sum(soa, acc[0], start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef, 0, n)
+    _scatter_add(acc[0], order, out)
     return npairs
+
+
+@njit(cache=True, parallel=True)
+def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads):
+    """:func:`pair_accelerations` with the query particles split into ``nthreads``
+    consecutive ranges (of the cell order), one per thread.
+
+    Each range sums into its own copy of the accelerations (the reactions reach
+    partners of other ranges), added up in range order afterwards, so the result is
+    deterministic for a given ``nthreads`` and differs from one thread only by the
+    order of the floating-point sums; momentum is conserved to round-off as before.
+    """
+    n = pos.shape[0]
+    ncx = max(1, int(lx * CELLS_X / rcut))
+    ncy = max(1, int(ly * CELLS_Y / rcut))
+    start, order = build_grid(pos, lx, ly, ncx, ncy)
+    soa = np.empty((4, n))
+    _gather(pos, mass, order, soa)
+    nt = max(1, min(nthreads, n))
+    acc = np.zeros((nt, 3, n))
+    coef = np.empty((nt, n))
+    counts = np.zeros(nt, dtype=np.int64)
+    for c in prange(nt):
+        i0 = (n * c) // nt
+        i1 = (n * (c + 1)) // nt
+        counts[c] = _pair_sum(
+            soa, acc[c], start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef[c], i0, i1
+        )
+    for c in range(nt):
+        _scatter_add(acc[c], order, out)
+    return counts.sum()
 
 
 @_pair_kernel
 def _gather(pos, mass, order, soa):
-    """soa[:, k] = (x, y, z, m, 0, 0, 0) of particle order[k]: the cell-sorted copy."""
+    """soa[:, k] = (x, y, z, m) of particle order[k]: the cell-sorted copy."""
     for k in range(order.shape[0]):
         j = order[k]
         soa[0, k] = pos[j, 0]
         soa[1, k] = pos[j, 1]
         soa[2, k] = pos[j, 2]
         soa[3, k] = mass[j]
-        soa[4, k] = 0.0
-        soa[5, k] = 0.0
-        soa[6, k] = 0.0
 
 
 @_pair_kernel
-def _scatter_add(soa, order, out):
-    """out[order[k]] += the accelerations soa[4:7, k] summed in cell order."""
+def _scatter_add(acc, order, out):
+    """out[order[k]] += the accelerations acc[:, k] summed in cell order."""
     for k in range(order.shape[0]):
         j = order[k]
-        out[j, 0] += soa[4, k]
-        out[j, 1] += soa[5, k]
-        out[j, 2] += soa[6, k]
+        out[j, 0] += acc[0, k]
+        out[j, 1] += acc[1, k]
+        out[j, 2] += acc[2, k]
 
 
 @_pair_kernel
-def _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef):
-    """Pair sums over cell-sorted particles ``soa`` (rows x, y, z, m, a_x, a_y, a_z).
+def _pair_sum(soa, acc, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef, i_begin, i_end):
+    """Pair sums of the query particles i_begin .. i_end - 1 over cell-sorted particles
+    ``soa`` (rows x, y, z, m) into ``acc`` (rows a_x, a_y, a_z, same order).
 
     For particle i, each radial image n and each x column of cells within r_cut of
     the image point, the column's cells within reach of the disk are one to three
     contiguous runs of the sorted arrays (split where the stencil crosses the
     azimuthal wrap); :func:`_run_sum` does a run.  Only partners after i count.
     """
-    n = soa.shape[1]
     px = soa[0]
     py = soa[1]
     pz = soa[2]
@@ -181,7 +211,7 @@ def _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef):
     cwy = ly / ncy
     rc2 = rcut * rcut
     npairs = 0
-    for i in range(n):
+    for i in range(i_begin, i_end):
         zi = pz[i]
         mi = pm[i]
         axi = 0.0
@@ -232,15 +262,15 @@ def _pair_sum(soa, start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef):
                     if hi <= lo:
                         continue
                     sx, sy, sz, cnt = _run_sum(
-                        lo, hi, qx, qy + wrap, zi, mi, rc2, g, poly, soa, coef
+                        lo, hi, qx, qy + wrap, zi, mi, rc2, g, poly, soa, acc, coef
                     )
                     axi += sx
                     ayi += sy
                     azi += sz
                     npairs += cnt
-        soa[4, i] += axi
-        soa[5, i] += ayi
-        soa[6, i] += azi
+        acc[0, i] += axi
+        acc[1, i] += ayi
+        acc[2, i] += azi
     return npairs
 
 
@@ -291,15 +321,15 @@ def _horner(v, c):
 
 
 @_pair_inline
-def _run_sum(lo, hi, qx, qy, zi, mi, rc2, g, poly, soa, coef):
+def _run_sum(lo, hi, qx, qy, zi, mi, rc2, g, poly, soa, acc, coef):
     """:func:`_run_sum_kernel`, without the polynomial for plain Newton (Q = 0)."""
     if poly[DEGREE] == 0.0 and poly[0] == 0.0:
-        return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, True, soa, coef)
-    return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, False, soa, coef)
+        return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, True, soa, acc, coef)
+    return _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, False, soa, acc, coef)
 
 
 @_pair_inline
-def _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, newton, soa, coef):
+def _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, newton, soa, acc, coef):
     """Pairs of the query point (qx, qy, zi) with sorted particles lo .. hi - 1.
 
     Two branch-free passes that LLVM runs in SIMD lanes: the first gives every
@@ -332,9 +362,9 @@ def _run_sum_kernel(lo, hi, qx, qy, zi, mi, rc2, g, poly, newton, soa, coef):
         sy -= cj * dy
         sz -= cj * dz
     if cnt > 0:
-        _add_reaction(soa[4, lo:hi], coef, mi, qx, px)
-        _add_reaction(soa[5, lo:hi], coef, mi, qy, py)
-        _add_reaction(soa[6, lo:hi], coef, mi, zi, pz)
+        _add_reaction(acc[0, lo:hi], coef, mi, qx, px)
+        _add_reaction(acc[1, lo:hi], coef, mi, qy, py)
+        _add_reaction(acc[2, lo:hi], coef, mi, zi, pz)
     return sx, sy, sz, cnt
 
 
