@@ -128,9 +128,7 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
         Number of pairs within rcut.
     """
     n = pos.shape[0]
-    ncx = max(1, int(lx * CELLS_X / rcut))
-    ncy = max(1, int(ly * CELLS_Y / rcut))
-    start, order = build_grid(pos, lx, ly, ncx, ncy)
+    start, order, ncx, ncy = _search_grid(pos, lx, ly, rcut)
     # structure of arrays in cell order: x, y, z, m; the accelerations beside it
     soa = np.empty((4, n))
     _gather(pos, mass, order, soa)
@@ -152,9 +150,7 @@ def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nt
     order of the floating-point sums; momentum is conserved to round-off as before.
     """
     n = pos.shape[0]
-    ncx = max(1, int(lx * CELLS_X / rcut))
-    ncy = max(1, int(ly * CELLS_Y / rcut))
-    start, order = build_grid(pos, lx, ly, ncx, ncy)
+    start, order, ncx, ncy = _search_grid(pos, lx, ly, rcut)
     soa = np.empty((4, n))
     _gather(pos, mass, order, soa)
     nt = max(1, min(nthreads, n))
@@ -170,6 +166,16 @@ def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nt
     for c in range(nt):
         _scatter_add(acc[c], order, out)
     return counts.sum()
+
+
+@njit(cache=True)
+def _search_grid(pos, lx, ly, rcut):
+    """The pair search's cells (r_cut / CELLS_X by r_cut / CELLS_Y at least) and the
+    particles binned in them: ``(start, order, ncx, ncy)`` (:func:`build_grid`)."""
+    ncx = max(1, int(lx * CELLS_X / rcut))
+    ncy = max(1, int(ly * CELLS_Y / rcut))
+    start, order = build_grid(pos, lx, ly, ncx, ncy)
+    return start, order, ncx, ncy
 
 
 @_pair_kernel
