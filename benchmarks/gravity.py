@@ -25,25 +25,10 @@ from __future__ import annotations
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from thread_setup import single_threaded_except_numba  # noqa: E402
 
-def _most_threads(argv: list[str]) -> int:
-    """The largest count of ``--threads A,B`` (1 without it): numba's pool size, which
-    must be fixed before numba is imported."""
-    for k, a in enumerate(argv):
-        value = a.split("=", 1)[1] if a.startswith("--threads=") else None
-        if a == "--threads" and k + 1 < len(argv):
-            value = argv[k + 1]
-        if value:
-            try:
-                return max(1, *(int(t) for t in value.split(",")))
-            except ValueError:
-                return 1
-    return 1
-
-
-for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"
-os.environ["NUMBA_NUM_THREADS"] = str(_most_threads(sys.argv[1:]))
+single_threaded_except_numba(sys.argv[1:])
 
 import argparse  # noqa: E402
 import json  # noqa: E402

@@ -21,28 +21,29 @@ and events, and times a frame restart after a global velocity change per particl
 
 Results are printed as tables and written to JSON (default benchmarks/out/); --compare
 OLD.json prints this run beside an earlier one.  Both codes run single-threaded
-(NUMBA_NUM_THREADS = OMP_NUM_THREADS = 1 are set before anything is imported).
+(NUMBA_NUM_THREADS = OMP_NUM_THREADS = 1 are set before anything is imported);
+--threads 1,2 also runs ringsim with its frame restarts (build and first predictions)
+on 2 threads, labelled "ringsim/2t" (same trajectories; wall time).
 
 Examples:
   python benchmarks/run.py --codes ringsim,rebound --tau 0.25,1,2 --n 1000
   python benchmarks/run.py --codes rebound --tau 1 --relax 2 --orbits 2 --no-scaling
   python benchmarks/run.py --codes ringsim --tau 1 --scaling-max-n 10000
+  python benchmarks/run.py --codes ringsim,rebound --tau 1,2 --threads 1,2
   python benchmarks/run.py --ringsim-mock --relax 0.2 --orbits 0.2   # exercise the runner
 """
 
 from __future__ import annotations
 
 import os
+import sys
 
-# Single-threaded for both codes; must happen before numpy / numba / rebound load.
-for _var in (
-    "NUMBA_NUM_THREADS",
-    "OMP_NUM_THREADS",
-    "OPENBLAS_NUM_THREADS",
-    "MKL_NUM_THREADS",
-    "NUMEXPR_NUM_THREADS",
-):
-    os.environ[_var] = "1"
+# Single-threaded for both codes (numba gets the largest --threads count, for ringsim's
+# frame restarts); must happen before numpy / numba / rebound load.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from thread_setup import single_threaded_except_numba  # noqa: E402
+
+single_threaded_except_numba(sys.argv[1:])
 
 import argparse  # noqa: E402
 import datetime as _dt  # noqa: E402
@@ -52,7 +53,6 @@ import json  # noqa: E402
 import math  # noqa: E402
 import platform  # noqa: E402
 import subprocess  # noqa: E402
-import sys  # noqa: E402
 import time  # noqa: E402
 import traceback  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -185,8 +185,13 @@ def get_run_steady(mock: bool):
     return run_steady, "ringsim", None
 
 
-def run_ringsim(run_steady, label, *, n, tau, omegaz, orbits, relax, seed) -> dict:
+def run_ringsim(run_steady, label, *, n, tau, omegaz, orbits, relax, seed, threads=1) -> dict:
     kwargs = {}
+    if threads > 1:
+        # the frame restarts on threads (ringsim.engine.Simulation); same trajectory
+        label = f"{label}/{threads}t"
+        if "threads" in inspect.signature(run_steady).parameters:
+            kwargs["threads"] = threads
     # ringsim's run_steady also takes block_orbits (error-bar blocks, default 2 orbits),
     # which must not exceed the window; it does not change the measured means.
     if "block_orbits" in inspect.signature(run_steady).parameters:
@@ -213,6 +218,7 @@ def run_ringsim(run_steady, label, *, n, tau, omegaz, orbits, relax, seed) -> di
     n_imp = int(_scalar(ds, "n_impacts"))
     res = {
         "code": label,
+        "threads": threads,
         "n": n,
         "tau": tau,
         "omegaz": omegaz,
@@ -269,7 +275,7 @@ def warm_up(run_steady, omegaz, log) -> None:
     log(f"  warm-up (JIT compile) {time.perf_counter() - t0:.1f} s")
 
 
-def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
+def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5, threads=1) -> dict:
     """Per-frame cost split of ringsim on a relaxed layer, and the frame restart.
 
     After ``relax`` orbits, a few frames are timed phase by phase, each on a copy of
@@ -280,7 +286,9 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
     every particle's velocity was changed (``Simulation.perturb_velocities``), as a
     self-gravity kick does.  Events = whole frame - frame start.  Timed in CPU time of
     this process (``time.process_time``): on a shared machine the wall clock also
-    counts the time spent waiting for a core.
+    counts the time spent waiting for a core.  With ``threads`` > 1 the build and the
+    first predictions run on that many threads and the wall clock is used instead
+    (CPU time would add the threads up).
     """
     import numpy as np
 
@@ -291,9 +299,10 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
     from ringsim.kernels.neighbours import build_neighbour_lists, frame_allowance
 
     cfg = RunConfig(box=BoxConfig(omegaz=omegaz, tau=tau, n=n), seed=seed, frames_per_orbit=100)
-    sim = Simulation(cfg)
+    sim = Simulation(cfg, threads=threads)
     sim.run_intervals(max(1, round(relax * cfg.intervals_per_orbit)))
     h = cfg.frame_length
+    clock = time.perf_counter if threads > 1 else time.process_time
     best = {"build": math.inf, "restart": math.inf, "frame": math.inf}
     impacts = 0.0
     rng = np.random.default_rng(seed)
@@ -306,25 +315,25 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
         for _ in range(max(1, repeat)):
             ref = sim.state.copy()
             diag = np.zeros(N_DIAG)
-            t0 = time.process_time()
+            t0 = clock()
             allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
             build_neighbour_lists(
                 ref[:, :3].copy(), sim.radius, allowance, sim.lx, sim.ly, sim.offset, h,
                 sim._nb, sim._nbimg, sim._nbcount, diag, sim._work.build,
             )  # fmt: skip
-            t1 = time.process_time()
+            t1 = clock()
             status, _ = start_frame(ref, sim.radius, box, h, lists, sim._work, diag)
-            t2 = time.process_time()
+            t2 = clock()
             ref = sim.state.copy()
             diag = np.zeros(N_DIAG)
             coll = np.zeros((cfg.n_zones, N_COLL))
-            t3 = time.process_time()
+            t3 = clock()
             status = advance_frame(
                 ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
                 sim.law_params, sim.last_impact.copy(), sim._nb, sim._nbimg, sim._nbcount,
                 coll, diag, sim._work,
             )  # fmt: skip
-            t4 = time.process_time()
+            t4 = clock()
             if status != 0:
                 raise RuntimeError(f"frame status {status}; lists too short or frame too long")
             best["build"] = min(best["build"], t1 - t0)
@@ -334,7 +343,9 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5) -> dict:
         sim.step_frame()
     events = best["frame"] - best["restart"]
     return {
-        "code": "ringsim",
+        "code": "ringsim" if threads == 1 else f"ringsim/{threads}t",
+        "threads": threads,
+        "clock": "wall" if threads > 1 else "cpu",
         "n": n,
         "tau": tau,
         "omegaz": omegaz,
@@ -357,10 +368,13 @@ def profile_rows(results):
     rows = []
     for r in results:
         if "error" in r:
-            rows.append([str(r["n"]), _fmt(r["tau"], "g")] + ["-"] * 7 + [r["error"][:40]])
+            rows.append(
+                [r["code"], str(r["n"]), _fmt(r["tau"], "g")] + ["-"] * 7 + [r["error"][:40]]
+            )
             continue
         rows.append(
             [
+                r["code"],
                 str(r["n"]),
                 _fmt(r["tau"], "g"),
                 _fmt(r["build_us"], ".0f"),
@@ -370,13 +384,14 @@ def profile_rows(results):
                 _fmt(r["events_us_per_impact"], ".3f"),
                 _fmt(r["frame_us"], ".0f"),
                 _fmt(r["mean_list_length"], ".2f"),
-                "",
+                "wall time" if r.get("clock") == "wall" else "",
             ]
         )
     return rows
 
 
 PROFILE_HEADERS = [
+    "code",
     "N",
     "tau",
     "build us",
@@ -470,14 +485,19 @@ def ratio_rows(results):
     for r in results:
         if "error" in r:
             continue
-        kind = "rebound" if r["code"].startswith("rebound") else "ringsim"
+        kind = "rebound" if r["code"].startswith("rebound") else r["code"]
         by.setdefault((r["tau"], r["n"]), {})[kind] = r
     rows = []
     for (tau, n), d in sorted(by.items()):
-        if "rebound" in d and "ringsim" in d:
-            a, b = d["rebound"], d["ringsim"]
+        if "rebound" not in d:
+            continue
+        a = d["rebound"]
+        for code, b in d.items():
+            if code == "rebound":
+                continue
             rows.append(
                 [
+                    code,
                     _fmt(tau, "g"),
                     str(n),
                     _fmt(a["s_per_orbit"] / b["s_per_orbit"], ".2f"),
@@ -491,6 +511,7 @@ def ratio_rows(results):
 
 
 RATIO_HEADERS = [
+    "ringsim",
     "tau",
     "N",
     "speed ratio (REB s/orb / ringsim s/orb)",
@@ -659,6 +680,13 @@ def build_parser() -> argparse.ArgumentParser:
         "(numbers are fake; rows are labelled MOCK)",
     )
     g.add_argument("--no-warmup", action="store_true", help="skip the JIT warm-up run")
+    g.add_argument(
+        "--threads",
+        default="1",
+        help="ringsim's thread counts, e.g. 1,2: every ringsim measurement (comparison, "
+        "scaling, profile) is made once per count; > 1 runs the frame restarts (build, "
+        "first predictions) on that many threads, with the same trajectories (default 1)",
+    )
     g = ap.add_argument_group("REBOUND")
     g.add_argument(
         "--rebound-collision",
@@ -719,6 +747,10 @@ def main(argv=None) -> int:
         return 2
     taus = _floats(args.tau)
     ns = _ints(args.n)
+    thread_counts = _ints(args.threads)
+    if not thread_counts or min(thread_counts) < 1:
+        print(f"--threads: counts >= 1 expected, got {args.threads!r}", file=sys.stderr)
+        return 2
     if args.pin is not None:
         os.sched_setaffinity(0, {args.pin})
 
@@ -759,7 +791,7 @@ def main(argv=None) -> int:
             warm_up(run_steady, args.omegaz, log)
 
     # ---- side-by-side comparison
-    def measure(code, n, tau):
+    def measure(code, n, tau, threads=1):
         if code == "ringsim":
             if run_steady is None:
                 return {
@@ -778,6 +810,7 @@ def main(argv=None) -> int:
                 orbits=args.orbits,
                 relax=args.relax,
                 seed=args.seed,
+                threads=threads,
             )
         from rebound_peer import ReboundConfig, run_rebound
 
@@ -798,11 +831,15 @@ def main(argv=None) -> int:
 
     for n in ns:
         for tau in taus:
-            for code in codes:
-                log(f"[{code}] tau={tau:g} N={n} relax={args.relax:g} orbits={args.orbits:g} ...")
+            for code, threads in [
+                (c, t) for c in codes for t in (thread_counts if c == "ringsim" else [1])
+            ]:
+                name = code if threads == 1 else f"{code}/{threads}t"
+                log(f"[{name}] tau={tau:g} N={n} relax={args.relax:g} orbits={args.orbits:g} ...")
                 try:
                     res = repeated(
-                        lambda code=code, n=n, tau=tau: measure(code, n, tau), args.repeat
+                        lambda code=code, n=n, tau=tau, t=threads: measure(code, n, tau, t),
+                        args.repeat,
                     )
                 except Exception as exc:
                     traceback.print_exc()
@@ -825,11 +862,11 @@ def main(argv=None) -> int:
         sns = _ints(args.scaling_n)
         if args.scaling_max_n is not None:
             sns = [n for n in sns if n <= args.scaling_max_n]
-        for n in sns:
-            log(f"[scaling] N={n} tau={args.scaling_tau:g} ...")
+        for n, threads in [(n, t) for n in sns for t in thread_counts]:
+            log(f"[scaling] N={n} tau={args.scaling_tau:g} threads={threads} ...")
             try:
                 res = repeated(
-                    lambda n=n: run_ringsim(
+                    lambda n=n, t=threads: run_ringsim(
                         run_steady,
                         label,
                         n=n,
@@ -838,6 +875,7 @@ def main(argv=None) -> int:
                         orbits=args.scaling_orbits,
                         relax=args.scaling_relax,
                         seed=args.seed,
+                        threads=t,
                     ),
                     args.repeat,
                 )
@@ -859,28 +897,33 @@ def main(argv=None) -> int:
     # ---- per-frame profile and frame restart (ringsim only)
     report["profile"] = []
     if "ringsim" in codes and not args.no_profile and not args.ringsim_mock and run_steady:
-        for tau in _floats(args.profile_tau):
-            for n in _ints(args.profile_n):
-                log(f"[profile] N={n} tau={tau:g} ...")
-                try:
-                    res = frame_profile(
-                        n=n,
-                        tau=tau,
-                        omegaz=args.omegaz,
-                        relax=args.profile_relax,
-                        seed=args.seed,
-                        repeat=max(3, args.repeat),
-                    )
-                    log(
-                        f"    build {res['build_us']:.0f} us, first predictions "
-                        f"{res['first_predictions_us']:.0f} us, restart "
-                        f"{res['restart_us_per_particle']:.3f} us/particle, events "
-                        f"{res['events_us_per_impact']:.3f} us/impact"
-                    )
-                except Exception as exc:
-                    traceback.print_exc()
-                    res = {"code": "ringsim", "n": n, "tau": tau, "error": f"{exc}"}
-                report["profile"].append(res)
+        for tau, n, threads in [
+            (tau, n, t)
+            for tau in _floats(args.profile_tau)
+            for n in _ints(args.profile_n)
+            for t in thread_counts
+        ]:
+            log(f"[profile] N={n} tau={tau:g} threads={threads} ...")
+            try:
+                res = frame_profile(
+                    n=n,
+                    tau=tau,
+                    omegaz=args.omegaz,
+                    relax=args.profile_relax,
+                    seed=args.seed,
+                    repeat=max(3, args.repeat),
+                    threads=threads,
+                )
+                log(
+                    f"    build {res['build_us']:.0f} us, first predictions "
+                    f"{res['first_predictions_us']:.0f} us, restart "
+                    f"{res['restart_us_per_particle']:.3f} us/particle, events "
+                    f"{res['events_us_per_impact']:.3f} us/impact"
+                )
+            except Exception as exc:
+                traceback.print_exc()
+                res = {"code": "ringsim", "n": n, "tau": tau, "threads": threads, "error": f"{exc}"}
+            report["profile"].append(res)
 
     # ---- report
     print()

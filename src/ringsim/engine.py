@@ -183,6 +183,12 @@ def _morton_order(state, lx, ly, cell):
     return np.argsort(key, kind="mergesort")
 
 
+def _check_threads(threads: int) -> int:
+    if isinstance(threads, bool) or int(threads) != threads or threads < 1:
+        raise ValueError(f"threads must be a whole number >= 1, got {threads!r}")
+    return int(threads)
+
+
 def _law(cfg: RunConfig, lx: float) -> tuple[int, np.ndarray]:
     """The kernels' (law_id, params) of a run's restitution law."""
     b = cfg.box
@@ -202,6 +208,10 @@ class Simulation:
     acceleration : callable, optional
         ``acceleration(t, state) -> (N, 3)`` external acceleration [r Omega^2],
         applied as kicks at frame boundaries.
+    threads : int
+        Threads of the frame restart's first predictions (numba's ``prange``, at most
+        ``numba.get_num_threads()`` run at once).  The trajectories are the same bit for
+        bit for any number; only the root-finder step count of the diagnostics differs.
     """
 
     #: initial neighbour-list capacity per particle (grown automatically)
@@ -214,7 +224,9 @@ class Simulation:
         radius: np.ndarray | None = None,
         mass: np.ndarray | None = None,
         acceleration: Acceleration | None = None,
+        threads: int = 1,
     ) -> None:
+        self.threads = _check_threads(threads)
         self.cfg = cfg
         if state is None:
             state, radius, mass = initial_state(cfg)
@@ -251,7 +263,7 @@ class Simulation:
         self._nbimg = np.empty((n, self._capacity), dtype=np.int8)
         self._nbcount = np.zeros(n, dtype=np.int64)
         # per-frame work arrays, reused by every frame (no allocation per frame)
-        self._work = frame_work(n, self._capacity)
+        self._work = frame_work(n, self._capacity, self.threads)
         self._backup = frame_backup(n, self.cfg.n_zones)
 
     #: cell side [r] of the spatial ordering of particles in memory
@@ -477,9 +489,16 @@ class Simulation:
 
     @classmethod
     def from_snapshot(
-        cls, cfg: RunConfig, snap: dict[str, np.ndarray], acceleration: Acceleration | None = None
+        cls,
+        cfg: RunConfig,
+        snap: dict[str, np.ndarray],
+        acceleration: Acceleration | None = None,
+        threads: int = 1,
     ) -> Simulation:
+        """The simulation of :meth:`snapshot`, continuing exactly (``threads`` as in
+        :class:`Simulation`; it does not change the trajectory)."""
         sim = cls.__new__(cls)
+        sim.threads = _check_threads(threads)
         sim.cfg = cfg
         sim.state = np.array(snap["state"], dtype=np.float64)
         sim.radius = np.array(snap["radius"], dtype=np.float64)

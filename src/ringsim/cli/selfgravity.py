@@ -69,7 +69,12 @@ def register(sub) -> None:
         help="pair cutoff in lambda_cr (instead of --rcut)",
     )
     g.add_argument(
-        "--threads", type=int, default=1, help="threads of the FFTs and the gravity pair sum"
+        "--threads",
+        type=int,
+        default=1,
+        help="threads of the FFTs, the gravity pair sum and the engine's frame restarts "
+        "(at most NUMBA_NUM_THREADS run at once); the frame restarts give the same "
+        "trajectory for any number, the pair sum's order changes the forces at round-off",
     )
     g.add_argument(
         "--seed-velocity-m-s",

@@ -67,7 +67,9 @@ class Runner:
     The checkpoint is keyed by the run configuration (and any experiment settings in
     ``meta``); a mismatching checkpoint is an error rather than silently reused.
     ``total_intervals`` (the whole run) gives the progress lines their percentage and
-    time remaining and the memory estimate its length. After every interval the runner
+    time remaining and the memory estimate its length; ``threads`` is the simulation's
+    (:class:`~ringsim.engine.Simulation`; not part of the checkpoint's key, since the
+    trajectory does not depend on it). After every interval the runner
     looks for a stop request (:mod:`ringsim.interrupts`): it then writes the checkpoint
     and raises :class:`~ringsim.interrupts.RunInterrupted`.
     """
@@ -80,6 +82,7 @@ class Runner:
         checkpoint_every: float = 120.0,
         progress: float = 30.0,
         total_intervals: int | None = None,
+        threads: int = 1,
     ) -> None:
         self.cfg = cfg
         self.meta = {"run_config": cfg.to_dict(), **meta}
@@ -97,14 +100,14 @@ class Runner:
                     f"checkpoint {self.path} belongs to a different configuration; "
                     "remove it or choose another --checkpoint"
                 )
-            self.sim = Simulation.from_snapshot(cfg, arrays)
+            self.sim = Simulation.from_snapshot(cfg, arrays, threads=threads)
             self.resumed = True
             print(
                 f"[ringsim] resumed from {self.path} at t = {self.sim.orbits:.2f} orbits",
                 file=sys.stderr,
             )
         else:
-            self.sim = Simulation(cfg)
+            self.sim = Simulation(cfg, threads=threads)
 
     def save(self) -> None:
         if self.path is not None:

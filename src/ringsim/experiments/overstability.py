@@ -160,6 +160,7 @@ def run_overstability_full(
     sizes: tuple[float, float, float] | None = None,
     v_elastic: float = 0.0,
     contact_time: float = 0.0,
+    threads: int = 1,
 ) -> tuple[xr.Dataset, Runner]:
     """Run a seeded large-box overstability experiment (see module docstring).
 
@@ -196,6 +197,9 @@ def run_overstability_full(
         Impact speed below which the constant law is elastic [r Omega] (BoxConfig).
     contact_time : float
         t_c [1/Omega] of the contact-time model (BoxConfig; 0: off).
+    threads : int
+        Threads of the frame restarts (:class:`ringsim.engine.Simulation`; the
+        trajectory does not depend on it).
 
     Returns
     -------
@@ -252,7 +256,7 @@ def run_overstability_full(
         if snap_step < 1:
             raise ValueError(f"--snapshots {snapshot_every} is shorter than one interval")
         settings["snapshot_every"] = snapshot_every
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_run, threads)
     sim = runner.sim
     if acceleration is not None:
         sim.acceleration = acceleration(sim)

@@ -224,7 +224,9 @@ def run_selfgravity(
         Self-gravity variant (:mod:`ringsim.gravity.solver`).
     grid, rcut, threads
         Solver settings (defaults: :func:`ringsim.gravity.solver.resolve_settings`,
-        which meet the force-accuracy contract); FFTW threads.
+        which meet the force-accuracy contract); threads of the FFTs, the gravity
+        pair sum (its order changes the forces at round-off) and the engine's frame
+        restarts (the same trajectory for any number).
     frames_per_orbit : int
         Frames per orbit; one gravity evaluation per frame (the kick interval).
     seed_amplitude_m_s : float
@@ -307,6 +309,7 @@ def run_selfgravity(
         progress=progress,
         acceleration=gravity_callback(solver, par["radius_m"], rho, omega),
         settings={"experiment": "selfgravity", **gravity_settings},
+        threads=threads,
     )
     sim = runner.sim
     radius_by_id = np.empty_like(sim.radius)

@@ -80,6 +80,7 @@ def run_steady(
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
+    threads: int = 1,
 ) -> xr.Dataset:
     """Run the steady-state experiment and return its dataset (see module docstring).
 
@@ -91,6 +92,9 @@ def run_steady(
         Orbits averaged after the relaxation.
     relax : float
         Orbits of relaxation.
+    threads : int
+        Threads of the frame restarts (:class:`ringsim.engine.Simulation`; the
+        trajectory does not depend on it).
 
     Returns
     -------
@@ -107,7 +111,7 @@ def run_steady(
         frames_per_orbit=frames_per_orbit,
     )
     ds, _ = run_steady_full(
-        cfg, orbits, relax, block_orbits, checkpoint, checkpoint_every, progress
+        cfg, orbits, relax, block_orbits, checkpoint, checkpoint_every, progress, threads
     )
     return ds
 
@@ -120,13 +124,14 @@ def run_steady_full(
     checkpoint: str | None = None,
     checkpoint_every: float = 120.0,
     progress: float = 0.0,
+    threads: int = 1,
 ) -> tuple[xr.Dataset, Runner]:
     """:func:`run_steady` for a :class:`~ringsim.config.RunConfig`; returns (dataset, runner)
     (the runner publishes the result and removes the checkpoint)."""
     n_relax = orbits_to_intervals(cfg, relax, "--relax")
     n_avg = orbits_to_intervals(cfg, orbits, "--orbits")
     settings = {"experiment": "steady", "orbits": orbits, "relax": relax}
-    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg)
+    runner = Runner(cfg, checkpoint, settings, checkpoint_every, progress, n_relax + n_avg, threads)
     sim = runner.sim
     runner.run_to(n_relax)
     runner.run_to(n_relax + n_avg)

@@ -26,7 +26,7 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ringsim.kernels.boundary import (
     advance_offset,
@@ -104,21 +104,33 @@ Queue = namedtuple("Queue", ["time", "id", "where"])
 Frame = namedtuple(
     "Frame", ["r0", "allowance", "radius_max", "max_allowance", "grid", "events", "queue"]
 )
+#: private best events of each of T threads' ranges of the first predictions
+#: (:func:`predict_all_pairs_split`): time, partner, image, each (T, N)
+Split = namedtuple("Split", ["time", "partner", "img"])
 #: work arrays of a frame, allocated once per particle number and reused by every frame
 #: (:func:`frame_work`): frame-start positions (N, 3), allowances (N,), the per-particle
-#: predictions, the event queue and the build's work arrays
-FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "build"])
+#: predictions, the event queue, the build's work arrays and the threads' split
+FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "build", "split"])
 
 
-def frame_work(n: int, capacity: int) -> FrameWork:
+def frame_work(n: int, capacity: int, threads: int = 1) -> FrameWork:
     """Work arrays of :func:`start_frame` and :func:`advance_frame`: ``n`` particles,
-    neighbour lists of ``capacity``."""
+    neighbour lists of ``capacity``, frame restarts on ``threads`` threads (1: serial;
+    the trajectories do not depend on it)."""
+    if threads < 1:
+        raise ValueError(f"threads must be >= 1, got {threads}")
+    rows = threads if threads > 1 else 0
     return FrameWork(
         np.empty((n, 3)),
         np.empty(n),
         Events(np.empty(n), *(np.empty(n, dtype=np.int64) for _ in range(4))),
         Queue(np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)),
-        build_work(n, capacity),
+        build_work(n, capacity, threads),
+        Split(
+            np.empty((rows, n)),
+            np.empty((rows, n), dtype=np.int64),
+            np.empty((rows, n), dtype=np.int64),
+        ),
     )
 
 
@@ -230,16 +242,31 @@ def predict_all_pairs(h, ref, radius, pairs, box, ev):
     int
         Root-finder steps taken (rejections count one).
     """
-    ev_time = ev.time
-    ev_partner = ev.partner
-    ev_img = ev.img
+    steps = _predict_pair_range(
+        0, pairs.pair_count[0], ref, radius, pairs, box, ev.time, ev.partner, ev.img
+    )
+    for i in range(ref.shape[0]):
+        if ev.partner[i] < 0:
+            ev.time[i] = math.inf
+    return steps
+
+
+@no_refcount
+def _predict_pair_range(k0, k1, ref, radius, pairs, box, best_time, best_partner, best_img):
+    """Pairs k0 .. k1 - 1 of the pair record, in order, into the best events so far.
+
+    ``best_time[i]`` (h if none yet) bounds the search window of every pair of i: a
+    contact later than both partners' best cannot become either's first event.  A
+    pair replaces a particle's event only if strictly earlier, so among equal times
+    the pair earliest in the record wins.
+    """
     steps = 0
-    for k in range(pairs.pair_count[0]):
+    for k in range(k0, k1):
         i = pairs.pair_i[k]
         j = pairs.pair_j[k]
         n = pairs.pair_img[k]
         x, y, z, u, v, w = _relative_reference(ref, i, j, n, box)
-        limit = max(ev_time[i], ev_time[j])
+        limit = max(best_time[i], best_time[j])
         sigma = radius[i] + radius[j]
         amax2 = relative_acceleration_bound_sq(x, u, v, z, w, box.omegaz)
         if no_contact_within(x, y, z, u, v, w, amax2, sigma, limit):
@@ -247,18 +274,88 @@ def predict_all_pairs(h, ref, radius, pairs, box, ev):
             continue
         t, it = contact_time(x, y, z, u, v, w, x, y, z, u, v, w, sigma, 0.0, limit, box.omegaz)
         steps += it
-        if t < ev_time[i]:
-            ev_time[i] = t
-            ev_partner[i] = j
-            ev_img[i] = n
-        if t < ev_time[j]:
-            ev_time[j] = t
-            ev_partner[j] = i
-            ev_img[j] = -n
-    for i in range(ref.shape[0]):
-        if ev_partner[i] < 0:
-            ev_time[i] = math.inf
+        if t < best_time[i]:
+            best_time[i] = t
+            best_partner[i] = j
+            best_img[i] = n
+        if t < best_time[j]:
+            best_time[j] = t
+            best_partner[j] = i
+            best_img[j] = -n
     return steps
+
+
+@no_refcount
+def _predict_private_range(r, k0, k1, h, ref, radius, pairs, box, split):
+    """Range r of :func:`predict_all_pairs_split`: its pairs into its private bests."""
+    best_time = split.time[r]
+    best_partner = split.partner[r]
+    for i in range(ref.shape[0]):
+        best_time[i] = h
+        best_partner[i] = -1
+    return _predict_pair_range(k0, k1, ref, radius, pairs, box, best_time, best_partner,
+                               split.img[r])  # fmt: skip
+
+
+@no_refcount
+def _merge_private_bests(i0, i1, h, split, ev):
+    """Particles i0 .. i1 - 1: the strictly earliest of the ranges' bests, in range order."""
+    for i in range(i0, i1):
+        t_best = h
+        p_best = -1
+        img_best = 0
+        for r in range(split.time.shape[0]):
+            if split.time[r, i] < t_best:
+                t_best = split.time[r, i]
+                p_best = split.partner[r, i]
+                img_best = split.img[r, i]
+        ev.partner[i] = p_best
+        ev.img[i] = img_best
+        ev.time[i] = t_best if p_best >= 0 else math.inf
+
+
+@njit(cache=True, parallel=True)
+def predict_all_pairs_split(h, ref, radius, pairs, box, ev, split):
+    """:func:`predict_all_pairs` on threads, with the same events bit for bit.
+
+    The pair record is cut into T consecutive ranges (T = ``split.time.shape[0]``),
+    each predicted by :func:`_predict_pair_range` into its own best events, which
+    are then merged per particle in range order, taking the strictly earliest.
+
+    Why this is the serial result exactly: a contact time does not depend on the
+    search window as long as it lies inside it (the root finder's steps depend on
+    the pair only), and a range's private windows are never shorter than the serial
+    ones (its bests have seen fewer pairs).  So every event the serial pass finds is
+    found, with the same time; what a range finds beyond the serial window is no
+    earlier than the particle's final event, and on equal times the pair earlier in
+    the record (an earlier range, or earlier in the same range) wins, as in the serial
+    pass.  Only the root-finder step count may differ (longer private windows).
+
+    Parameters
+    ----------
+    h, ref, radius, pairs, box, ev
+        As in :func:`predict_all_pairs`.
+    split : Split
+        Per-range work arrays, each (T, N).
+
+    Returns
+    -------
+    int
+        Root-finder steps taken.
+    """
+    n_ranges = split.time.shape[0]
+    n_part = ref.shape[0]
+    n_pairs = pairs.pair_count[0]
+    steps = np.zeros(n_ranges, dtype=np.int64)
+    # plain helpers inside the prange bodies: numba's parfor passes leave them alone
+    for r in prange(n_ranges):
+        steps[r] = _predict_private_range(
+            r, n_pairs * r // n_ranges, n_pairs * (r + 1) // n_ranges, h, ref, radius, pairs,
+            box, split,
+        )  # fmt: skip
+    for r in prange(n_ranges):
+        _merge_private_bests(n_part * r // n_ranges, n_part * (r + 1) // n_ranges, h, split, ev)
+    return steps.sum()
 
 
 @njit(cache=True, inline="always")
@@ -470,7 +567,12 @@ def start_frame(ref, radius, box, h, lists, work, diag):
     fr = Frame(r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue)
     if status != STATUS_OK:
         return status, fr
-    diag[DIAG_ROOT_ITER] += predict_all_pairs(h, ref, radius, work.build, box, ev)
+    if work.split.time.shape[0] > 1:
+        diag[DIAG_ROOT_ITER] += predict_all_pairs_split(
+            h, ref, radius, work.build, box, ev, work.split
+        )
+    else:
+        diag[DIAG_ROOT_ITER] += predict_all_pairs(h, ref, radius, work.build, box, ev)
     queue_build(queue.time, queue.id, queue.where, ev.time)
     return STATUS_OK, fr
 
