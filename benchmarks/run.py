@@ -22,7 +22,7 @@ and events, and times a frame restart after a global velocity change per particl
 Results are printed as tables and written to JSON (default benchmarks/out/); --compare
 OLD.json prints this run beside an earlier one.  Both codes run single-threaded
 (NUMBA_NUM_THREADS = OMP_NUM_THREADS = 1 are set before anything is imported);
---threads 1,2 also runs ringsim with its frame restarts (build and first predictions)
+--threads 1,2 also runs ringsim with the first predictions of its frame restarts
 on 2 threads, labelled "ringsim/2t" (same trajectories; wall time).
 
 Examples:
@@ -39,7 +39,7 @@ import os
 import sys
 
 # Single-threaded for both codes (numba gets the largest --threads count, for ringsim's
-# frame restarts); must happen before numpy / numba / rebound load.
+# first predictions); must happen before numpy / numba / rebound load.
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from thread_setup import single_threaded_except_numba  # noqa: E402
 
@@ -188,7 +188,7 @@ def get_run_steady(mock: bool):
 def run_ringsim(run_steady, label, *, n, tau, omegaz, orbits, relax, seed, threads=1) -> dict:
     kwargs = {}
     if threads > 1:
-        # the frame restarts on threads (ringsim.engine.Simulation); same trajectory
+        # first predictions on threads (ringsim.engine.Simulation); same trajectory
         label = f"{label}/{threads}t"
         if "threads" in inspect.signature(run_steady).parameters:
             kwargs["threads"] = threads
@@ -286,8 +286,8 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5, threads=1) -
     every particle's velocity was changed (``Simulation.perturb_velocities``), as a
     self-gravity kick does.  Events = whole frame - frame start.  Timed in CPU time of
     this process (``time.process_time``): on a shared machine the wall clock also
-    counts the time spent waiting for a core.  With ``threads`` > 1 the build and the
-    first predictions run on that many threads and the wall clock is used instead
+    counts the time spent waiting for a core.  With ``threads`` > 1 the first predictions
+    run on that many threads and the wall clock is used instead
     (CPU time would add the threads up).
     """
     import numpy as np
@@ -684,8 +684,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--threads",
         default="1",
         help="ringsim's thread counts, e.g. 1,2: every ringsim measurement (comparison, "
-        "scaling, profile) is made once per count; > 1 runs the frame restarts (build, "
-        "first predictions) on that many threads, with the same trajectories (default 1)",
+        "scaling, profile) is made once per count; > 1 runs the first predictions of the "
+        "frame restarts on that many threads, with the same trajectories (default 1)",
     )
     g = ap.add_argument_group("REBOUND")
     g.add_argument(

@@ -1,7 +1,7 @@
-"""The frame restart on threads (build and first predictions with numba's prange) must
-be the serial one bit for bit: the same lists in the same order, the same pair record,
-the same first events, hence the same trajectories; only the root-finder step count of
-the diagnostics may differ (the threads search longer windows)."""
+"""The first predictions of a frame restart on threads (numba's prange) must be the
+serial ones bit for bit: the same first events, hence the same trajectories; only the
+root-finder step count of the diagnostics may differ (the threads search longer
+windows).  The lists and the pair record (a serial build) are checked alongside."""
 
 import numpy as np
 import pytest
@@ -42,7 +42,6 @@ def frame_start(sim, threads):
         "event_img": fr.events.img.copy(),
         "queue": fr.queue.id.copy(),
         "overlaps": diag[:DIAG_ROOT_ITER].copy(),
-        "ranges": (work.build.cand_ix0.copy(), work.build.cand_ix1.copy(), fr.grid.ncx),
     }
 
 
@@ -50,23 +49,14 @@ def frame_start(sim, threads):
 def test_frame_restart_on_threads_is_the_serial_one(tau, n, hot):
     sim = Simulation(make(tau=tau, n=n))
     sim.run_intervals(2)
-    # a hot particle is an outlier of the build (searched on its own)
+    # a hot particle: an outlier of the build, with a wide search window
     sim.state[11, 3] += hot
     serial = frame_start(sim, 1)
     assert serial["status"] == 0 and serial["pairs"][0].size > n
     assert np.isfinite(serial["time"]).sum() > n // 10
     for threads in (2, 3, 5):
         split = frame_start(sim, threads)
-        ix0, ix1, ncx = split["ranges"]
-        if ncx >= 2 * threads:
-            # the split path ran: consecutive column ranges covering the grid
-            assert ix0[0] == 0 and ix1[-1] == ncx and np.array_equal(ix0[1:], ix1[:-1])
-            assert np.all(ix1 > ix0)
-        else:  # too few columns for so many ranges: the serial build
-            assert threads > 3 and not ix1.any()
         for key in serial:
-            if key == "ranges":
-                continue
             a, b = serial[key], split[key]
             if isinstance(a, tuple):
                 assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True)), key

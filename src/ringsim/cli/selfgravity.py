@@ -72,9 +72,10 @@ def register(sub) -> None:
         "--threads",
         type=int,
         default=1,
-        help="threads of the FFTs, the gravity pair sum and the engine's frame restarts "
-        "(at most NUMBA_NUM_THREADS run at once); the frame restarts give the same "
-        "trajectory for any number, the pair sum's order changes the forces at round-off",
+        help="threads of the FFTs, the gravity pair sum and the first predictions of the "
+        "engine's frame restarts (at most NUMBA_NUM_THREADS run at once); the latter give "
+        "the same trajectory for any number, the pair sum's order changes the forces at "
+        "round-off",
     )
     g.add_argument(
         "--seed-velocity-m-s",

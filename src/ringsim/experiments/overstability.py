@@ -198,7 +198,7 @@ def run_overstability_full(
     contact_time : float
         t_c [1/Omega] of the contact-time model (BoxConfig; 0: off).
     threads : int
-        Threads of the frame restarts (:class:`ringsim.engine.Simulation`; the
+        Threads of the frame restarts' first predictions (:class:`ringsim.engine.Simulation`; the
         trajectory does not depend on it).
 
     Returns

@@ -225,8 +225,8 @@ def run_selfgravity(
     grid, rcut, threads
         Solver settings (defaults: :func:`ringsim.gravity.solver.resolve_settings`,
         which meet the force-accuracy contract); threads of the FFTs, the gravity
-        pair sum (its order changes the forces at round-off) and the engine's frame
-        restarts (the same trajectory for any number).
+        pair sum (its order changes the forces at round-off) and the first predictions
+        of the engine's frame restarts (the same trajectory for any number).
     frames_per_orbit : int
         Frames per orbit; one gravity evaluation per frame (the kick interval).
     seed_amplitude_m_s : float

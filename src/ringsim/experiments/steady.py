@@ -93,7 +93,7 @@ def run_steady(
     relax : float
         Orbits of relaxation.
     threads : int
-        Threads of the frame restarts (:class:`ringsim.engine.Simulation`; the
+        Threads of the frame restarts' first predictions (:class:`ringsim.engine.Simulation`; the
         trajectory does not depend on it).
 
     Returns

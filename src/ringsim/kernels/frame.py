@@ -115,7 +115,7 @@ FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "buil
 
 def frame_work(n: int, capacity: int, threads: int = 1) -> FrameWork:
     """Work arrays of :func:`start_frame` and :func:`advance_frame`: ``n`` particles,
-    neighbour lists of ``capacity``, frame restarts on ``threads`` threads (1: serial;
+    neighbour lists of ``capacity``, first predictions on ``threads`` threads (1: serial;
     the trajectories do not depend on it)."""
     if threads < 1:
         raise ValueError(f"threads must be >= 1, got {threads}")
@@ -125,7 +125,7 @@ def frame_work(n: int, capacity: int, threads: int = 1) -> FrameWork:
         np.empty(n),
         Events(np.empty(n), *(np.empty(n, dtype=np.int64) for _ in range(4))),
         Queue(np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)),
-        build_work(n, capacity, threads),
+        build_work(n, capacity),
         Split(
             np.empty((rows, n)),
             np.empty((rows, n), dtype=np.int64),

@@ -30,7 +30,7 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ringsim.kernels.boundary import image_shift, pair_shrink, shear_velocity
 from ringsim.kernels.jit import no_refcount
@@ -43,38 +43,24 @@ OUTLIER_FACTOR = 2.0
 
 #: work arrays of the frame build, allocated once per particle number (:func:`build_work`):
 #: cell of each particle and particle ids sorted by cell (N,), the cell-sorted copy
-#: of positions and b = r + l (N,) each; every listed pair once, in the order the
+#: of positions and b = r + l (N,) each
+#: of positions and b = r + l (N,) each; and every listed pair once, in the order the
 #: build found it (partner ids i, j and the image n of j, capacity N cap / 2), with
-#: ``pair_count[0]`` pairs, for a first prediction in one sequential pass; and the
-#: candidates of a build on threads (below)
+#: ``pair_count[0]`` pairs, for a first prediction in one sequential pass
 BuildWork = namedtuple(
     "BuildWork",
     ["cell_of", "order", "xs", "ys", "zs", "bs", "full_b", "pair_i", "pair_j", "pair_img",
-     "pair_count", "cand_i", "cand_j", "cand_n", "cand_d2", "cand_count", "cand_ix0",
-     "cand_ix1", "cand_status"],
+     "pair_count"],
 )  # fmt: skip
-#: The candidates (``cand_*``) are the pairs found by the threads of a build on threads
-#: (:func:`_half_stencil_split`) before they are listed: ids i, j, image n of j and
-#: squared distance (N cap,: range r writes from its first entry times cap on), the
-#: next write position of range r at ``cand_count[r * STRIDE]`` (one cache line per
-#: range, so that the threads do not share one), and the first and last + 1 grid
-#: column of each range and its status (T,); all of length 0 for a serial build.
-#: (Flat, not a nested bundle: numba's prange bodies cannot take nested tuples.)
-
-#: spacing of the ranges' counters in ``cand_count`` (64 bytes of int64)
-STRIDE = 8
 
 STATUS_OK = 0
 STATUS_LIST_FULL = 1
 STATUS_FRAME_TOO_LONG = 2
 
 
-def build_work(n: int, capacity: int, threads: int = 1) -> BuildWork:
-    """Work arrays for :func:`build_neighbour_lists`: ``n`` particles, lists of ``capacity``,
-    the half stencil on ``threads`` threads (1: serial)."""
+def build_work(n: int, capacity: int) -> BuildWork:
+    """Work arrays for :func:`build_neighbour_lists`: ``n`` particles, lists of ``capacity``."""
     n_pairs = n * capacity // 2 + 1  # every pair takes a slot in two lists
-    n_cand = n * capacity if threads > 1 else 0
-    rows = threads if threads > 1 else 0
     return BuildWork(
         np.empty(n, dtype=np.int64),
         np.empty(n, dtype=np.int64),
@@ -83,12 +69,6 @@ def build_work(n: int, capacity: int, threads: int = 1) -> BuildWork:
         np.empty(n_pairs, dtype=np.int32),
         np.empty(n_pairs, dtype=np.int8),
         np.zeros(1, dtype=np.int64),
-        np.empty(n_cand, dtype=np.int32),
-        np.empty(n_cand, dtype=np.int32),
-        np.empty(n_cand, dtype=np.int8),
-        np.empty(n_cand),
-        np.zeros(rows * STRIDE, dtype=np.int64),
-        *(np.zeros(rows, dtype=np.int64) for _ in range(3)),
     )
 
 
@@ -362,13 +342,9 @@ def fill_allowance(state, h, omegaz, growth, out):
 
 
 @no_refcount
-def _half_stencil(ix0, ix1, r, end, xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset,
-                  inv_shrink, radius, nb, nbimg, nbcount, diag, work):  # fmt: skip
+def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink, radius,
+                  nb, nbimg, nbcount, diag, work):  # fmt: skip
     """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
-
-    Visits the grid columns ix0 .. ix1 - 1.  With ``r`` < 0 every pair found is
-    listed at once; otherwise (range r of a build on threads) it is only appended to
-    the candidates (``work.cand_*``, positions below ``end``), to be listed in order later.
 
     ``xs, ys, zs, bs, ids`` is the cell-sorted copy: positions, b = r + l (NaN for an
     outlier) and particle id.  For cell (ix, iy) the partners are the later entries
@@ -383,7 +359,7 @@ def _half_stencil(ix0, ix1, r, end, xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly
     cwy = ly / ncy
     shift_cells = int(math.floor(offset / cwy))
     edge_dx, edge_dy, _ = image_shift(1, lx, offset)
-    for ix in range(ix0, ix1):
+    for ix in range(ncx):
         at_edge = ix + 1 == ncx
         for iy in range(ncy):
             c = ix * ncy + iy
@@ -401,11 +377,11 @@ def _half_stencil(ix0, ix1, r, end, xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly
                     if math.isnan(bs[k]):
                         continue  # outlier: pass 2
                     st = _scan_run(k, k + 1, a1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink,
-                                   radius, nb, nbimg, nbcount, diag, work, r, end)  # fmt: skip
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
                     if st != STATUS_OK:
                         return st
                     st = _scan_run(k, b0, b1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink,
-                                   radius, nb, nbimg, nbcount, diag, work, r, end)  # fmt: skip
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
                     if st != STATUS_OK:
                         return st
                 continue
@@ -443,7 +419,7 @@ def _half_stencil(ix0, ix1, r, end, xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly
                         continue  # outlier: pass 2
                     kk0 = k + 1 if q == 0 else k0
                     st = _scan_run(k, kk0, k1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink,
-                                   radius, nb, nbimg, nbcount, diag, work, r, end)  # fmt: skip
+                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
                     if st != STATUS_OK:
                         return st
     return STATUS_OK
@@ -451,11 +427,10 @@ def _half_stencil(ix0, ix1, r, end, xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly
 
 @no_refcount
 def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, radius,
-              nb, nbimg, nbcount, diag, work, r, end):  # fmt: skip
+              nb, nbimg, nbcount, diag, work):  # fmt: skip
     """List every partner kk in kk0 .. kk1 - 1 of sorted entry k that can touch.
 
     The partners are seen as image ``n``, i.e. entry k is shifted by (-dxs, -dys).
-    With ``r`` >= 0 they become candidates of range r instead (:func:`_half_stencil`).
     """
     bi = bs[k]
     i = ids[k]
@@ -471,30 +446,9 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, radius,
         # one rarely taken branch per candidate; NaN b (outlier): never
         if not d2 <= lim * lim:
             continue
-        if r >= 0:
-            if not _add_candidate(work, r, end, i, ids[kk], n, d2):
-                return STATUS_LIST_FULL
-        elif not _enter_pair(i, ids[kk], n, d2, radius, nb, nbimg, nbcount, diag, work):
+        if not _enter_pair(i, ids[kk], n, d2, radius, nb, nbimg, nbcount, diag, work):
             return STATUS_LIST_FULL
     return STATUS_OK
-
-
-@njit(cache=True, inline="always")
-def _add_candidate(work, r, end, i, j, n, d2):
-    """Append a found pair to range r's candidates; False past ``end``.
-
-    Range r holds at most cap pairs per entry of its columns unless some list would
-    overflow anyway, so reaching ``end`` means a full list.
-    """
-    p = work.cand_count[r * STRIDE]
-    if p >= end:
-        return False
-    work.cand_i[p] = i
-    work.cand_j[p] = j
-    work.cand_n[p] = n
-    work.cand_d2[p] = d2
-    work.cand_count[r * STRIDE] = p + 1
-    return True
 
 
 @no_refcount
@@ -638,71 +592,13 @@ def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset
         else:
             bs[k] = math.nan
             n_out += 1
-    if work.cand_ix0.shape[0] > 1 and ncx >= 2 * work.cand_ix0.shape[0]:
-        st = _half_stencil_split(
-            xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, nb,
-            nbimg, nbcount, diag, work,
-        )  # fmt: skip
-    else:
-        st = _half_stencil(
-            0, ncx, -1, 0, xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
-            radius, nb, nbimg, nbcount, diag, work,
-        )  # fmt: skip
+    st = _half_stencil(
+        xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink, radius, nb, nbimg,
+        nbcount, diag, work,
+    )  # fmt: skip
     if st == STATUS_OK and n_out > 0:
         st = _outlier_pairs(
             xs, ys, zs, bs, full_b, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
             b_max, radius, nb, nbimg, nbcount, diag, work,
         )  # fmt: skip
     return st
-
-
-@njit(cache=True, parallel=True)
-def _half_stencil_split(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink,
-                        radius, nb, nbimg, nbcount, diag, work):  # fmt: skip
-    """:func:`_half_stencil` on T threads, listing the same pairs in the same order.
-
-    The grid columns are cut into T consecutive ranges of about N / T entries each
-    (T = ``len(work.cand_ix0)``); each thread finds its range's pairs into its part of
-    the candidates, and the pairs are then listed serially, range after range, which
-    is the order of the serial stencil (columns in increasing ix).  Needs ncx >= T.
-    """
-    n_ranges = work.cand_ix0.shape[0]
-    n_part = xs.shape[0]
-    cap = nb.shape[1]
-    # column ranges of about equal entries
-    ix = 0
-    for r in range(n_ranges):
-        work.cand_ix0[r] = ix
-        target = n_part * (r + 1) // n_ranges
-        lo = ix + 1 if r + 1 < n_ranges else ncx
-        hi = ncx - (n_ranges - 1 - r)  # leave one column to each later range
-        ix = lo
-        while ix < hi and start[ix * ncy] < target:
-            ix += 1
-        work.cand_ix1[r] = ix
-        work.cand_count[r * STRIDE] = start[work.cand_ix0[r] * ncy] * cap
-    status = work.cand_status
-    # a plain helper inside the prange body: numba's parfor passes leave it alone
-    for r in prange(n_ranges):
-        end = start[work.cand_ix1[r] * ncy] * cap
-        status[r] = _half_stencil(
-            work.cand_ix0[r], work.cand_ix1[r], r, end, xs, ys, zs, bs, ids, start, ncx, ncy,
-            lx, ly, offset, inv_shrink, radius, nb, nbimg, nbcount, diag, work,
-        )  # fmt: skip
-    for r in range(n_ranges):
-        if status[r] != STATUS_OK:
-            return status[r]
-    return _list_candidates(start, ncy, radius, nb, nbimg, nbcount, diag, work)
-
-
-@no_refcount
-def _list_candidates(start, ncy, radius, nb, nbimg, nbcount, diag, work):
-    """List the candidates of every range, range after range (the serial order)."""
-    cap = nb.shape[1]
-    for r in range(work.cand_ix0.shape[0]):
-        first = start[work.cand_ix0[r] * ncy] * cap
-        for p in range(first, work.cand_count[r * STRIDE]):
-            if not _enter_pair(work.cand_i[p], work.cand_j[p], work.cand_n[p], work.cand_d2[p],
-                               radius, nb, nbimg, nbcount, diag, work):  # fmt: skip
-                return STATUS_LIST_FULL
-    return STATUS_OK
