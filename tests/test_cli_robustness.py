@@ -250,3 +250,13 @@ def test_a_subcommand_that_fails_to_import_is_an_error(monkeypatch):
     monkeypatch.setattr(cli, "SUBCOMMAND_MODULES", (*cli.SUBCOMMAND_MODULES, "ringsim.nope"))
     with pytest.raises(ModuleNotFoundError):
         cli.build_parser()
+
+
+@pytest.mark.parametrize("value", ["0", "-2", "1.5"])
+def test_selfgravity_thread_count_is_checked_before_any_work(value, tmp_path, capsys):
+    out = tmp_path / "x.nc"
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["selfgravity", "--threads", value, "--out", str(out)])
+    assert exc.value.code == 2
+    assert "argument --threads: must be" in capsys.readouterr().err
+    assert not out.exists()

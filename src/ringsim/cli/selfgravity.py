@@ -14,6 +14,7 @@ from ringsim.cli.simulation import (
     positive_float,
     publish_and_report,
     runner_options,
+    thread_count,
 )
 from ringsim.experiments.overstability import DEFAULT_KMAX, DEFAULT_SEED_AMPLITUDE_M_S
 from ringsim.experiments.selfgravity import (
@@ -70,7 +71,7 @@ def register(sub) -> None:
     )
     g.add_argument(
         "--threads",
-        type=int,
+        type=thread_count,
         default=1,
         help="threads of the FFTs, the gravity pair sum and the first predictions of the "
         "engine's frame restarts (at most NUMBA_NUM_THREADS run at once); the latter give "

@@ -40,6 +40,17 @@ def nonneg_float(text: str) -> float:
     return value
 
 
+def thread_count(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
 def particle_number(text: str) -> int:
     """argparse type: an integer >= :data:`ringsim.experiments.common.MIN_PARTICLES`."""
     try:
