@@ -71,9 +71,7 @@ def selfgravity_cost(cfg: dict, run, orbits: float) -> float:
     sg = cfg["selfgravity"]
     sd = sg["sizes"]
     sizes = (sd["r_min"], sd["r_max"], sd["q"]) if run.sizes == "powerlaw" else None
-    par = patch_parameters(
-        run.rho, run.tau, sg["r_rho"], run.lx_lambda, sg["ly_lambda"], sizes=sizes
-    )
+    par = patch_parameters(run.rho, run.tau, sg["r_rho"], run.lx_lambda, run.ly_lambda, sizes=sizes)
     n = par["n"]
     impacts = orbit_cost(run.tau, n, SG_OMEGAZ) * (SG_SIZES_FACTOR if sizes else 1.0)
     if run.gravity == "cut":

@@ -83,6 +83,8 @@ selfgravity:
   r_rho: 450
   lx_lambda: 10
   ly_lambda: 2
+  # the paper's 4 lambda_cr for rho = 450 of Figs. 1 and 4a: its wakes (~lambda_cr, ~20 deg) do not fit in 2
+  wide_box: {rho: [450], ly_lambda: 4}
   relax: 5
   orbits: 50
   seed: 1

@@ -158,3 +158,34 @@ def test_size_distribution_runs_take_their_own_radial_box(ci):
         survey = [r for r in runs if r.sizes == "mono" and r.tau in f5["tau"]]
         assert sizes and all(r.lx_lambda == lx_sizes for r in sizes)
         assert any(r.lx_lambda == float(f5["lx_lambda"]) for r in survey)
+
+
+def test_wide_box_gives_the_main_series_at_its_densities_the_paper_box(ci):
+    """selfgravity.wide_box: the runs of Figs. 1, 2a/b, 4a, 4b at the listed densities get
+    wide_box.ly_lambda; every other run keeps ly_lambda, with the same orbits."""
+    sg = ci["selfgravity"]
+    assert "wide_box" not in sg
+    runs = selfgravity_runs(ci)
+    assert {r.ly_lambda for r in runs} == {float(sg["ly_lambda"])}
+    rho = sg["fig04a"]["rho"][-1]
+    cfg = copy.deepcopy(ci)
+    cfg["selfgravity"]["wide_box"] = {"rho": [rho], "ly_lambda": 3}
+    wide = selfgravity_runs(cfg)
+    moved = {r._replace(ly_lambda=float(sg["ly_lambda"])): n for r, n in wide.items()}
+    assert moved == runs  # the same runs and orbits, only the box changed
+    changed = [r for r in wide if r.ly_lambda == 3.0]
+    assert changed and all(
+        r.rho == float(rho)
+        and r.lx_lambda == float(sg["lx_lambda"])
+        and r.gravity in ("full", "vertical")
+        for r in changed
+    )
+    # the cut, Fig. 3's and Fig. 5's runs at the same density keep the common box
+    assert all(r.ly_lambda == float(sg["ly_lambda"]) for r in wide if r.gravity == "cut")
+
+
+def test_laptop_config_runs_rho450_in_the_paper_box():
+    """The committed laptop products draw rho = 450 (Figs. 1, 4a) in 10 x 4 lambda_cr."""
+    laptop = load_config(REPO / "config" / "laptop.yaml")
+    runs = [r for r in selfgravity_runs(laptop) if r.rho == 450.0 and r.gravity == "full"]
+    assert [(r.lx_lambda, r.ly_lambda) for r in runs] == [(10.0, 4.0)]

@@ -1,11 +1,18 @@
 """Which self-gravitating runs a workflow configuration asks for (docs §6.2).
 
-One place for the Snakefile (which names and schedules the runs) and the cost model
-(benchmarks/workflow_cost.py, which prices them). A run is a :class:`SelfGravityRun`:
-internal density, tau, impact law (``vc<v_c/v_B>``: Bridges' law with the physical
-v_c/v_B; ``eps<e>``: constant eps_n), sizes (``mono``: identical r = r_rho / rho;
-``powerlaw``: ``selfgravity.sizes``), gravity variant and radial box in lambda_cr. A run
-that several products ask for runs to the longest of their orbits.
+One place for the Snakefile (which names and schedules the runs, and which runs each
+product reads) and the cost model (benchmarks/workflow_cost.py, which prices them). A run
+is a :class:`SelfGravityRun`: internal density, tau, impact law (``vc<v_c/v_B>``: Bridges'
+law with the physical v_c/v_B; ``eps<e>``: constant eps_n), sizes (``mono``: identical
+r = r_rho / rho; ``powerlaw``: ``selfgravity.sizes``), gravity variant and box (L_x and
+L_y in lambda_cr). A run that several products ask for runs to the longest of their orbits.
+
+The box: every run has ``selfgravity.ly_lambda`` azimuthally unless it is one of the
+main series (Figs. 1, 2a/b, 4a, 4b: tau, law, sizes and L_x of the config) at a density
+listed in ``selfgravity.wide_box.rho``, which then gets ``wide_box.ly_lambda``. This lets a
+small config run the paper's 4 lambda_cr only where it matters: at rho = 450 the wakes
+are inclined by ~20 deg, which a 2 lambda_cr box (smallest azimuthal wavenumber
+2 pi / (2 lambda_cr)) cannot hold for lambda_cr-long wakes.
 """
 
 from __future__ import annotations
@@ -20,9 +27,19 @@ class SelfGravityRun(NamedTuple):
     sizes: str
     gravity: str
     lx_lambda: float
+    ly_lambda: float
 
 
-def _run(sg: dict, rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
+def _run(
+    sg: dict,
+    rho,
+    tau=None,
+    law="vc1.0",
+    sizes="mono",
+    gravity="full",
+    lx_lambda=None,
+    ly_lambda=None,
+) -> SelfGravityRun:
     return SelfGravityRun(
         float(rho),
         float(sg["tau"] if tau is None else tau),
@@ -30,7 +47,32 @@ def _run(sg: dict, rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_
         sizes,
         gravity,
         float(sg["lx_lambda"] if lx_lambda is None else lx_lambda),
+        float(sg["ly_lambda"] if ly_lambda is None else ly_lambda),
     )
+
+
+def main_run(cfg: dict, rho, gravity: str = "full") -> SelfGravityRun:
+    """A run of the main series (Figs. 1, 2a/b, 4a, 4b) at ``rho`` with ``gravity``.
+
+    Its azimuthal box is ``wide_box.ly_lambda`` where ``rho`` is in ``wide_box.rho``.
+    """
+    sg = cfg["selfgravity"]
+    wide = sg.get("wide_box") or {}
+    ly = wide["ly_lambda"] if float(rho) in [float(r) for r in wide.get("rho", [])] else None
+    return _run(sg, rho, gravity=gravity, ly_lambda=ly)
+
+
+def cut_runs(cfg: dict) -> list[SelfGravityRun]:
+    """The gravity-cut runs (drawn in Fig. 4a), in their own radial box if one is given."""
+    sg = cfg["selfgravity"]
+    cut = sg["gravity_cut"]
+    return [_run(sg, rho, gravity="cut", lx_lambda=cut.get("lx_lambda")) for rho in cut["rho"]]
+
+
+def fig03_run(cfg: dict) -> SelfGravityRun:
+    """Fig. 3 (left): the long radial box."""
+    sg = cfg["selfgravity"]
+    return _run(sg, sg["fig03"]["rho"], lx_lambda=sg["fig03"]["lx_lambda"])
 
 
 def law_tag(kind: str, value: float) -> str:
@@ -60,15 +102,13 @@ def selfgravity_runs(cfg: dict) -> dict[SelfGravityRun, float]:
     sg = cfg["selfgravity"]
     specs: list[tuple[SelfGravityRun, float]] = []
     for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
-        specs.append((_run(sg, rho), sg["orbits"]))
-    cut = sg["gravity_cut"]
-    for rho in cut["rho"]:
-        specs.append((_run(sg, rho, gravity="cut", lx_lambda=cut.get("lx_lambda")), cut["orbits"]))
+        specs.append((main_run(cfg, rho), sg["orbits"]))
+    for run in cut_runs(cfg):
+        specs.append((run, sg["gravity_cut"]["orbits"]))
     for gravity in ("full", "vertical"):
-        specs.append((_run(sg, sg["fig02ab"]["rho"], gravity=gravity), sg["orbits"]))
-    specs.append((_run(sg, sg["fig04b"]["rho"], gravity="vertical"), sg["orbits"]))
-    f3 = sg["fig03"]
-    specs.append((_run(sg, f3["rho"], lx_lambda=f3["lx_lambda"]), f3["orbits"]))
+        specs.append((main_run(cfg, sg["fig02ab"]["rho"], gravity), sg["orbits"]))
+    specs.append((main_run(cfg, sg["fig04b"]["rho"], "vertical"), sg["orbits"]))
+    specs.append((fig03_run(cfg), sg["fig03"]["orbits"]))
     for run in fig05_runs(cfg):
         specs.append((run, sg["fig05"]["orbits"]))
     orbits: dict[SelfGravityRun, float] = {}

@@ -28,7 +28,14 @@ try:
 except ImportError:  # snakemake from outside the project's environment (e.g. --use-conda)
     sys.path.insert(0, str(REPO / "src"))
     from ringsim.workflow_config import cross_key_errors, grid_name, os_run_specs, schema_errors
-from ringsim.selfgravity_runs import SelfGravityRun, fig05_runs as fig05_run_specs, selfgravity_runs
+from ringsim.selfgravity_runs import (
+    SelfGravityRun,
+    cut_runs,
+    fig03_run,
+    fig05_runs as fig05_run_specs,
+    main_run,
+    selfgravity_runs,
+)
 
 
 def _config_error_lines(cfg):
@@ -134,6 +141,7 @@ _check_config(config)
 wildcard_constraints:
     rho=r"\d+\.\d+",
     lxl=r"\d+\.\d+",
+    lyl=r"\d+\.\d+",
     gravity=r"full|vertical|cut",
     law=r"(vc|eps)\d+\.\d+",
     sizes=r"mono|powerlaw",
@@ -197,30 +205,28 @@ OS_SURVEYS = [
 ]
 
 SELFGRAVITY = config["selfgravity"]
-#: the gravity-cut runs (Fig. 4a), which may have a radial box of their own
-SG_CUT = SELFGRAVITY["gravity_cut"]
 #: a run: internal density, tau, impact law (vc{v_c/v_B}: Bridges; eps{e}: constant
 #: eps_n), sizes (mono: identical r = r_rho / rho; powerlaw: selfgravity.sizes), gravity
-#: variant (full | vertical | cut), radial box in lambda_cr
-SG_NAME = "rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}"
+#: variant (full | vertical | cut), box in lambda_cr (radial, azimuthal)
+SG_NAME = "rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}_ly{lyl}"
 SG_RUN = f"results/selfgravity/runs/{SG_NAME}.nc"
 SG_ANALYSIS = f"results/selfgravity/analysis/{SG_NAME}.nc"
 
 
-SG_KEY_NAMES = ("rho", "tau", "law", "sizes", "gravity", "lxl")
+SG_KEY_NAMES = ("rho", "tau", "law", "sizes", "gravity", "lxl", "lyl")
 
 
 def sg_run_key(run):
-    """The wildcards (rho, tau, law, sizes, gravity, lxl) of a SelfGravityRun."""
-    return (fmt(run.rho), fmt(run.tau), run.law, run.sizes, run.gravity, fmt(run.lx_lambda))
-
-
-def sg_key(rho, tau=None, law="vc1.0", sizes="mono", gravity="full", lx_lambda=None):
-    """The wildcards of one self-gravity run (defaults from the config)."""
-    sg = SELFGRAVITY
-    tau = sg["tau"] if tau is None else tau
-    lx_lambda = sg["lx_lambda"] if lx_lambda is None else lx_lambda
-    return (fmt(rho), fmt(tau), law, sizes, gravity, fmt(lx_lambda))
+    """The wildcards (rho, tau, law, sizes, gravity, lxl, lyl) of a SelfGravityRun."""
+    return (
+        fmt(run.rho),
+        fmt(run.tau),
+        run.law,
+        run.sizes,
+        run.gravity,
+        fmt(run.lx_lambda),
+        fmt(run.ly_lambda),
+    )
 
 
 def fig05_keys(cfg=config):
@@ -232,9 +238,14 @@ def fig05_keys(cfg=config):
 SG_ORBITS = {sg_run_key(run): orbits for run, orbits in selfgravity_runs(config).items()}
 
 
-def sg_file(pattern, *args, **kwargs):
-    """``pattern`` (SG_RUN or SG_ANALYSIS) for the run ``sg_key(*args, **kwargs)``."""
-    return sg_path(pattern, sg_key(*args, **kwargs))
+def sg_file(pattern, run):
+    """``pattern`` (SG_RUN or SG_ANALYSIS) for the SelfGravityRun ``run``."""
+    return sg_path(pattern, sg_run_key(run))
+
+
+def sg_main(pattern, rho, gravity="full"):
+    """``pattern`` for the main-series run at ``rho`` (selfgravity_runs.main_run)."""
+    return sg_file(pattern, main_run(config, rho, gravity))
 
 
 def sg_path(pattern, key):
@@ -524,6 +535,7 @@ def job_cost_seconds(kind, experiment, wildcards):
             wildcards.sizes,
             wildcards.gravity,
             float(wildcards.lxl),
+            float(wildcards.lyl),
         )
         return model.selfgravity_cost(config, run, sg_orbits(wildcards))
     if kind == "overstability":

@@ -71,7 +71,7 @@ FIGURES = {
     "fig04b": (
         {
             "analyses": fig04b_analyses(),
-            "selfgravity": sg_file(SG_ANALYSIS, SELFGRAVITY["fig04b"]["rho"], gravity="vertical"),
+            "selfgravity": sg_main(SG_ANALYSIS, SELFGRAVITY["fig04b"]["rho"], gravity="vertical"),
         },
         ["_overstability.py"],
         "--selfgravity {input.selfgravity} {input.analyses}",

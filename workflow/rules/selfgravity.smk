@@ -1,10 +1,10 @@
 # Self-gravitating large-box runs (docs §6.2): simulate -> analyse -> products.
 #
-#   results/selfgravity/runs/rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}.nc
+#   results/selfgravity/runs/rho{rho}_tau{tau}_{law}_{sizes}_{gravity}_lx{lxl}_ly{lyl}.nc
 #       ringsim selfgravity: internal density rho; law vc{v_c/v_B} (Bridges, physical
 #       v_B = 0.077 mm/s) or eps{eps_n} (constant); sizes mono (identical, r = r_rho /
 #       rho) or powerlaw (selfgravity.sizes); gravity full | vertical | cut; the box in
-#       lambda_cr; resumes from its .ckpt.npz
+#       lambda_cr, radial (lxl) and azimuthal (lyl); resumes from its .ckpt.npz
 #   results/selfgravity/analysis/<the same name>.nc                          ringsim onset
 #   Fig. 1 (views and v_x profile at the end), Figs. 2a/b (profiles over the last orbit,
 #   full and vertical-only gravity), Fig. 3 left (fig03sg: frequency against wavelength),
@@ -33,7 +33,6 @@ rule selfgravity_simulate:
         f"logs/selfgravity/simulate/{SG_NAME}.benchmark.tsv"
     params:
         r_rho=SELFGRAVITY["r_rho"],
-        ly=SELFGRAVITY["ly_lambda"],
         relax=SELFGRAVITY["relax"],
         orbits=sg_orbits,
         seed=SELFGRAVITY["seed"],
@@ -46,7 +45,7 @@ rule selfgravity_simulate:
     shell:
         "NUMBA_NUM_THREADS={threads} python -m ringsim selfgravity --rho {wildcards.rho} "
         "--tau {wildcards.tau} {params.law} --gravity {wildcards.gravity} "
-        "--r-rho {params.r_rho} --lx-lambda {wildcards.lxl} --ly-lambda {params.ly} --relax {params.relax} "
+        "--r-rho {params.r_rho} --lx-lambda {wildcards.lxl} --ly-lambda {wildcards.lyl} --relax {params.relax} "
         "--orbits {params.orbits} --seed {params.seed} --frames-per-orbit {params.frames} "
         "--threads {threads} --progress 120 --out {output.run} > {log} 2>&1"
 
@@ -72,7 +71,7 @@ rule selfgravity_analyse:
 
 rule fig01:
     input:
-        runs=[sg_file(SG_RUN, rho) for rho in SELFGRAVITY["fig01"]["rho"]],
+        runs=[sg_main(SG_RUN, rho) for rho in SELFGRAVITY["fig01"]["rho"]],
         script=script("fig01.py"),
         helpers=script("_common.py"),
     output:
@@ -99,11 +98,8 @@ rule fig01:
 
 rule fig04a:
     input:
-        analyses=[sg_file(SG_ANALYSIS, rho) for rho in SELFGRAVITY["fig04a"]["rho"]]
-        + [
-            sg_file(SG_ANALYSIS, rho, gravity="cut", lx_lambda=SG_CUT.get("lx_lambda"))
-            for rho in SG_CUT["rho"]
-        ],
+        analyses=[sg_main(SG_ANALYSIS, rho) for rho in SELFGRAVITY["fig04a"]["rho"]]
+        + [sg_file(SG_ANALYSIS, run) for run in cut_runs(config)],
         script=script("fig04a.py"),
         helpers=script("_common.py"),
         overstability=script("_overstability.py"),
@@ -160,7 +156,7 @@ rule selfgravity_summary:
 rule fig02ab:
     input:
         runs=[
-            sg_file(SG_RUN, SELFGRAVITY["fig02ab"]["rho"], gravity=g)
+            sg_main(SG_RUN, SELFGRAVITY["fig02ab"]["rho"], gravity=g)
             for g in ("full", "vertical")
         ],
         script=script("fig02ab.py"),
@@ -190,11 +186,7 @@ rule fig02ab:
 
 rule fig03sg:
     input:
-        analysis=sg_file(
-            SG_ANALYSIS,
-            SELFGRAVITY["fig03"]["rho"],
-            lx_lambda=SELFGRAVITY["fig03"]["lx_lambda"],
-        ),
+        analysis=sg_file(SG_ANALYSIS, fig03_run(config)),
         script=script("fig03sg.py"),
         helpers=script("_common.py"),
     output:

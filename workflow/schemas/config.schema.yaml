@@ -394,7 +394,7 @@ properties:
       self-gravitating large-box runs of the paper's Section 2 (docs §6.2): identical
       particles of internal density rho and radius r = r_rho / rho, surface density
       (4/3) rho r tau, box in Toomre wavelengths lambda_cr; gravity kicks every frame.
-      A run is named by (rho, tau, impact law, sizes, gravity variant, L_x); a run that
+      A run is named by (rho, tau, impact law, sizes, gravity variant, L_x, L_y); a run that
       several products ask for runs to the longest of their orbits
     additionalProperties: false
     required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, contact_time_s, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
@@ -410,7 +410,22 @@ properties:
         type: number
         minimum: 0.5
         maximum: 100
-        description: "azimuthal box size in lambda_cr, every run (the paper: 4)"
+        description: "azimuthal box size in lambda_cr, every run but those of wide_box (the paper: 4)"
+      wide_box:
+        type: object
+        additionalProperties: false
+        required: [rho, ly_lambda]
+        description: >
+          the main-series runs (Figs. 1, 2a/b, 4a, 4b) at these densities get this
+          azimuthal box instead of ly_lambda, e.g. the paper's 4 lambda_cr where the wakes
+          are inclined ~20 deg (rho = 450), in a config that otherwise saves time with 2
+        properties:
+          rho: {$ref: "#/$defs/rho_list"}
+          ly_lambda:
+            type: number
+            minimum: 0.5
+            maximum: 100
+            description: azimuthal box size in lambda_cr of those runs
       relax: {$ref: "#/$defs/nonneg_number", description: orbits with gravity before the seed}
       orbits: {$ref: "#/$defs/positive_number", description: orbits after the seed (Figs. 1, 2a/b, 4a)}
       seed: {type: integer, minimum: 0, maximum: 4294967295}

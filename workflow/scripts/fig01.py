@@ -3,7 +3,8 @@
 Top view (x, y) and side view (x, z, within +-0.25 lambda_cr) of every particle, and the
 zone-mean radial velocity profile of the last collection interval, for each internal
 density rho (particle radius r = r_rho / rho, same tau and sigma). Each column gives
-N, the time after the seed and Q_T = c_r Omega / (pi G sigma) of the last orbit.
+N, the time after the seed and Q_T = c_r Omega / (pi G sigma) of the last orbit, and
+its box where the runs' boxes differ (a config's selfgravity.wide_box).
 
     python workflow/scripts/fig01.py --config CFG --label LABEL \\
         (--paper-quality|--not-paper-quality) --out fig01.pdf --out fig01.png RUN.nc ...
@@ -28,6 +29,7 @@ def load_runs(paths) -> list[xr.Dataset]:
 def figure(runs: list[xr.Dataset]):
     plt = setup_matplotlib()
     ncol = len(runs)
+    boxes = {(round(float(d["lx_m"]), 1), round(float(d["ly_m"]), 1)) for d in runs}
     fig, axes = plt.subplots(
         3, ncol, figsize=(2.6 * ncol + 0.6, 6.4), squeeze=False, height_ratios=(2.2, 1.0, 1.2)
     )
@@ -46,7 +48,13 @@ def figure(runs: list[xr.Dataset]):
         q_t = float(np.nanmean(d["Q_T"].values[last]))
         top.set_title(
             rf"$\rho$ = {float(d['rho']):g} kg m$^{{-3}}$, r = {r:g} m" + "\n"
-            rf"N = {int(d['n']):,}, $Q_T$ = {q_t:.2f}, t = {float(d['t'].values[-1]):.0f} orbits",
+            rf"N = {int(d['n']):,}, $Q_T$ = {q_t:.2f}, t = {float(d['t'].values[-1]):.0f} orbits"
+            + (
+                f"\nbox {float(d['lx_m']):.0f} m × {float(d['ly_m']):.0f} m"
+                f" = {float(d['lx_m']) / lam:.0f} × {float(d['ly_m']) / lam:.0f} $\\lambda_{{cr}}$"
+                if len(boxes) > 1
+                else ""
+            ),
             fontsize=7,
         )
         band = np.abs(y) < 0.5 * float(d["ly_m"])
@@ -65,8 +73,12 @@ def figure(runs: list[xr.Dataset]):
     fig.suptitle(
         rf"Self-gravitating patches: $\tau$ = {float(runs[0]['tau']):.2f}, "
         rf"$\sigma$ = {float(runs[0]['sigma']):.0f} kg m$^{{-2}}$, "
-        rf"$\lambda_{{cr}}$ = {float(runs[0]['lambda_cr_m']):.1f} m, box "
-        rf"{float(runs[0]['lx_m']):.0f} m $\times$ {float(runs[0]['ly_m']):.0f} m",
+        rf"$\lambda_{{cr}}$ = {float(runs[0]['lambda_cr_m']):.1f} m"
+        + (
+            rf", box {float(runs[0]['lx_m']):.0f} m $\times$ {float(runs[0]['ly_m']):.0f} m"
+            if len(boxes) == 1
+            else ""
+        ),
         fontsize=8,
     )
     return fig
