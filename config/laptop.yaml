@@ -73,18 +73,20 @@ overstability:
   fig03: {omegaz: 3.6, tau: 1.4, lx: 1166, orbits: 25}
   fig04b: {omegaz: [1.0, 2.0, 3.6], tau: 1.4, lx: 583, orbits: 100}
 
-# Self-gravity (docs §6.2): the paper's radial box and half its azimuthal one
-# (10 x 2 lambda_cr = 585 m x 117 m; the paper's 10 x 4 lambda_cr is in config/config.yaml),
-# 50 orbits after the seed (the paper's Fig. 1 time); N = 7,626 (rho = 225) to 30,506
-# (rho = 450); the size distributions of Fig. 5 too (N = 25,047). The onset survey of Fig. 5
-# and the gravity cut stay in a quarter of the paper's box (5 x 2 lambda_cr), for their cost.
+# Self-gravity (docs §6.2): the main series (Figs. 1, 2a/b, 4a, 4b) in the paper's box,
+# 10 x 4 lambda_cr = 585 m x 234 m (wide_box), 50 orbits after the seed (the paper's Fig. 1
+# time; its Figs. 2a/b are after 100, config/config.yaml runs 200); N = 15,253 (rho = 225) to
+# 61,011 (rho = 450). The size distributions of Fig. 5 keep the paper's radial extent and half
+# its azimuthal one (10 x 2 lambda_cr, N = 25,047); the onset survey of Fig. 5 and the gravity
+# cut a quarter of the paper's box (5 x 2 lambda_cr), for their cost.
 selfgravity:
   tau: 1.4
   r_rho: 450
   lx_lambda: 10
   ly_lambda: 2
-  # the paper's 4 lambda_cr for rho = 450 of Figs. 1 and 4a: its wakes (~lambda_cr, ~20 deg) do not fit in 2
-  wide_box: {rho: [450], ly_lambda: 4}
+  # the paper's 4 lambda_cr for the main series: at rho = 450 its wakes (~lambda_cr, ~20 deg)
+  # do not fit in 2 lambda_cr, and the waves then grow where the paper's are held down
+  wide_box: {rho: [225, 300, 360, 450], ly_lambda: 4}
   relax: 5
   orbits: 50
   seed: 1

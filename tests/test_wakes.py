@@ -1,5 +1,7 @@
 """The wake analysis of a snapshot (ringsim.wakes): a planted inclined density wave in a
-sheared box is found at its wavelength, pitch angle and sense, at any shear offset."""
+sheared box is found at its wavelength, pitch angle and sense, at any shear offset; the
+autocorrelation pitch recovers planted waves and elongated clumps at angles between those
+the box's lattice allows."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from ringsim.wakes import wake_analysis
+from ringsim.wakes import autocorrelation_pitch, wake_analysis
 
 LX, LY, LAM = 300.0, 120.0, 60.0
 
@@ -49,3 +51,61 @@ def test_axisymmetric_only_has_small_ratio():
     keep = rng.uniform(0, 2, x.size) < 1 + 0.8 * np.cos(2 * math.pi * 4 * x / LX)
     w = wake_analysis(x[keep], y[keep], np.ones(keep.sum()), LX, LY, 0.2 * LY, LAM)
     assert w["nonaxisymmetric_ratio"] < 0.05
+
+
+def wrap_sheared(x, y, lx, ly, offset):
+    """Positions folded into the sheared-periodic box (image of (x, y): (x + L_x, y - D))."""
+    n = np.floor(x / lx + 0.5)
+    x = x - n * lx
+    y = y + n * offset
+    return x, y - ly * np.floor(y / ly + 0.5)
+
+
+@pytest.mark.parametrize("offset_frac", [0.0, 0.37, 0.999])
+@pytest.mark.parametrize("sign", [1, -1])
+def test_autocorrelation_pitch_of_a_planted_wave(offset_frac, sign):
+    """A pure inclined wave: the ridge of cos(K.r) is along its crests."""
+    offset = offset_frac * LY
+    ky = 2 * math.pi * sign / LY
+    kx = 2 * math.pi * 5 / LX + offset / LX * ky
+    rng = np.random.default_rng(4)
+    x = rng.uniform(-LX / 2, LX / 2, 240_000)
+    y = rng.uniform(-LY / 2, LY / 2, 240_000)
+    keep = rng.uniform(0, 2.0, x.size) < 1 + 0.8 * np.cos(kx * x + ky * y)
+    a = autocorrelation_pitch(x[keep], y[keep], np.ones(keep.sum()), LX, LY, offset, LAM)
+    assert a["pitch_deg"] == pytest.approx(math.degrees(math.atan2(abs(ky), abs(kx))), abs=1.0)
+    assert a["trailing"] == (kx * ky > 0)
+    assert a["axis_ratio"] > 3.0
+
+
+def planted_clumps(pitch, trailing, lx, ly, offset, seed, n=1600, per=40):
+    """n Gaussian clumps of `per` particles, 0.4 x 0.08 lambda_cr (rms), their long axis
+    at `pitch` from the azimuth (dy/dx < 0 when trailing), at random places."""
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform([-lx / 2, -ly / 2], [lx / 2, ly / 2], (n, 2))
+    along = rng.normal(0.0, 0.4 * LAM, (n, per))
+    across = rng.normal(0.0, 0.08 * LAM, (n, per))
+    t = math.radians(pitch)
+    ux, uy = (math.sin(t), -math.cos(t)) if trailing else (math.sin(t), math.cos(t))
+    x = centres[:, :1] + along * ux - across * uy
+    y = centres[:, 1:] + along * uy + across * ux
+    return wrap_sheared(x.ravel(), y.ravel(), lx, ly, offset)
+
+
+@pytest.mark.parametrize(
+    "pitch, trailing, offset_frac", [(20.0, True, 0.0), (20.0, False, 0.6), (35.0, True, 0.3)]
+)
+def test_autocorrelation_pitch_of_elongated_clumps(pitch, trailing, offset_frac):
+    """Clumps at angles the strongest mode of a 10 x 4 lambda_cr box need not have: the
+    ACF's axis, averaged over four realisations (one scatters by about 2 deg here)."""
+    lx, ly = 10 * LAM, 4 * LAM
+    offset = offset_frac * ly
+    found = []
+    for seed in range(4):
+        x, y = planted_clumps(pitch, trailing, lx, ly, offset, seed)
+        a = autocorrelation_pitch(x, y, np.ones(x.size), lx, ly, offset, LAM)
+        assert a["trailing"] == trailing
+        assert a["axis_ratio"] > 3.0
+        found.append(a["pitch_deg"])
+    assert np.mean(found) == pytest.approx(pitch, abs=2.5)
+    assert np.std(found) < 4.0

@@ -431,6 +431,8 @@ def check_ci_products(work: Path) -> None:
         assert r["growing"] in ("true", "false") and float(r["lambda_cr"]) > 0
         assert float(r["Q_T"]) > 0 and int(r["dominant_k"]) >= 1
         assert float(r["wake_lambda_m"]) > 0 and 0 <= float(r["wake_pitch_deg"]) <= 90
+        assert 0 <= float(r["acf_pitch_deg"]) <= 90 and float(r["acf_axis_ratio"]) >= 1
+        assert r["acf_trailing"] in ("true", "false")
         if r["net_force_max"]:
             assert float(r["net_force_max"]) < 1e-10  # gravity conserves momentum
         if r["mode_growth"]:  # blank for runs under two orbits

@@ -184,8 +184,17 @@ def test_wide_box_gives_the_main_series_at_its_densities_the_paper_box(ci):
     assert all(r.ly_lambda == float(sg["ly_lambda"]) for r in wide if r.gravity == "cut")
 
 
-def test_laptop_config_runs_rho450_in_the_paper_box():
-    """The committed laptop products draw rho = 450 (Figs. 1, 4a) in 10 x 4 lambda_cr."""
+def test_laptop_config_runs_the_main_series_in_the_paper_box():
+    """The committed laptop products of Figs. 1, 2a/b, 4a, 4b are in 10 x 4 lambda_cr; the
+    onset survey, the gravity cut and the size distributions keep 2 lambda_cr."""
     laptop = load_config(REPO / "config" / "laptop.yaml")
-    runs = [r for r in selfgravity_runs(laptop) if r.rho == 450.0 and r.gravity == "full"]
-    assert [(r.lx_lambda, r.ly_lambda) for r in runs] == [(10.0, 4.0)]
+    sg = laptop["selfgravity"]
+    runs = selfgravity_runs(laptop)
+    main = {float(r) for r in sg["fig01"]["rho"] + sg["fig04a"]["rho"]} | {
+        float(sg["fig02ab"]["rho"]),
+        float(sg["fig04b"]["rho"]),
+    }
+    for r in runs:
+        is_main = r.rho in main and r.lx_lambda == 10.0 and r.sizes == "mono" and r.tau == 1.4
+        is_main = is_main and r.gravity != "cut" and r.law == "vc1.0"
+        assert (r.ly_lambda == 4.0) == is_main, r

@@ -8,6 +8,13 @@ mesh uses (docs/gravity.md). A mode with K_y = 0 is axisymmetric (a radial wave)
 with K_y != 0 is an inclined structure whose crests make the angle
 atan(|K_y| / |K_x|) with the azimuthal direction and trail (the outer side lags, as the
 Keplerian shear makes every structure do) when K_x K_y > 0.
+
+The strongest mode's pitch can only take the angles that the box's wavevector lattice
+(and the snapshot's shear offset) allow: in a 4 lambda_cr-wide box a lambda_cr wake at
+offset 0 has 14 deg or 30 deg, nothing between. :func:`autocorrelation_pitch` measures
+the orientation of the density's autocorrelation instead (the elongated central peak that
+wakes give, as Salo et al. 2004 measured wake pitch angles), which averages over every
+mode and takes any value.
 """
 
 from __future__ import annotations
@@ -15,6 +22,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+
+def _sheared_histogram(x, y, mass, lx, ly, offset, cell) -> np.ndarray:
+    """Mass per cell on the (x, eta = y + (D / L_x) x) grid, shape (nx, ny), periodic."""
+    nx = max(4, int(round(lx / cell)))
+    ny = max(4, int(round(ly / cell)))
+    eta = y + (offset / lx) * x
+    eta = eta - ly * np.floor(eta / ly + 0.5)
+    hist, _, _ = np.histogram2d(
+        x, eta, bins=[nx, ny], range=[[-0.5 * lx, 0.5 * lx], [-0.5 * ly, 0.5 * ly]], weights=mass
+    )
+    return hist
 
 
 def sheared_modes(
@@ -39,14 +58,9 @@ def sheared_modes(
         Physical wavevector components [rad m^-1] and |FFT|^2 of the mass per cell,
         normalised by (total mass)^2; only k_y >= 0 (the others are complex conjugates).
     """
-    nx = max(4, int(round(lx / cell)))
-    ny = max(4, int(round(ly / cell)))
+    hist = _sheared_histogram(x, y, mass, lx, ly, offset, cell)
+    nx, ny = hist.shape
     shear = offset / lx
-    eta = y + shear * x
-    eta = eta - ly * np.floor(eta / ly + 0.5)
-    hist, _, _ = np.histogram2d(
-        x, eta, bins=[nx, ny], range=[[-0.5 * lx, 0.5 * lx], [-0.5 * ly, 0.5 * ly]], weights=mass
-    )
     power = np.abs(np.fft.rfft2(hist)) ** 2 / float(np.sum(mass)) ** 2
     kx = 2.0 * math.pi * np.fft.fftfreq(nx, lx / nx)
     ky = 2.0 * math.pi * np.fft.rfftfreq(ny, ly / ny)
@@ -103,4 +117,69 @@ def wake_analysis(
         "nonaxisymmetric_ratio": 2.0 * float(np.sum(power[nonaxi])) / axi_power
         if axi_power > 0
         else math.inf,
+    }
+
+
+def autocorrelation_pitch(
+    x: np.ndarray,
+    y: np.ndarray,
+    mass: np.ndarray,
+    lx: float,
+    ly: float,
+    offset: float,
+    lambda_cr: float,
+    radius: float = 0.5,
+) -> dict:
+    """Wake orientation from the surface density's autocorrelation.
+
+    The autocorrelation C(Delta x, Delta y) of the density contrast is computed on the
+    sheared grid (a lag (Delta x, Delta eta) there is the physical lag
+    (Delta x, Delta eta - (D / L_x) Delta x)). Wakes make its central peak a ridge along
+    their crests; the principal axes of the positive C within ``radius`` lambda_cr of zero
+    lag (zero lag itself, which holds the shot noise, left out) give the ridge's direction.
+
+    Parameters
+    ----------
+    x, y, mass, lx, ly, offset
+        As :func:`sheared_modes` [m].
+    lambda_cr : float
+        Toomre's critical wavelength [m]; cells are lambda_cr / 16.
+    radius : float
+        Lags used, in lambda_cr (0.5: the central ridge of lambda_cr wakes, whose
+        neighbouring troughs are at half a wavelength).
+
+    Returns
+    -------
+    dict
+        ``pitch_deg`` (the ridge's angle from the azimuthal direction, 0-90),
+        ``trailing`` (bool: the ridge's outer end lags, dy/dx < 0) and ``axis_ratio``
+        (ratio of the principal second moments, >= 1; near 1 there is no preferred
+        direction and the pitch means nothing).
+    """
+    hist = _sheared_histogram(x, y, mass, lx, ly, offset, lambda_cr / 16.0)
+    nx, ny = hist.shape
+    contrast = hist / hist.mean() - 1.0
+    acf = np.fft.irfft2(np.abs(np.fft.rfft2(contrast)) ** 2, s=contrast.shape)
+    dx = np.fft.fftfreq(nx, 1.0 / lx)[:, None]  # lags wrapped to [-L/2, L/2)
+    deta = np.fft.fftfreq(ny, 1.0 / ly)[None, :]
+    dy = deta - (offset / lx) * dx
+    dy = dy - ly * np.floor(dy / ly + 0.5)
+    dx = np.broadcast_to(dx, dy.shape)
+    use = (np.hypot(dx, dy) <= radius * lambda_cr) & (acf > 0.0)
+    use[0, 0] = False
+    w = np.where(use, acf, 0.0)
+    mxx, mxy, myy = (
+        float(np.sum(w * dx * dx)),
+        float(np.sum(w * dx * dy)),
+        float(np.sum(w * dy * dy)),
+    )
+    # major axis at angle phi from the radial direction
+    phi = 0.5 * math.atan2(2.0 * mxy, mxx - myy)
+    half_trace = 0.5 * (mxx + myy)
+    root = math.hypot(0.5 * (mxx - myy), mxy)
+    major, minor = half_trace + root, half_trace - root
+    return {
+        "pitch_deg": 90.0 - abs(math.degrees(phi)),
+        "trailing": mxy < 0.0,
+        "axis_ratio": major / minor if minor > 0 else math.inf,
     }

@@ -11,7 +11,12 @@ blank for a run under two orbits,
 :func:`ringsim.overstability_analysis.mode_amplification`); then the wake analysis of the
 final snapshot (:func:`ringsim.wakes.wake_analysis`, wavelengths 0.3-3 lambda_cr):
 wake_lambda_m and wake_pitch_deg of the strongest non-axisymmetric mode, whether it
-trails, and the power ratio of non-axisymmetric to axisymmetric modes; and the momentum
+trails, and the power ratio of non-axisymmetric to axisymmetric modes; the orientation
+of the density autocorrelation's central ridge (:func:`ringsim.wakes.autocorrelation_pitch`,
+lags within lambda_cr / 2): acf_pitch_deg, acf_trailing and acf_axis_ratio (its elongation;
+near 1 the angle means nothing). The ridge follows whatever structure dominates, so it is
+near 0 deg where axisymmetric waves do and takes the wakes' angle where they do, without
+the strongest mode's restriction to the box's lattice of wavevectors; and the momentum
 diagnostic net_force_max = max |sum m a| / sum m |a| of the gravity (blank if not stored).
 
     python workflow/scripts/selfgravity_summary.py --config CFG --label LABEL \\
@@ -37,7 +42,7 @@ from _common import Provenance  # noqa: E402
 from ringsim.kernels.boundary import SHEAR_RATE  # noqa: E402
 from ringsim.kernels.restitution import engine_to_physical_vc  # noqa: E402
 from ringsim.overstability_analysis import mode_amplification  # noqa: E402
-from ringsim.wakes import wake_analysis  # noqa: E402
+from ringsim.wakes import autocorrelation_pitch, wake_analysis  # noqa: E402
 
 COLUMNS = [
     "rho",
@@ -63,6 +68,9 @@ COLUMNS = [
     "wake_pitch_deg",
     "wake_trailing",
     "nonaxisymmetric_ratio",
+    "acf_pitch_deg",
+    "acf_trailing",
+    "acf_axis_ratio",
     "net_force_max",
 ]
 
@@ -83,10 +91,11 @@ def final_offset(run: xr.Dataset, config: dict) -> float:
     return (SHEAR_RATE * lx * t) % ly
 
 
-def wakes(run: xr.Dataset, config: dict) -> dict:
+def wakes(run: xr.Dataset, config: dict) -> tuple[dict, dict]:
+    """The strongest-mode and the autocorrelation analyses of the final snapshot."""
     r = float(run["radius_m"])
     radius = run["radius_final"].values if "radius_final" in run else np.ones(run["x_final"].size)
-    return wake_analysis(
+    snapshot = (
         run["x_final"].values * r,
         run["y_final"].values * r,
         radius**3,
@@ -95,6 +104,7 @@ def wakes(run: xr.Dataset, config: dict) -> dict:
         final_offset(run, config) * r,
         float(run["lambda_cr_m"]),
     )
+    return wake_analysis(*snapshot), autocorrelation_pitch(*snapshot)
 
 
 def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
@@ -104,7 +114,7 @@ def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
     k = int(analysis["dominant_k_orbit"].values[-1])
     j = int(np.nonzero(analysis["k"].values == k)[0][0])
     law = box["law"]
-    w = wakes(run, config)
+    w, acf = wakes(run, config)
     return {
         "rho": float(run["rho"]),
         "radius": float(run["radius_m"]),
@@ -129,6 +139,9 @@ def row(run: xr.Dataset, analysis: xr.Dataset) -> dict:
         "wake_pitch_deg": w["pitch_deg"],
         "wake_trailing": bool(w["trailing"]),
         "nonaxisymmetric_ratio": w["nonaxisymmetric_ratio"],
+        "acf_pitch_deg": acf["pitch_deg"],
+        "acf_trailing": bool(acf["trailing"]),
+        "acf_axis_ratio": acf["axis_ratio"],
         "net_force_max": float(run["gravity_net_force_max"])
         if "gravity_net_force_max" in run
         else "",
