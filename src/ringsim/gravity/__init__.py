@@ -4,6 +4,7 @@ See :mod:`ringsim.gravity.solver` (the solver and its defaults),
 :mod:`ringsim.gravity.ewald` (the exact reference) and ``docs/gravity.md``.
 """
 
+from ringsim._numba_cache import install as _install_cache_lock
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr, particle_parameters, toomre_q
 from ringsim.gravity.solver import (
     SelfGravity,
@@ -23,3 +24,5 @@ __all__ = [
     "resolve_settings",
     "toomre_q",
 ]
+
+_install_cache_lock()  # before any kernel is compiled (see ringsim._numba_cache)

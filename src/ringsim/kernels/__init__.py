@@ -15,3 +15,7 @@ One physical concern per module:
 - :mod:`jit`          the two ways kernels are compiled: with numba's reference counting
                       (kernels that allocate) or without it (hot loops, ``no_refcount``)
 """
+
+from ringsim._numba_cache import install as _install_cache_lock
+
+_install_cache_lock()  # before any kernel is compiled (see ringsim._numba_cache)
