@@ -605,3 +605,36 @@ def test_positions_far_outside_the_box_are_refused():
     pos[3, 0] += 2.2 * LX
     with pytest.raises(ValueError, match="within one box"):
         solver.accelerations(pos, m, 0.0)
+
+
+PAIR_SUM_SCRIPT = """
+import sys
+import numpy as np
+from ringsim.gravity.pairs import kernel_polynomial, pair_accelerations
+rng = np.random.default_rng(3)
+n, lx, ly, rcut = 3000, 300.0, 120.0, 12.0
+pos = np.column_stack(
+    [rng.uniform(-lx / 2, lx / 2, n), rng.uniform(-ly / 2, ly / 2, n), rng.normal(0, 2, n)]
+)
+out = np.zeros((n, 3))
+poly = kernel_polynomial(rcut, rcut / 4.5, False)
+for threads in (1, 2):
+    pair_accelerations(pos, np.full(n, 1e6), lx, ly, 37.0, rcut, 6.674e-11, poly, out, threads)
+np.save(sys.argv[1], out)
+"""
+
+
+def test_pair_sum_is_the_same_compiled_or_loaded_from_the_cache(tmp_path):
+    """The fastmath pair kernels give the same bits in the process that compiles them
+    and in one that loads them from numba's cache (called from another compiled
+    function they did not: two runs of one command then parted after ~0.15 orbit)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "NUMBA_NUM_THREADS": "2"}
+    script = tmp_path / "pairs.py"
+    script.write_text(PAIR_SUM_SCRIPT)
+    results = []
+    for run in ("compiles", "loads"):
+        out = tmp_path / f"{run}.npy"
+        subprocess.run([sys.executable, str(script), str(out)], env=env, check=True)
+        results.append(np.load(out))
+    assert any((tmp_path / "cache").rglob("*.nbc"))  # the second run had a cache to load
+    assert np.array_equal(results[0], results[1])

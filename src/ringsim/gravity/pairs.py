@@ -22,14 +22,24 @@ three across the azimuthal wrap, each with its own shift by L_y).  With
 r_cut < min(L_x, L_y)/2 each pair has at most one image within r_cut, so every pair
 (i, j, n) is visited once (j > i in cell order) and applied to both particles: the
 pair part conserves momentum to round-off.
+
+The drivers (:func:`pair_accelerations`, :func:`pair_accelerations_threads`) are plain
+Python over the kernels, with threads from a pool (the kernels release the GIL): the
+candidate loops are compiled with ``fastmath`` (their sums reordered into SIMD lanes),
+and a fastmath kernel called from another compiled function came out differently in the
+process that compiled it than in the processes that loaded it from numba's cache
+(differences of 1e-16 relative, enough to make two runs of one command part after a few
+tenths of an orbit). Called from Python, each kernel runs the same machine code whether
+just compiled or loaded (``tests/test_gravity.py`` checks this across processes).
 """
 
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ringsim.gravity.special import short_range_factor
 from ringsim.kernels.boundary import image_shift, minimal_image
@@ -46,7 +56,7 @@ CELLS_Y = 8
 
 #: kernels that allocate nothing: no reference counting; fastmath lets the sums of
 #: the candidate loops be reordered into SIMD lanes
-_pair_kernel = njit(cache=True, _nrt=False, fastmath=True, error_model="numpy")
+_pair_kernel = njit(cache=True, _nrt=False, fastmath=True, error_model="numpy", nogil=True)
 _pair_inline = njit(cache=True, _nrt=False, fastmath=True, error_model="numpy", inline="always")
 
 
@@ -97,13 +107,16 @@ def _p_of_u(u: float) -> float:
     return (1.0 - short_range_factor(u)) / u**3
 
 
-@njit(cache=True)
-def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
+def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads=1):
     """Add the pair accelerations of all pairs within ``rcut`` to ``out``.
 
     The particles are gathered in cell order so that the inner loops read contiguous
     memory; pair (i, j, n) is taken once, for j > i in that order, and applied to both.
-    :func:`pair_accelerations_threads` is the same sum split over threads.
+    With ``nthreads`` > 1 the query particles are split into that many consecutive
+    ranges of the cell order, one per thread; each range sums into its own copy of the
+    accelerations (the reactions reach partners of other ranges), added up in range
+    order afterwards, so the result is deterministic for a given ``nthreads`` and
+    differs from one thread only by the order of the floating-point sums.
 
     Parameters
     ----------
@@ -121,6 +134,8 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
         :func:`kernel_polynomial` for this rcut.
     out : ndarray, shape (N, 3)
         Accelerations [m s^-2], incremented.
+    nthreads : int
+        Threads of the pair sum.
 
     Returns
     -------
@@ -132,40 +147,39 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out):
     # structure of arrays in cell order: x, y, z, m; the accelerations beside it
     soa = np.empty((4, n))
     _gather(pos, mass, order, soa)
-    acc = np.zeros((1, 3, n))
-    coef = np.empty(n)  # the candidates' coefficients within one run
-    npairs = _pair_sum(soa, acc[0], start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef, 0, n)
-    _scatter_add(acc[0], order, out)
-    return npairs
-
-
-@njit(cache=True, parallel=True)
-def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads):
-    """:func:`pair_accelerations` with the query particles split into ``nthreads``
-    consecutive ranges (of the cell order), one per thread.
-
-    Each range sums into its own copy of the accelerations (the reactions reach
-    partners of other ranges), added up in range order afterwards, so the result is
-    deterministic for a given ``nthreads`` and differs from one thread only by the
-    order of the floating-point sums; momentum is conserved to round-off as before.
-    """
-    n = pos.shape[0]
-    start, order, ncx, ncy = _search_grid(pos, lx, ly, rcut)
-    soa = np.empty((4, n))
-    _gather(pos, mass, order, soa)
-    nt = max(1, min(nthreads, n))
+    nt = max(1, min(int(nthreads), n))
     acc = np.zeros((nt, 3, n))
-    coef = np.empty((nt, n))
-    counts = np.zeros(nt, dtype=np.int64)
-    for c in prange(nt):
-        i0 = (n * c) // nt
-        i1 = (n * (c + 1)) // nt
-        counts[c] = _pair_sum(
-            soa, acc[c], start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef[c], i0, i1
-        )
+    coef = np.empty((nt, n))  # each range's candidates' coefficients within one run
+    bounds = [(n * c) // nt for c in range(nt + 1)]
+
+    def pair_range(c: int) -> int:
+        return _pair_sum(
+            soa, acc[c], start, ncx, ncy, lx, ly, offset, rcut, g, poly, coef[c],
+            bounds[c], bounds[c + 1],
+        )  # fmt: skip
+
+    if nt == 1:
+        npairs = pair_range(0)
+    else:
+        npairs = sum(_pool(nt).map(pair_range, range(nt)))
     for c in range(nt):
         _scatter_add(acc[c], order, out)
-    return counts.sum()
+    return int(npairs)
+
+
+def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads):
+    """:func:`pair_accelerations` on ``nthreads`` threads."""
+    return pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads)
+
+
+_POOLS: dict[int, ThreadPoolExecutor] = {}
+
+
+def _pool(nthreads: int) -> ThreadPoolExecutor:
+    """One pool per thread count, kept for the process (a kick every frame)."""
+    if nthreads not in _POOLS:
+        _POOLS[nthreads] = ThreadPoolExecutor(nthreads, thread_name_prefix="ringsim-pairs")
+    return _POOLS[nthreads]
 
 
 @njit(cache=True)
