@@ -247,6 +247,21 @@ def test_git_commit_string(monkeypatch):
     assert re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
 
 
+def test_git_commit_is_the_one_the_process_started_with(monkeypatch):
+    """A long run records the commit of the code it loaded: once read, a later change of
+    the checkout (here: git failing altogether) does not change it."""
+    monkeypatch.delenv("RINGSIM_GIT_COMMIT", raising=False)
+    first = provenance.git_commit()
+
+    def no_git(*args, **kwargs):
+        raise OSError("git is gone")
+
+    monkeypatch.setattr(provenance.subprocess, "run", no_git)
+    assert provenance.git_commit() == first
+    monkeypatch.setenv("RINGSIM_GIT_COMMIT", "feedc0de" * 5)  # the override still works
+    assert provenance.git_commit() == "feedc0de" * 5
+
+
 @pytest.mark.parametrize("commit", ["unknown", "", "unknown+dirty"])
 def test_an_unknown_commit_is_refused(commit):
     with pytest.raises(ValueError, match="unknown git commit"):

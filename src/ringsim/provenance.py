@@ -9,6 +9,7 @@ names a real commit.
 from __future__ import annotations
 
 import datetime as _dt
+import functools
 import json
 import os
 import subprocess
@@ -26,11 +27,20 @@ def now() -> str:
 
 
 def git_commit() -> str:
-    """Commit of the ringsim source tree (``+dirty`` if modified), or ``unknown``."""
+    """Commit of the ringsim source tree (``+dirty`` if modified), or ``unknown``.
+
+    Read once per process, at the first call (the CLI makes it at start-up), so that a
+    run that takes hours records the commit of the code it loaded, not of whatever the
+    checkout holds when it writes its result. ``RINGSIM_GIT_COMMIT`` overrides it.
+    """
     env = os.environ.get("RINGSIM_GIT_COMMIT")
     if env:
         return env
-    here = Path(__file__).resolve().parent
+    return _tree_commit(str(Path(__file__).resolve().parent))
+
+
+@functools.cache
+def _tree_commit(here: str) -> str:
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10

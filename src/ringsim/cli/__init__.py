@@ -87,6 +87,9 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     from ringsim.interrupts import RunInterrupted, Stopped, stop_on_signals
+    from ringsim.provenance import git_commit
+
+    git_commit()  # the commit of the code this process runs, read now (see its docstring)
 
     try:
         with stop_on_signals(), _preflight(args):
