@@ -22,6 +22,12 @@ include: "workflow/rules/selfgravity.smk"
 include: "workflow/rules/report.smk"
 
 
+onstart:
+    # every kernel compiled once, here, before parallel jobs load them: numba's cache is not
+    # safe for jobs that fill it at once (ringsim compile-kernels --help)
+    shell("python -m ringsim compile-kernels")
+
+
 rule all:
     default_target: True
     input:

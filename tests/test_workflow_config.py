@@ -198,3 +198,16 @@ def test_laptop_config_runs_the_main_series_in_the_paper_box():
         is_main = r.rho in main and r.lx_lambda == 10.0 and r.sizes == "mono" and r.tau == 1.4
         is_main = is_main and r.gravity != "cut" and r.law == "vc1.0"
         assert (r.ly_lambda == 4.0) == is_main, r
+
+
+def test_the_workflow_compiles_the_kernels_before_any_job(capsys):
+    """onstart runs `ringsim compile-kernels`, whose tiny runs are valid commands."""
+    from ringsim.cli import build_parser
+    from ringsim.cli.compile_kernels import WARM_UP_RUNS
+
+    text = (REPO / "Snakefile").read_text()
+    assert "onstart:" in text and "python -m ringsim compile-kernels" in text
+    parser = build_parser()
+    for argv in WARM_UP_RUNS:
+        args = parser.parse_args([*argv, "--out", "x.nc"])
+        assert callable(args.func)

@@ -6,8 +6,8 @@ commands live in this package, one module each, a parser and a thin handler over
 library function: the simulation commands over :mod:`ringsim.experiments` (their shared
 options in :mod:`ringsim.cli.simulation`), ``measure``, the refits ``bulk-fit``,
 ``heat-fit`` and ``tderiv-fit`` (one module, :mod:`ringsim.cli.refit`), ``onset``,
-``combine``, ``stability``, ``forces`` (the self-gravity force check) and
-``check-config``. A subcommand module that fails to import is an error (a broken
+``combine``, ``stability``, ``forces`` (the self-gravity force check), ``check-config``
+and ``compile-kernels``. A subcommand module that fails to import is an error (a broken
 installation), never a command silently missing from ``--help``. Every subcommand's help
 shows each default once, from the parser (:class:`ringsim.cli.formatting.HelpFormatter`).
 """
@@ -37,6 +37,7 @@ SUBCOMMAND_MODULES = (
     "ringsim.cli.stability",
     "ringsim.cli.forces",
     "ringsim.cli.check_config",
+    "ringsim.cli.compile_kernels",
 )
 
 
