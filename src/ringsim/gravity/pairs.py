@@ -23,7 +23,7 @@ r_cut < min(L_x, L_y)/2 each pair has at most one image within r_cut, so every p
 (i, j, n) is visited once (j > i in cell order) and applied to both particles: the
 pair part conserves momentum to round-off.
 
-The drivers (:func:`pair_accelerations`, :func:`pair_accelerations_threads`) are plain
+The driver (:func:`pair_accelerations`) is plain
 Python over the kernels, with threads from a pool (the kernels release the GIL): the
 candidate loops are compiled with ``fastmath`` (their sums reordered into SIMD lanes),
 and a fastmath kernel called from another compiled function came out differently in the
@@ -165,11 +165,6 @@ def pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads=1
     for c in range(nt):
         _scatter_add(acc[c], order, out)
     return int(npairs)
-
-
-def pair_accelerations_threads(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads):
-    """:func:`pair_accelerations` on ``nthreads`` threads."""
-    return pair_accelerations(pos, mass, lx, ly, offset, rcut, g, poly, out, nthreads)
 
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}

@@ -23,7 +23,7 @@ import numpy as np
 
 from ringsim.gravity.ewald import ewald_accelerations, reduce_offset
 from ringsim.gravity.mesh import MeshGravity
-from ringsim.gravity.pairs import kernel_polynomial, pair_accelerations, pair_accelerations_threads
+from ringsim.gravity.pairs import kernel_polynomial, pair_accelerations
 from ringsim.gravity.params import G_SI, OMEGA_SATURN, lambda_cr
 from ringsim.kernels.boundary import wrap_state
 
@@ -169,7 +169,7 @@ class SelfGravity:
         In-plane window deconvolution.
     threads : int
         Threads of the FFTs and of the pair sum (:func:`ringsim.gravity.pairs.
-        pair_accelerations_threads`; more than one changes the pair sum's round-off,
+        pair_accelerations`; more than one changes the pair sum's round-off,
         not its value).
     planner : str
         FFTW planner effort (:class:`ringsim.gravity.mesh.MeshGravity`).
@@ -257,14 +257,9 @@ class SelfGravity:
         """Short-range part (N, 3) [m s^-2]; ``pos`` inside the box."""
         out = np.zeros((pos.shape[0], 3))
         off = reduce_offset(offset, self.ly) % self.ly
-        if self.threads > 1:
-            self.last_pairs = pair_accelerations_threads(
-                pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._poly, out, self.threads
-            )
-        else:
-            self.last_pairs = pair_accelerations(
-                pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._poly, out
-            )
+        self.last_pairs = pair_accelerations(
+            pos, mass, self.lx, self.ly, off, self.rcut, self.g, self._poly, out, self.threads
+        )
         return out
 
     def accelerations(self, pos: np.ndarray, mass: np.ndarray, offset: float) -> np.ndarray:
