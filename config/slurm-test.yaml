@@ -3,7 +3,8 @@
 # The smallest run of Table I that exercises the SLURM profile in scripts/slurm-local.sh
 # (a one-node SLURM on localhost): two steady runs (N = 300, Omega_z/Omega = 3.6, tau =
 # 0.5 and 1.0) and one bulk, heat and tderiv run each at tau = 1.0. The heat run is long
-# on purpose (5000 orbits, about 2 min on 2 quiet cores) and the transport rules get a
+# on purpose (scripts/slurm-local.sh sets its orbits, 5000 here, to last about 140 s on
+# the machine it runs on, timed before the runs) and the transport rules get a
 # 1-minute time limit in their first attempt, so SLURM stops it with SIGTERM (60-90 s:
 # slurmctld checks the limits every 30 s): it writes its checkpoint, and its retry
 # (10 min) resumes and finishes. Only Table I is made:

@@ -12,6 +12,8 @@
 #    (accounting: the executor reads job states through sacct), slurmctld and slurmd with
 #    configs written to /etc/slurm (srun inside a job reads only /etc/slurm/slurm.conf);
 #    adds the cluster, an account and root to it (sacctmgr);
+#    for config/slurm-test.yaml, times its heat run here and sizes it to last about
+#    RINGSIM_SLURM_HEAT_S seconds (default 140; it must outlast the 1-minute limit);
 # 3. runs CONFIG's TARGETs through `--profile workflow/profiles/slurm` (--executor slurm)
 #    and, at the same time, through the local executor in another folder;
 # 4. checks that the tables of the two runs are equal (the same seeds give bit-identical
@@ -237,7 +239,37 @@ wait_for 60 "sacct" sacct -n -X
 export RINGSIM_SLURM_ACCOUNT=$ACCOUNT RINGSIM_SLURM_PARTITION=$PARTITION NUMBA_NUM_THREADS=1
 SLURM_RUN=$SCRATCH/slurm-run
 LOCAL_RUN=$SCRATCH/local-run
-common=(--snakefile "$REPO/Snakefile" --configfile "$REPO/$CONFIG")
+RUN_CONFIG=$REPO/$CONFIG
+if [ "$(basename "$CONFIG")" = slurm-test.yaml ]; then
+  # The SIGTERM test needs a heat run that outlasts its 1-minute limit (slurmctld stops it
+  # 60-90 s after it starts) on any machine, but no longer than that: a fixed orbit count
+  # is too short on a fast machine (it finishes, or is stopped while writing its result)
+  # and needlessly long on a slow one. So time this machine: the same heat run for 1 and
+  # for CALIB orbits (the difference is the run without the start-up), and give both runs
+  # the orbit count that lasts HEAT_S seconds here, in a copy of the config.
+  HEAT_S=${RINGSIM_SLURM_HEAT_S:-140}
+  CALIB=400
+  heat_wall() {  # heat_wall ORBITS: wall seconds of the test's heat run for ORBITS orbits
+    local t0 t1
+    t0=$(date +%s.%N)
+    "$PY" -m ringsim heat --omegaz 3.6 --tau 1.0 --n 300 --vc-ratio 1.0 --seed 1 --relax 2 \
+      --orbits "$1" --vc-amplitude 0.2 --block-orbits 1 --out "$SCRATCH/calibrate.nc" \
+      > "$SCRATCH/log/calibrate.log" 2>&1 || die "the calibration heat run failed ($SCRATCH/log/calibrate.log)"
+    t1=$(date +%s.%N)
+    rm -f "$SCRATCH/calibrate.nc"
+    echo "$t0 $t1" | awk '{print $2 - $1}'
+  }
+  heat_wall 1 > /dev/null   # loads (or compiles) the kernels first
+  w1=$(heat_wall 1)
+  wn=$(heat_wall "$CALIB")
+  ORBITS=$(awk -v a="$w1" -v b="$wn" -v c="$CALIB" -v t="$HEAT_S" \
+    'BEGIN { r = (b - a) / (c - 1); if (r <= 0) r = b / c; n = int(t / r / 100 + 1) * 100; print (n < 1000 ? 1000 : n) }')
+  RUN_CONFIG=$SCRATCH/slurm-test.yaml
+  sed -E "s/(heat: \{relax: 2, orbits: )[0-9]+/\1$ORBITS/" "$REPO/$CONFIG" > "$RUN_CONFIG"
+  grep -q "orbits: $ORBITS," "$RUN_CONFIG" || die "could not set the heat run's orbits in $RUN_CONFIG"
+  say "heat run: $ORBITS orbits (about ${HEAT_S} s here: $CALIB orbits took ${wn} s, 1 orbit ${w1} s)"
+fi
+common=(--snakefile "$REPO/Snakefile" --configfile "$RUN_CONFIG")
 say "local run of $CONFIG (background, --cores 1) in $LOCAL_RUN"
 "${SNAKEMAKE[@]}" "${common[@]}" --directory "$LOCAL_RUN" --cores 1 "${TARGETS[@]}" \
   > "$SCRATCH/log/local-run.log" 2>&1 &
@@ -264,7 +296,7 @@ sacct -X -n -P -o JobID,JobName,State,Elapsed,Timelimit,ExitCode > "$SCRATCH/log
 sed 's/^/  sacct: /' "$SCRATCH/log/sacct.txt"
 
 # ------------------------------------------------------------------ checks
-"$PY" - "$SLURM_RUN" "$LOCAL_RUN" "$SCRATCH/log/sacct.txt" "$CONFIG" <<'PYCHECK'
+"$PY" - "$SLURM_RUN" "$LOCAL_RUN" "$SCRATCH/log/sacct.txt" "$RUN_CONFIG" <<'PYCHECK'
 import sys
 from pathlib import Path
 
