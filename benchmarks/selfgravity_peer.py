@@ -16,6 +16,8 @@ Both start from the same particle state (ringsim's initial state for the patch).
 wall seconds per orbit of each are measured after ``--relax`` untimed orbits, and the
 force error of each code's gravity against the exact slab-Ewald sum
 (``ringsim.gravity``) on the 200-particle accuracy-contract layer at two shear offsets.
+For ringsim it also splits one kick: the gravity evaluation (the run's mean) and the
+frame restart that the changed velocities force (best of 10 on the final state).
 
     python benchmarks/selfgravity_peer.py [--orbits 1] [--relax 0.2] [--theta 0.5] [--json F]
 """
@@ -152,14 +154,62 @@ def run_rebound(orbits: float, relax: float, theta: float, seed: int = 1) -> dic
     return {"n": par["n"], "orbits": orbits, "s_per_orbit": wall / orbits, "impacts": law.count}
 
 
+def time_restart(sim, repeat: int = 10, seed: int = 1) -> float:
+    """Best-of-``repeat`` CPU seconds of the frame restart after a velocity change.
+
+    Every particle's velocity is changed a little (as a gravity kick does), which
+    invalidates every prediction and allowance; ``start_frame`` then redoes them
+    (allowances, neighbour lists, first predictions, queue), each time on a copy.
+    """
+    from ringsim.kernels.frame import Box, Lists, start_frame
+    from ringsim.kernels.layout import N_DIAG
+
+    rng = np.random.default_rng(seed)
+    kick = 1e-3 * rng.normal(size=(sim.state.shape[0], 3))
+    sim.perturb_velocities(lambda s: s[:, 3:] + kick)
+    box = Box(sim.lx, sim.ly, sim.offset, sim.cfg.box.omegaz)
+    lists = Lists(sim._nb, sim._nbimg, sim._nbcount)
+    best = math.inf
+    for _ in range(repeat):
+        ref = sim.state.copy()
+        diag = np.zeros(N_DIAG)
+        t0 = time.process_time()
+        status, _ = start_frame(ref, sim.radius, box, sim.cfg.frame_length, lists, sim._work, diag)
+        best = min(best, time.process_time() - t0)
+        if status != 0:
+            raise RuntimeError(f"frame status {status}")
+    return best
+
+
 def run_ringsim(orbits: float, relax: float, seed: int = 1) -> dict:
+    """Wall s/orbit of the patch, and the cost of one kick split into its parts.
+
+    The kick is one gravity evaluation (the mesh and pair parts, plus putting the
+    particles in identity order and the momentum diagnostic: the run's mean, wall
+    time) and the frame restart that the changed velocities force (:func:`time_restart`,
+    on the state at the end of the run). At one kick per frame the engine restarts
+    every frame anyway, so the restart is also part of the same run without gravity.
+    """
     run_selfgravity(rho=RHO, lx_lambda=2, ly_lambda=1, relax=0.0, orbits=0.05)  # compile
     ds, runner = run_selfgravity(rho=RHO, relax=relax, orbits=orbits, seed=seed)
     sim = runner.sim
     walls = np.asarray(sim.interval_wall)
     n_relax = int(round(relax * sim.cfg.intervals_per_orbit))
     wall = float(walls[n_relax:].sum())
-    return {"n": int(ds["n"]), "orbits": orbits, "s_per_orbit": wall / orbits}
+    grav = sim.acceleration.diagnostics
+    gravity_ms = 1e3 * grav["seconds"] / max(grav["evaluations"], 1)
+    restart_ms = 1e3 * time_restart(sim)
+    per_orbit = sim.cfg.frames_per_orbit
+    return {
+        "n": int(ds["n"]),
+        "orbits": orbits,
+        "s_per_orbit": wall / orbits,
+        "kicks_per_orbit": per_orbit,
+        "gravity_ms_per_kick": gravity_ms,
+        "restart_ms": restart_ms,
+        "kick_ms": gravity_ms + restart_ms,
+        "gravity_fraction": gravity_ms * 1e-3 * per_orbit / (wall / orbits),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -181,7 +231,14 @@ def main(argv: list[str] | None = None) -> int:
     codes = args.codes.split(",")
     if "ringsim" in codes:
         result["ringsim"] = run_ringsim(args.orbits, args.relax)
-        print(f"ringsim: {result['ringsim']['s_per_orbit']:.2f} s/orbit", flush=True)
+        rs = result["ringsim"]
+        print(
+            f"ringsim: {rs['s_per_orbit']:.2f} s/orbit; one kick {rs['kick_ms']:.1f} ms = "
+            f"gravity {rs['gravity_ms_per_kick']:.1f} (run mean, wall) + frame restart "
+            f"{rs['restart_ms']:.1f} (best of 10, CPU); gravity {rs['gravity_fraction']:.0%} "
+            f"of the run at {rs['kicks_per_orbit']} kicks per orbit",
+            flush=True,
+        )
     if "rebound" in codes:
         result["rebound"] = run_rebound(args.orbits, args.relax, args.theta)
         print(f"REBOUND: {result['rebound']['s_per_orbit']:.2f} s/orbit", flush=True)

@@ -103,6 +103,15 @@ def register(sub) -> None:
     g.add_argument("--size-exponent", type=float, default=3.0, help="q of n(r) ∝ r^-q (paper: 3)")
     g.add_argument("--size-bins", type=int, default=6, help="logarithmic size bins for the rms v_x")
     p.add_argument(
+        "--snapshots",
+        type=positive_float,
+        default=None,
+        metavar="EVERY_ORBITS",
+        help="identical particles only: store x, y, v_x of every particle every EVERY_ORBITS "
+        "orbits after the seed (float32, engine units r and r Omega; e.g. for the wakes' "
+        "history; default: none, the run's end state is always stored)",
+    )
+    p.add_argument(
         "--elastic-below",
         type=nonneg_float,
         default=1.0,
@@ -170,6 +179,7 @@ def _main(args: argparse.Namespace) -> int:
         frames_per_orbit=args.frames_per_orbit,
         sizes=_sizes(args),
         size_bins=args.size_bins,
+        snapshot_every=args.snapshots,
         elastic_below=args.elastic_below,
         contact_time_s=args.contact_time,
         **runner_options(args),

@@ -17,9 +17,10 @@ per 0.05-orbit collection interval:
 
 Snapshots (``--snapshots EVERY``, off by default): every EVERY orbits from the seed on,
 the particles' x, y and v_x (float32) are stored as ``snap_x``, ``snap_y``, ``snap_vx``
-(dims ``snapshot``, ``particle``; coordinate ``snap_t`` in orbits since the seed), e.g.
-for an animation of the waves. They do not change the run (the same intervals, bit for
-bit) and survive an interruption: they are written beside the checkpoint
+(dims ``snapshot``, ``particle``; coordinate ``snap_t`` in orbits since the seed) with the
+shear offset of each as ``snap_offset``, e.g. for an animation of the waves. They do not
+change the run (the same intervals, bit for bit) and survive an interruption: they are
+written beside the checkpoint
 (``CHECKPOINT.snapshots.npz``) whenever it is written, and a resumed run keeps those
 taken up to the checkpoint.
 
@@ -306,11 +307,15 @@ class _Snapshots:
         )
         self.interval: list[int] = []
         self.data: list[np.ndarray] = []
+        self.offset: list[float] = []  # shear offset D at each snapshot [r]
         if runner.resumed and self.path is not None and self.path.exists():
             with np.load(self.path) as f:
                 keep = f["interval"] <= runner.sim.n_intervals
                 self.interval = [int(i) for i in f["interval"][keep]]
                 self.data = list(f["data"][keep])
+                # (checkpoints written before the offsets were kept have none)
+                offsets = f["offset"][keep] if "offset" in f else np.full(keep.sum(), np.nan)
+                self.offset = [float(d) for d in offsets]
         save, finish = runner.save, runner.finish
 
         def save_with_snapshots() -> None:
@@ -331,12 +336,18 @@ class _Snapshots:
         state = sim.state_by_id()  # particle axis = identity (memory order changes)
         self.interval.append(int(sim.n_intervals))
         self.data.append(np.stack([state[:, 0], state[:, 1], state[:, 3]]).astype(np.float32))
+        self.offset.append(float(sim.offset))
 
     def write(self) -> None:
         if self.path is None or not self.data:
             return
         tmp = self.path.with_name(self.path.name + ".tmp.npz")
-        np.savez(tmp, interval=np.array(self.interval), data=np.stack(self.data))
+        np.savez(
+            tmp,
+            interval=np.array(self.interval),
+            data=np.stack(self.data),
+            offset=np.array(self.offset),
+        )
         tmp.replace(self.path)
 
     def add_to(self, ds: xr.Dataset) -> xr.Dataset:
@@ -357,6 +368,11 @@ class _Snapshots:
                 data[:, i, :],
                 {"units": units, "long_name": long_name},
             )
+        ds["snap_offset"] = (
+            ("snapshot",),
+            np.array(self.offset, dtype=float),
+            {"units": "r", "long_name": "shear offset D at snap_t (images at y - n D)"},
+        )
         return ds
 
 

@@ -23,6 +23,7 @@ positions and velocities at the end of the run (Fig. 1's top and side views).
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -145,10 +146,18 @@ def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: fl
     acc_unit = radius_m * omega * omega
 
     def factory(sim):
-        cache = {"t": None, "acc_by_id": None, "net_force_max": 0.0, "evaluations": 0}
+        # "seconds": wall time spent in evaluations (for benchmarks; not in any output)
+        cache = {
+            "t": None,
+            "acc_by_id": None,
+            "net_force_max": 0.0,
+            "evaluations": 0,
+            "seconds": 0.0,
+        }
 
         def acceleration(t: float, state: np.ndarray) -> np.ndarray:
             if cache["t"] != t:
+                start = time.perf_counter()
                 order = np.argsort(sim.ids)  # memory index of each identity
                 pos = state[order, :3] * radius_m
                 mass = sim.mass[order] * unit_mass
@@ -161,6 +170,7 @@ def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: fl
                 if total > 0:
                     cache["net_force_max"] = max(cache["net_force_max"], net / total)
                 cache["evaluations"] += 1
+                cache["seconds"] += time.perf_counter() - start
             return cache["acc_by_id"][sim.ids]
 
         acceleration.diagnostics = cache
@@ -206,6 +216,7 @@ def run_selfgravity(
     sizes: tuple[float, float, float] | None = None,
     size_bins: int = 6,
     size_snapshot_every: float = 0.5,
+    snapshot_every: float | None = None,
     elastic_below: float = 1.0,
     contact_time_s: float = 0.0,
     checkpoint: str | None = None,
@@ -247,9 +258,18 @@ def run_selfgravity(
         Power-law size distribution [m] (default: identical particles r = r_rho / rho).
         The run then also records the rms v_x of ``size_bins`` logarithmic size bins
         every ``size_snapshot_every`` orbits after the seed.
+    snapshot_every : float, optional
+        With identical particles: store x, y, v_x of every particle every
+        ``snapshot_every`` orbits after the seed (``snap_x``, ``snap_y``, ``snap_vx`` in
+        the engine's units, as :func:`ringsim.experiments.overstability.run_overstability_full`),
+        e.g. for the wakes' history. Taking them does not change the run.
     """
     if variant not in VARIANTS:
         raise ValueError(f"--gravity must be one of {VARIANTS}, got {variant!r}")
+    if snapshot_every is not None and sizes is not None:
+        raise ValueError(
+            "--snapshots is for identical particles (a size distribution takes its own)"
+        )
     par = patch_parameters(rho, tau, r_rho, lx_lambda, ly_lambda, omega, sizes=sizes)
     if zones is None:
         # radial zones about 4 particle radii wide (of the mass-weighted radius for a
@@ -297,7 +317,7 @@ def run_selfgravity(
         frames_per_orbit=frames_per_orbit,
         keep_raw=False,
         sizes=par["sizes"],
-        snapshot_every=None if sizes is None else size_snapshot_every,
+        snapshot_every=snapshot_every if sizes is None else size_snapshot_every,
         v_elastic=(
             elastic_below * engine_vc_ratio(1.0, par["radius_m"], omega) * V_BRIDGES
             if law == "constant"
