@@ -82,6 +82,7 @@ selfgravity:                 # tiny patches (2 x 1 lambda_cr), seconds each
   sizes: {r_min: 0.5, r_max: 4.0, q: 3}   # r_max 4 m: the tiny box must be >= 12 r_max
   gravity_cut: {rho: [450], orbits: 1, rcut_lambda: 0.5}
   fig04b: {rho: 225}
+  wake_history: {rho: [450], every: 0.5}   # the wakes' pitch and wavelength per snapshot
 
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 30}

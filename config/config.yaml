@@ -97,6 +97,7 @@ selfgravity:
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3
   gravity_cut: {rho: [450], orbits: 200, rcut_lambda: 1.0}  # gravity from within one lambda_cr only
   fig04b: {rho: 300}              # the F_z-only curve of Fig. 4b
+  wake_history: {rho: [450], every: 2.0}   # the wakes' pitch and wavelength every 2 orbits (time means)
 
 # runtime "auto": per job from the cost model (benchmarks/workflow_cost.py) x 3, at least
 # 10 min; every runtime and mem_mb doubles in a retry, and a simulation that reaches its

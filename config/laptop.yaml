@@ -103,6 +103,7 @@ selfgravity:
   sizes: {r_min: 0.5, r_max: 5.0, q: 3}   # the paper's power law n(r) ∝ r^-3
   gravity_cut: {rho: [450], orbits: 30, rcut_lambda: 1.0, lx_lambda: 5}   # gravity from within one lambda_cr only (costly)
   fig04b: {rho: 300}              # the F_z-only curve of Fig. 4b
+  wake_history: {rho: [450], every: 1.0}   # the wakes' pitch and wavelength every orbit (time means)
 
 resources:
   simulate: {threads: 1, mem_mb: 2000, runtime: 120}

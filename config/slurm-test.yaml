@@ -86,6 +86,7 @@ selfgravity:                 # valid, not run (as in config/ci.yaml)
   sizes: {r_min: 0.5, r_max: 4.0, q: 3}   # r_max 4 m: the tiny box must be >= 12 r_max
   gravity_cut: {rho: [450], orbits: 1, rcut_lambda: 0.5}
   fig04b: {rho: 225}
+  wake_history: {rho: [450], every: 0.5}
 
 resources:
   simulate: {threads: 1, mem_mb: 1000, runtime: 10}

@@ -23,6 +23,7 @@ REPORT_FIGURES = [
     "fig03sg.png",
     "fig04a.png",
     "fig05.png",
+    "wake_history.png",
     "fig02c.png",
     "fig03.png",
     "fig04b.png",

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from ringsim.wakes import autocorrelation_pitch, wake_analysis
+from ringsim.wakes import autocorrelation_pitch, time_mean, wake_analysis, wake_history
 
 LX, LY, LAM = 300.0, 120.0, 60.0
 
@@ -109,3 +109,49 @@ def test_autocorrelation_pitch_of_elongated_clumps(pitch, trailing, offset_frac)
         found.append(a["pitch_deg"])
     assert np.mean(found) == pytest.approx(pitch, abs=2.5)
     assert np.std(found) < 4.0
+
+
+def test_wake_history_of_planted_snapshots():
+    """wake_history: both analyses at every snapshot of a run (float32 positions in units
+    of the particle radius, a shear offset each), equal to analysing each snapshot."""
+    xr = pytest.importorskip("xarray")
+    lx, ly, radius = 10 * LAM, 4 * LAM, 2.0
+    offsets = [0.0, 0.3 * ly, 0.8 * ly]
+    snaps = [planted_clumps(20.0, True, lx, ly, d, seed) for seed, d in enumerate(offsets)]
+    n = min(x.size for x, _ in snaps)
+    run = xr.Dataset(
+        {
+            "snap_x": (("snapshot", "particle"), np.stack([x[:n] / radius for x, _ in snaps])),
+            "snap_y": (("snapshot", "particle"), np.stack([y[:n] / radius for _, y in snaps])),
+            "snap_offset": (("snapshot",), np.array(offsets) / radius),
+            "radius_m": radius,
+            "lx_m": lx,
+            "ly_m": ly,
+            "lambda_cr_m": LAM,
+        },
+        coords={"snap_t": ("snapshot", [0.0, 1.0, 2.0])},
+    )
+    run["snap_x"] = run["snap_x"].astype(np.float32)
+    run["snap_y"] = run["snap_y"].astype(np.float32)
+    hist = wake_history(run)
+    np.testing.assert_array_equal(hist["t_orbit"], [0.0, 1.0, 2.0])
+    assert np.all(hist["acf_trailing"] == 1.0) and np.all(hist["acf_axis_ratio"] > 3.0)
+    assert np.mean(hist["acf_pitch_deg"]) == pytest.approx(20.0, abs=2.5)
+    for s, (x, y) in enumerate(snaps):  # the same as each snapshot analysed on its own
+        x32 = (x[:n] / radius).astype(np.float32).astype(float) * radius
+        y32 = (y[:n] / radius).astype(np.float32).astype(float) * radius
+        one = autocorrelation_pitch(x32, y32, np.ones(n), lx, ly, offsets[s], LAM)
+        assert hist["acf_pitch_deg"][s] == pytest.approx(one["pitch_deg"], abs=1e-9)
+        mode = wake_analysis(x32, y32, np.ones(n), lx, ly, offsets[s], LAM)
+        assert hist["mode_pitch_deg"][s] == pytest.approx(mode["pitch_deg"], abs=1e-9)
+        assert hist["mode_lambda_m"][s] == pytest.approx(mode["wavelength_m"], rel=1e-12)
+    with pytest.raises(ValueError, match="--snapshots"):
+        wake_history(run.drop_vars("snap_offset"))
+
+
+def test_time_mean():
+    t = np.arange(6.0)
+    v = np.array([50.0, 50.0, 1.0, 2.0, 3.0, np.nan])
+    mean, err, sd = time_mean(v, t, after=2.0)
+    assert mean == 2.0 and sd == 1.0 and err == pytest.approx(1.0 / math.sqrt(3.0))
+    assert np.isnan(time_mean(v, t, after=10.0)[0])

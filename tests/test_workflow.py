@@ -64,6 +64,9 @@ PRODUCTS = [
     "betacr.tex",
     *(f"{name}.{ext}" for name in SELFGRAVITY_FIGURES for ext in ("pdf", "png")),
     "selfgravity_summary.csv",
+    "wake_history.csv",
+    "wake_history.pdf",
+    "wake_history.png",
 ]
 #: where a reduced (not paper-quality) configuration puts them: never the committed figures/
 REDUCED_PRODUCTS = "results/figures"
@@ -415,6 +418,17 @@ def check_ci_products(work: Path) -> None:
     for log in ("logs/transport/bulk", "logs/transport/tderiv", "logs/overstability/simulate"):
         assert (work / log).is_dir(), log
 
+    # the wakes' history: a row per snapshot of each wake_history run, and time means
+    lines = (work / REDUCED_PRODUCTS / "wake_history.csv").read_text().splitlines()
+    rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
+    wh = cfg["selfgravity"]["wake_history"]
+    snaps = [r for r in rows if r["kind"] == "snapshot"]
+    orbits = cfg["selfgravity"]["orbits"]
+    assert len(snaps) == len(wh["rho"]) * (round(orbits / wh["every"]) + 1), snaps
+    assert {r["kind"] for r in rows} == {"snapshot", "mean", "stderr"}
+    for r in snaps:
+        assert 0 <= float(r["acf_pitch_deg"]) <= 90 and float(r["mode_lambda_m"]) > 0
+
     # one summary row per self-gravity run, with the columns the docs name
     lines = (work / REDUCED_PRODUCTS / "selfgravity_summary.csv").read_text().splitlines()
     rows = list(csv.DictReader(io.StringIO("\n".join(ln for ln in lines if ln[:1] != "#"))))
@@ -497,3 +511,22 @@ def test_readme_main_command_in_a_fresh_clone(tmp_path):
 
     # the report of this run (HTML and zip), opened in Chromium by test_workflow_report.py
     build_report(snake[:-1], clone, tmp_path / "report", env=env)
+
+
+def test_only_the_wake_history_runs_take_snapshots(tmp_path):
+    """selfgravity.wake_history: its full-gravity main runs get ``--snapshots EVERY``
+    (which changes nothing in a run), every other self-gravity run none; the product
+    reads exactly those runs."""
+    res = snakemake(
+        tmp_path, "-n", "-p", "--cores", "2", "--configfile", str(CONFIGS["ci"]), "--forceall"
+    )
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-3000:]
+    wh = load_config("ci")["selfgravity"]["wake_history"]
+    commands = [ln for ln in out.splitlines() if "python -m ringsim selfgravity " in ln]
+    with_snaps = [c for c in commands if "--snapshots" in c]
+    assert commands and len(with_snaps) == len(wh["rho"]), with_snaps
+    for c in with_snaps:
+        assert f"--snapshots {wh['every']:g} " in c and "--gravity full" in c, c
+        assert any(f"--rho {float(r)} " in c for r in wh["rho"]), c
+    assert job_counts(out)["wake_history"] == 1

@@ -97,12 +97,31 @@ def fig05_runs(cfg: dict) -> list[SelfGravityRun]:
     return runs
 
 
+def wake_history_runs(cfg: dict) -> list[SelfGravityRun]:
+    """The main-series runs that also store snapshots for the wakes' history.
+
+    They are the full-gravity main runs at ``selfgravity.wake_history.rho``, run with
+    ``--snapshots wake_history.every`` (snapshots do not change a run, so Fig. 1 and the
+    others read the same file).
+    """
+    return [main_run(cfg, rho) for rho in cfg["selfgravity"]["wake_history"]["rho"]]
+
+
+def snapshot_every(cfg: dict, run: SelfGravityRun) -> float | None:
+    """Snapshot spacing in orbits of ``run`` (None: the run takes no snapshots)."""
+    if run in wake_history_runs(cfg):
+        return float(cfg["selfgravity"]["wake_history"]["every"])
+    return None
+
+
 def selfgravity_runs(cfg: dict) -> dict[SelfGravityRun, float]:
     """Every self-gravity run of the configuration, with its orbits after the seed."""
     sg = cfg["selfgravity"]
     specs: list[tuple[SelfGravityRun, float]] = []
     for rho in sg["fig01"]["rho"] + sg["fig04a"]["rho"]:
         specs.append((main_run(cfg, rho), sg["orbits"]))
+    for run in wake_history_runs(cfg):
+        specs.append((run, sg["orbits"]))
     for run in cut_runs(cfg):
         specs.append((run, sg["gravity_cut"]["orbits"]))
     for gravity in ("full", "vertical"):

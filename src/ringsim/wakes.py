@@ -183,3 +183,85 @@ def autocorrelation_pitch(
         "trailing": mxy < 0.0,
         "axis_ratio": major / minor if minor > 0 else math.inf,
     }
+
+
+def wake_history(run) -> dict[str, np.ndarray]:
+    """Both wake analyses at every stored snapshot of a self-gravity run.
+
+    Wakes are transient: they form, shear out and re-form within an orbit or two, so one
+    snapshot's pitch and wavelength scatter (by about 4 deg and 0.25 lambda_cr for the
+    strongest mode at rho = 450). The snapshots of ``ringsim selfgravity --snapshots``
+    give their time history and so a mean with a standard error.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        A ``ringsim selfgravity`` run of identical particles with snapshots (``snap_x``,
+        ``snap_y`` [r], ``snap_offset`` [r], coordinate ``snap_t`` [orbits since the
+        seed]) and its ``radius_m``, ``lx_m``, ``ly_m``, ``lambda_cr_m``.
+
+    Returns
+    -------
+    dict of ndarray, each of shape (S,)
+        ``t_orbit``; the strongest inclined mode (:func:`wake_analysis`):
+        ``mode_lambda_m``, ``mode_pitch_deg``, ``mode_trailing``,
+        ``nonaxisymmetric_ratio``; the autocorrelation ridge
+        (:func:`autocorrelation_pitch`): ``acf_pitch_deg``, ``acf_trailing``,
+        ``acf_axis_ratio``.
+    """
+    for name in ("snap_x", "snap_y", "snap_offset"):
+        if name not in run:
+            raise ValueError(
+                f"the run has no {name}: run ringsim selfgravity with --snapshots EVERY"
+            )
+    r = float(run["radius_m"])
+    lx, ly, lam = float(run["lx_m"]), float(run["ly_m"]), float(run["lambda_cr_m"])
+    xs = run["snap_x"].values
+    ys = run["snap_y"].values
+    offsets = run["snap_offset"].values
+    mass = np.ones(xs.shape[1])
+    keys = (
+        "mode_lambda_m",
+        "mode_pitch_deg",
+        "mode_trailing",
+        "nonaxisymmetric_ratio",
+        "acf_pitch_deg",
+        "acf_trailing",
+        "acf_axis_ratio",
+    )
+    out = {key: np.empty(xs.shape[0]) for key in keys}
+    for s in range(xs.shape[0]):
+        x = xs[s].astype(float) * r
+        y = ys[s].astype(float) * r
+        snapshot = (x, y, mass, lx, ly, float(offsets[s]) * r, lam)
+        mode = wake_analysis(*snapshot)
+        acf = autocorrelation_pitch(*snapshot)
+        values = (
+            mode["wavelength_m"],
+            mode["pitch_deg"],
+            mode["trailing"],
+            mode["nonaxisymmetric_ratio"],
+            acf["pitch_deg"],
+            acf["trailing"],
+            acf["axis_ratio"],
+        )
+        for key, value in zip(keys, values, strict=True):
+            out[key][s] = float(value)
+    out["t_orbit"] = np.asarray(run["snap_t"].values, dtype=float)
+    return out
+
+
+def time_mean(values: np.ndarray, t: np.ndarray, after: float) -> tuple[float, float, float]:
+    """Mean, its standard error and the standard deviation of ``values`` at t >= after.
+
+    The standard error treats the snapshots as independent, which holds for snapshots an
+    orbit or more apart (a wake lives about an orbit); closer ones understate it.
+    """
+    sel = np.asarray(values, float)[np.asarray(t) >= after]
+    sel = sel[np.isfinite(sel)]
+    if sel.size == 0:
+        return math.nan, math.nan, math.nan
+    if sel.size == 1:
+        return float(sel[0]), math.nan, math.nan
+    sd = float(np.std(sel, ddof=1))
+    return float(np.mean(sel)), sd / math.sqrt(sel.size), sd

@@ -35,6 +35,8 @@ from ringsim.selfgravity_runs import (
     fig05_runs as fig05_run_specs,
     main_run,
     selfgravity_runs,
+    snapshot_every as sg_snapshot_every,
+    wake_history_runs,
 )
 
 
@@ -285,6 +287,20 @@ def sg_law_options(wildcards):
     return opts
 
 
+def sg_snapshot_option(wildcards):
+    """``--snapshots EVERY`` for the runs of the wakes' history, else nothing."""
+    key = sg_wildcard_key(wildcards)
+    for run in wake_history_runs(config):
+        if sg_run_key(run) == key:
+            return f"--snapshots {sg_snapshot_every(config, run):g}"
+    return ""
+
+
+def wake_history_inputs():
+    """The runs of the wakes' history (selfgravity.wake_history)."""
+    return [sg_file(SG_RUN, run) for run in wake_history_runs(config)]
+
+
 def sg_all_analyses(pattern=SG_ANALYSIS):
     """Every self-gravity run the config asks for, analysed (the summary's inputs)."""
     return [sg_path(pattern, key) for key in sorted(SG_ORBITS)]
@@ -323,6 +339,11 @@ PAPER_PRODUCTS = {
         )
     },
     "selfgravity_summary": [f"{PRODUCTS}/selfgravity_summary.csv"],
+    "wake_history": [
+        f"{PRODUCTS}/wake_history.csv",
+        f"{PRODUCTS}/wake_history.pdf",
+        f"{PRODUCTS}/wake_history.png",
+    ],
     "betacr": [
         f"{PRODUCTS}/betacr.csv",
         f"{PRODUCTS}/betacr.md",
@@ -654,7 +675,8 @@ REPORT_SECTIONS = {
 REPORT_SECTION_OF = {
     **dict.fromkeys(["fig02c", "fig03", "fig04b", "waves"], "overstability"),
     **dict.fromkeys(
-        ["fig01", "fig02ab", "fig03sg", "fig04a", "fig05", "selfgravity_summary"], "overstability"
+        ["fig01", "fig02ab", "fig03sg", "fig04a", "fig05", "selfgravity_summary", "wake_history"],
+        "overstability",
     ),
     **dict.fromkeys(["table1", "table1_comparison", "fig06", "fig11", "fig12"], "steady"),
     **dict.fromkeys(

@@ -10,7 +10,9 @@
 #   full and vertical-only gravity), Fig. 3 left (fig03sg: frequency against wavelength),
 #   Fig. 4a (rms v_x against time, with the gravity-cut runs), Fig. 5 (onset against tau
 #   and v_c/v_B, and the size-distribution runs per size bin) and selfgravity_summary.csv
-#   (one row per run, with the wake analysis of the final state)
+#   (one row per run, with the wake analysis of the final state); wake_history.csv/.pdf
+#   (the wakes' pitch and wavelength at every snapshot of the wake_history runs, which
+#   take --snapshots)
 
 
 localrules:
@@ -20,6 +22,7 @@ localrules:
     fig04a,
     fig05,
     selfgravity_summary,
+    wake_history,
 
 
 rule selfgravity_simulate:
@@ -38,6 +41,7 @@ rule selfgravity_simulate:
         seed=SELFGRAVITY["seed"],
         frames=SELFGRAVITY["frames_per_orbit"],
         law=sg_law_options,
+        snapshots=sg_snapshot_option,
     threads: res("selfgravity", "threads")
     resources:
         mem_mb=res("selfgravity", "mem_mb"),
@@ -47,7 +51,7 @@ rule selfgravity_simulate:
         "--tau {wildcards.tau} {params.law} --gravity {wildcards.gravity} "
         "--r-rho {params.r_rho} --lx-lambda {wildcards.lxl} --ly-lambda {wildcards.lyl} --relax {params.relax} "
         "--orbits {params.orbits} --seed {params.seed} --frames-per-orbit {params.frames} "
-        "--threads {threads} --progress 120 --out {output.run} > {log} 2>&1"
+        "--threads {threads} {params.snapshots} --progress 120 --out {output.run} > {log} 2>&1"
 
 
 rule selfgravity_analyse:
@@ -151,6 +155,35 @@ rule selfgravity_summary:
         "python {input.script} --config {params.configfile:q} --label {params.label:q} "
         "{params.quality} --out {output.csv} --runs {input.runs} --analyses {input.analyses} "
         "> {log} 2>&1"
+
+
+rule wake_history:
+    input:
+        runs=wake_history_inputs(),
+        script=script("wake_history.py"),
+        helpers=script("_common.py"),
+    output:
+        csv=PAPER_PRODUCTS["wake_history"][0],
+        pdf=PAPER_PRODUCTS["wake_history"][1],
+        png=report_figure(PAPER_PRODUCTS["wake_history"][2]),
+    conda:
+        "../envs/ringsim.yaml"
+    log:
+        "logs/paper/wake_history.log",
+    benchmark:
+        "logs/paper/wake_history.benchmark.tsv"
+    params:
+        configfile=PROVENANCE_CONFIG,
+        label=PROVENANCE_LABEL,
+        quality=PROVENANCE_QUALITY,
+    threads: res("paper", "threads")
+    resources:
+        mem_mb=res("paper", "mem_mb"),
+        runtime=runtime("paper"),
+    shell:
+        "python {input.script} --config {params.configfile:q} --label {params.label:q} "
+        "{params.quality} --csv {output.csv} --out {output.pdf} --out {output.png} "
+        "{input.runs} > {log} 2>&1"
 
 
 rule fig02ab:

@@ -397,7 +397,7 @@ properties:
       A run is named by (rho, tau, impact law, sizes, gravity variant, L_x, L_y); a run that
       several products ask for runs to the longest of their orbits
     additionalProperties: false
-    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, contact_time_s, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut]
+    required: [tau, r_rho, lx_lambda, ly_lambda, relax, orbits, seed, frames_per_orbit, elastic_below, contact_time_s, sizes, fig01, fig02ab, fig03, fig04a, fig04b, fig05, gravity_cut, wake_history]
     properties:
       tau: {$ref: "#/$defs/tau_value"}
       r_rho:
@@ -490,6 +490,22 @@ properties:
         description: "Fig. 4b's vertical-only (F_z) self-gravity run (the paper: rho = 300)"
         properties:
           rho: {$ref: "#/$defs/rho_value"}
+      wake_history:
+        type: object
+        additionalProperties: false
+        required: [rho, every]
+        description: >
+          the wakes' history (wake_history.csv/.pdf): the full-gravity main-series runs at
+          these densities also store x, y, v_x every `every` orbits (this changes nothing
+          in the runs), and the product gives the wakes' pitch and wavelength at each
+          snapshot and their time means (the paper: ~20 deg, ~lambda_cr at rho = 450)
+        properties:
+          rho: {$ref: "#/$defs/rho_list"}
+          every:
+            type: number
+            minimum: 0.05
+            maximum: 100
+            description: snapshot spacing [orbits], a whole number of 0.05-orbit intervals
       fig01:
         type: object
         additionalProperties: false
