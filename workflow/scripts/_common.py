@@ -304,6 +304,28 @@ def figure_main(
     return 0
 
 
+def write_csv_table(
+    path: str | os.PathLike, title: str, prov: Provenance, columns: Sequence[str], rows
+) -> None:
+    """A CSV product: ``# title``, the provenance as ``#`` lines, the header, the rows
+    (sequences of cell texts); written atomically (a temporary file, then renamed)."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    buf.write(f"# {title}\n")
+    for line in prov.lines():
+        buf.write(f"# {line}\n")
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(columns)
+    writer.writerows(rows)
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    tmp.write_text(buf.getvalue(), encoding="utf-8")
+    os.replace(tmp, out)
+
+
 def load_datasets(paths: Sequence[str | os.PathLike]) -> list[xr.Dataset]:
     """Each file fully loaded (and closed), in the given order."""
     out = []

@@ -26,10 +26,7 @@ diagnostic net_force_max = max |sum m a| / sum m |a| of the gravity (blank if no
 
 from __future__ import annotations
 
-import csv
-import io
 import json
-import os
 import sys
 from pathlib import Path
 
@@ -37,7 +34,7 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance  # noqa: E402
+from _common import Provenance, write_csv_table  # noqa: E402
 
 from ringsim.kernels.boundary import SHEAR_RATE  # noqa: E402
 from ringsim.kernels.restitution import engine_to_physical_vc  # noqa: E402
@@ -187,20 +184,14 @@ def main(argv: list[str] | None = None) -> int:
             str(x["vc_ratio"]),
         ),
     )
-    buf = io.StringIO()
-    buf.write("# Self-gravitating runs: one row per run (docs §6.2)\n")
-    for line in prov.lines():
-        buf.write(f"# {line}\n")
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(COLUMNS)
-    for r in rows:
-        writer.writerow([_fmt(r[c]) for c in COLUMNS])
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(buf.getvalue(), encoding="utf-8")
-    os.replace(tmp, out)
-    print(f"wrote {out} ({len(rows)} runs)")
+    write_csv_table(
+        args.out,
+        "Self-gravitating runs: one row per run (docs §6.2)",
+        prov,
+        COLUMNS,
+        ([_fmt(r[c]) for c in COLUMNS] for r in rows),
+    )
+    print(f"wrote {args.out} ({len(rows)} runs)")
     return 0
 
 

@@ -21,9 +21,6 @@ given in that row).
 
 from __future__ import annotations
 
-import csv
-import io
-import os
 import sys
 from pathlib import Path
 
@@ -31,7 +28,13 @@ import numpy as np
 import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import Provenance, base_parser, finish, setup_matplotlib  # noqa: E402
+from _common import (  # noqa: E402
+    Provenance,
+    base_parser,
+    finish,
+    setup_matplotlib,
+    write_csv_table,
+)
 
 from ringsim.wakes import time_mean, wake_history  # noqa: E402
 
@@ -81,26 +84,22 @@ def _fmt(value: float) -> str:
     return "" if not np.isfinite(value) else f"{value:.6g}"
 
 
-def table(items: list[dict], prov: Provenance) -> str:
-    buf = io.StringIO()
-    buf.write("# Wakes' history: pitch and wavelength at every snapshot, and time means\n")
-    for line in prov.lines():
-        buf.write(f"# {line}\n")
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(COLUMNS)
+def table_rows(items: list[dict]) -> list[list[str]]:
+    """The CSV rows: every snapshot of each run, then its time means and their errors."""
+    rows = []
     for it in items:
         h = it["hist"]
         for s in range(h["t_orbit"].size):
-            writer.writerow(
+            rows.append(
                 [f"{it['rho']:g}", "snapshot", _fmt(h["t_orbit"][s])]
                 + [_fmt(h[key][s]) for key in VALUES]
             )
         for kind, j in (("mean", 0), ("stderr", 1)):
-            writer.writerow(
+            rows.append(
                 [f"{it['rho']:g}", kind, _fmt(it["start"])]
                 + [_fmt(it["means"][key][j]) for key in VALUES]
             )
-    return buf.getvalue()
+    return rows
 
 
 def figure(items: list[dict]):
@@ -172,11 +171,8 @@ def main(argv: list[str] | None = None) -> int:
             runs.append(ds.load())
     prov = Provenance(args, runs)
     items = histories(runs)
-    out = Path(args.csv)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp")
-    tmp.write_text(table(items, prov))
-    os.replace(tmp, out)
+    title = "Wakes' history: pitch and wavelength at every snapshot, and time means"
+    write_csv_table(args.csv, title, prov, COLUMNS, table_rows(items))
     finish(figure(items), prov, args.out, rect=(0, 0.05, 1, 1))
     print(f"wrote {args.csv}, {', '.join(args.out)}")
     for it in items:
