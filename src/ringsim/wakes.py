@@ -185,6 +185,18 @@ def autocorrelation_pitch(
     }
 
 
+#: what :func:`wake_history` gives per snapshot (besides ``t_orbit``)
+HISTORY_KEYS = (
+    "mode_lambda_m",
+    "mode_pitch_deg",
+    "mode_trailing",
+    "nonaxisymmetric_ratio",
+    "acf_pitch_deg",
+    "acf_trailing",
+    "acf_axis_ratio",
+)
+
+
 def wake_history(run) -> dict[str, np.ndarray]:
     """Both wake analyses at every stored snapshot of a self-gravity run.
 
@@ -220,15 +232,7 @@ def wake_history(run) -> dict[str, np.ndarray]:
     ys = run["snap_y"].values
     offsets = run["snap_offset"].values
     mass = np.ones(xs.shape[1])
-    keys = (
-        "mode_lambda_m",
-        "mode_pitch_deg",
-        "mode_trailing",
-        "nonaxisymmetric_ratio",
-        "acf_pitch_deg",
-        "acf_trailing",
-        "acf_axis_ratio",
-    )
+    keys = HISTORY_KEYS
     out = {key: np.empty(xs.shape[0]) for key in keys}
     for s in range(xs.shape[0]):
         x = xs[s].astype(float) * r

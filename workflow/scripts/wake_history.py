@@ -36,23 +36,15 @@ from _common import (  # noqa: E402
     write_csv_table,
 )
 
-from ringsim.wakes import time_mean, wake_history  # noqa: E402
+from ringsim.wakes import HISTORY_KEYS, time_mean, wake_history  # noqa: E402
 
 #: the first fifth of a run is left out of the time means (start-up)
 START_FRACTION = 0.2
 #: the paper's description of the rho = 450 wakes
 PAPER_PITCH_DEG = 20.0
 
-VALUES = [
-    "mode_lambda_m",
-    "mode_lambda_over_lambda_cr",
-    "mode_pitch_deg",
-    "mode_trailing",
-    "nonaxisymmetric_ratio",
-    "acf_pitch_deg",
-    "acf_trailing",
-    "acf_axis_ratio",
-]
+#: the CSV's value columns: wake_history's, with the wavelength also in lambda_cr
+VALUES = [HISTORY_KEYS[0], "mode_lambda_over_lambda_cr", *HISTORY_KEYS[1:]]
 COLUMNS = ["rho", "kind", "t_orbit", *VALUES]
 
 
