@@ -255,3 +255,29 @@ def test_self_gravity_lowers_the_long_wave_frequency():
     assert f0 > 1.0 > f1  # above Omega without gravity, below with it (the paper's Fig. 3)
     with pytest.raises(ValueError, match="lambda-cr"):
         self_gravity_term(-1.0)
+
+
+def test_the_checks_script_prints_valid_commands():
+    """scripts/selfgravity-checks.sh (the README's self-gravity checks): every run it
+    would start is a valid ``ringsim selfgravity`` command, with the laptop box."""
+    import shlex
+    import subprocess
+    from pathlib import Path
+
+    from ringsim.cli import build_parser
+
+    repo = Path(__file__).resolve().parents[1]
+    res = subprocess.run(
+        ["bash", str(repo / "scripts" / "selfgravity-checks.sh"), "--print"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    lines = res.stdout.strip().splitlines()
+    assert len(lines) == 12, lines
+    parser = build_parser()
+    for line in lines:
+        argv = shlex.split(line)
+        args = parser.parse_args(argv[argv.index("ringsim") + 1 :])
+        assert (args.lx_lambda, args.ly_lambda, args.gravity) == (10.0, 4.0, "full"), line
+    assert sum("--snapshots 1" in ln for ln in lines) == 4
