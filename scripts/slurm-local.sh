@@ -260,8 +260,8 @@ if [ "$(basename "$CONFIG")" = slurm-test.yaml ]; then
     echo "$t0 $t1" | awk '{print $2 - $1}'
   }
   heat_wall 1 > /dev/null   # loads (or compiles) the kernels first
-  w1=$(heat_wall 1)
-  wn=$(heat_wall "$CALIB")
+  w1=$(heat_wall 1) && wn=$(heat_wall "$CALIB") \
+    || die "the calibration heat run failed ($SCRATCH/log/calibrate.log)"
   ORBITS=$(awk -v a="$w1" -v b="$wn" -v c="$CALIB" -v t="$HEAT_S" \
     'BEGIN { r = (b - a) / (c - 1); if (r <= 0) r = b / c; n = int(t / r / 100 + 1) * 100; print (n < 1000 ? 1000 : n) }')
   RUN_CONFIG=$SCRATCH/slurm-test.yaml
