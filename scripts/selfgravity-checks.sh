@@ -10,7 +10,8 @@
 #
 #   onset   rho = 225: tau 1.0, 1.1 (seeds 1, 2), 1.2, 1.6 at v_c/v_B = 1; tau 1.2, 1.4 at
 #           v_c/v_B = 2; tau 1.4 at v_c/v_B = 5 (50 orbits; 2-3 min each on a 2026 core)
-#   wakes   rho = 450: seed 2 (50 orbits), v_c/v_B = 0.5, 2, 4 (40 orbits; 10-18 min each)
+#   wakes   rho = 450: seed 2 (50 orbits), v_c/v_B = 0.5, 2, 4 (40 orbits; 10-18 min each);
+#           v_c/v_B = 0.5 and 4 with the vertical gravity only (20 orbits, 4 min each)
 #   --print only print the commands
 #
 # Output: results/checks/ (runs, onset analyses, wake histories as CSV and PNG).
@@ -22,19 +23,19 @@ for arg in "$@"; do
   case "$arg" in
     --print) PRINT=1 ;;
     onset | wakes) WHICH+=("$arg") ;;
-    -h | --help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "unknown argument: $arg (see --help)" >&2; exit 2 ;;
   esac
 done
 [ ${#WHICH[@]} -gt 0 ] || WHICH=(onset wakes)
 PY=${PYTHON:-.venv/bin/python}
 OUT=results/checks
-COMMON="--r-rho 450 --lx-lambda 10 --ly-lambda 4 --relax 5 --frames-per-orbit 100 --threads 1 --gravity full --law bridges"
+COMMON="--r-rho 450 --lx-lambda 10 --ly-lambda 4 --relax 5 --frames-per-orbit 100 --threads 1 --law bridges"
 
-run() {  # run RHO TAU VC SEED ORBITS SNAPSHOTS NAME
-  local rho=$1 tau=$2 vc=$3 seed=$4 orbits=$5 snaps=$6 name=$7
+run() {  # run RHO TAU VC SEED ORBITS SNAPSHOTS NAME [GRAVITY]
+  local rho=$1 tau=$2 vc=$3 seed=$4 orbits=$5 snaps=$6 name=$7 gravity=${8:-full}
   local file="$OUT/$name.nc"
-  local cmd="$PY -m ringsim selfgravity --rho $rho --tau $tau --vc-ratio $vc --seed $seed --orbits $orbits $COMMON"
+  local cmd="$PY -m ringsim selfgravity --rho $rho --tau $tau --vc-ratio $vc --seed $seed --orbits $orbits --gravity $gravity $COMMON"
   [ "$snaps" = 0 ] || cmd="$cmd --snapshots $snaps"
   cmd="$cmd --progress 120 --out $file"
   if [ "$PRINT" = 1 ]; then
@@ -62,6 +63,10 @@ for group in "${WHICH[@]}"; do
     run 450 1.4 1.0 2 50 1 "wakes_rho450_vc1.0_seed2"
     for vc in 0.5 2.0 4.0; do
       run 450 1.4 "$vc" 1 40 1 "wakes_rho450_vc${vc}_seed1"
+    done
+    # the same layer with the vertical gravity only (no wakes): how v_c sets Q_T there
+    for vc in 0.5 4.0; do
+      run 450 1.4 "$vc" 1 20 0 "vertical_rho450_vc${vc}_seed1" vertical
     done
   fi
 done

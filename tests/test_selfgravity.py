@@ -274,10 +274,13 @@ def test_the_checks_script_prints_valid_commands():
         check=True,
     )
     lines = res.stdout.strip().splitlines()
-    assert len(lines) == 12, lines
+    assert len(lines) == 14, lines
     parser = build_parser()
+    gravity = []
     for line in lines:
         argv = shlex.split(line)
         args = parser.parse_args(argv[argv.index("ringsim") + 1 :])
-        assert (args.lx_lambda, args.ly_lambda, args.gravity) == (10.0, 4.0, "full"), line
+        assert (args.lx_lambda, args.ly_lambda) == (10.0, 4.0), line
+        gravity.append(args.gravity)
+    assert gravity.count("full") == 12 and gravity.count("vertical") == 2
     assert sum("--snapshots 1" in ln for ln in lines) == 4
