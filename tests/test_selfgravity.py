@@ -104,7 +104,7 @@ def test_size_distribution_run_records_each_size_bin(tmp_path):
     assert counts.sum() == int(ds["n"]) and np.all(np.diff(counts) < 0)
     assert rms[-1, 0] > rms[-1, -1]  # the smallest particles have the largest dispersion
     assert ds.attrs["size_distribution"].startswith("power law q=3")
-    assert "snap_vx" not in ds  # the snapshots are reduced to the per-bin series
+    assert "snap_vx" not in ds and "snap_offset" not in ds  # reduced to the per-bin series
 
 
 def test_constant_eps_with_sizes_runs_without_inelastic_collapse():

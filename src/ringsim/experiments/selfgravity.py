@@ -337,7 +337,7 @@ def run_selfgravity(
     if sizes is not None:
         edges = log_size_bins(sizes[0], sizes[1], size_bins)
         rms_bin, count = rms_vx_per_size_bin(ds["snap_vx"].values, radius_by_id, edges)
-        ds = ds.drop_vars(["snap_x", "snap_y", "snap_vx"])
+        ds = ds.drop_vars(["snap_x", "snap_y", "snap_vx", "snap_offset"])
         ds = ds.assign_coords(size_bin=np.arange(size_bins))
         r_omega_bin = par["radius_m"] * omega
         ds["size_edges_m"] = (("size_edge",), edges, {"units": "m", "long_name": "size bin edges"})
