@@ -107,13 +107,6 @@ def wake_history_runs(cfg: dict) -> list[SelfGravityRun]:
     return [main_run(cfg, rho) for rho in cfg["selfgravity"]["wake_history"]["rho"]]
 
 
-def snapshot_every(cfg: dict, run: SelfGravityRun) -> float | None:
-    """Snapshot spacing in orbits of ``run`` (None: the run takes no snapshots)."""
-    if run in wake_history_runs(cfg):
-        return float(cfg["selfgravity"]["wake_history"]["every"])
-    return None
-
-
 def selfgravity_runs(cfg: dict) -> dict[SelfGravityRun, float]:
     """Every self-gravity run of the configuration, with its orbits after the seed."""
     sg = cfg["selfgravity"]

@@ -35,7 +35,6 @@ from ringsim.selfgravity_runs import (
     fig05_runs as fig05_run_specs,
     main_run,
     selfgravity_runs,
-    snapshot_every as sg_snapshot_every,
     wake_history_runs,
 )
 
@@ -292,7 +291,7 @@ def sg_snapshot_option(wildcards):
     key = sg_wildcard_key(wildcards)
     for run in wake_history_runs(config):
         if sg_run_key(run) == key:
-            return f"--snapshots {sg_snapshot_every(config, run):g}"
+            return f"--snapshots {float(SELFGRAVITY['wake_history']['every']):g}"
     return ""
 
 
