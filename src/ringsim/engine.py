@@ -150,9 +150,11 @@ def initial_state(cfg: RunConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # Omega_z) and its horizontal epicycle forever.  A random initial layer has its
     # centre of mass off the midplane by ~H/sqrt(N); left in, the whole layer bobs
     # coherently and inflates T (by ~4% at Omega_z/Omega = 3.6, N = 1000, tau = 1).
+    # (numpy's sums, not a BLAS dot product: the state must not depend on which BLAS
+    # kernel the machine picks, e.g. OPENBLAS_CORETYPE, or the same seed gives another run)
     weight = mass / mass.sum()
-    state[:, 2] -= weight @ state[:, 2]
-    state[:, 3:] -= weight @ state[:, 3:]
+    state[:, 2] -= np.sum(weight * state[:, 2])
+    state[:, 3:] -= np.sum(weight[:, None] * state[:, 3:], axis=0)
     state[:, 4] += shear_velocity(state[:, 0])
     return state, radius, mass
 
