@@ -6,12 +6,15 @@
 # thread), then `ringsim onset`; the wake runs take a snapshot every orbit and are analysed
 # by workflow/scripts/wake_history.py. Runs resume from their checkpoints when restarted.
 #
-#   bash scripts/selfgravity-checks.sh [--print] [onset] [wakes]
+#   bash scripts/selfgravity-checks.sh [--print] [onset] [wakes] [boxes]
 #
 #   onset   rho = 225: tau 1.0, 1.1 (seeds 1, 2), 1.2, 1.6 at v_c/v_B = 1; tau 1.2, 1.4 at
 #           v_c/v_B = 2; tau 1.4 at v_c/v_B = 5 (50 orbits; 2-3 min each on a 2026 core)
 #   wakes   rho = 450: seed 2 (50 orbits), v_c/v_B = 0.5, 2, 4 (40 orbits; 10-18 min each);
 #           v_c/v_B = 0.5 and 4 with the vertical gravity only (20 orbits, 4 min each)
+#   boxes   rho = 450 in other boxes than the paper's 10 x 4 lambda_cr (40 orbits, seed 1,
+#           snapshots): 5 x 8 (same N, azimuthally twice as long, so twice as many wake
+#           pitches allowed) and 5 x 4 (half the paper's box: the radial size alone)
 #   --print only print the commands
 #
 # Output: results/checks/ (runs, onset analyses, wake histories as CSV and PNG).
@@ -22,20 +25,21 @@ WHICH=()
 for arg in "$@"; do
   case "$arg" in
     --print) PRINT=1 ;;
-    onset | wakes) WHICH+=("$arg") ;;
+    onset | wakes | boxes) WHICH+=("$arg") ;;
     -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "unknown argument: $arg (see --help)" >&2; exit 2 ;;
   esac
 done
-[ ${#WHICH[@]} -gt 0 ] || WHICH=(onset wakes)
+[ ${#WHICH[@]} -gt 0 ] || WHICH=(onset wakes boxes)
 PY=${PYTHON:-.venv/bin/python}
 OUT=results/checks
-COMMON="--r-rho 450 --lx-lambda 10 --ly-lambda 4 --relax 5 --frames-per-orbit 100 --threads 1 --law bridges"
+COMMON="--r-rho 450 --relax 5 --frames-per-orbit 100 --threads 1 --law bridges"
 
-run() {  # run RHO TAU VC SEED ORBITS SNAPSHOTS NAME [GRAVITY]
+run() {  # run RHO TAU VC SEED ORBITS SNAPSHOTS NAME [GRAVITY [LX LY]] (box in lambda_cr)
   local rho=$1 tau=$2 vc=$3 seed=$4 orbits=$5 snaps=$6 name=$7 gravity=${8:-full}
+  local lx=${9:-10} ly=${10:-4}
   local file="$OUT/$name.nc"
-  local cmd="$PY -m ringsim selfgravity --rho $rho --tau $tau --vc-ratio $vc --seed $seed --orbits $orbits --gravity $gravity $COMMON"
+  local cmd="$PY -m ringsim selfgravity --rho $rho --tau $tau --vc-ratio $vc --seed $seed --orbits $orbits --gravity $gravity --lx-lambda $lx --ly-lambda $ly $COMMON"
   [ "$snaps" = 0 ] || cmd="$cmd --snapshots $snaps"
   cmd="$cmd --progress 120 --out $file"
   if [ "$PRINT" = 1 ]; then
@@ -58,6 +62,11 @@ for group in "${WHICH[@]}"; do
                 "1.2 2.0 1" "1.4 2.0 1" "1.4 5.0 1"; do
       set -- $spec
       run 225 "$1" "$2" "$3" 50 0 "onset_rho225_tau$1_vc$2_seed$3"
+    done
+  elif [ "$group" = boxes ]; then
+    for box in "5 8" "5 4"; do
+      set -- $box
+      run 450 1.4 1.0 1 40 1 "wakes_rho450_box$1x$2_seed1" full "$1" "$2"
     done
   else
     run 450 1.4 1.0 2 50 1 "wakes_rho450_vc1.0_seed2"

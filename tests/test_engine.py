@@ -289,3 +289,48 @@ def test_centre_of_mass_modes_are_absent_and_stay_absent():
     c[:, 1] += 1.5 * sim.state[:, 0]
     assert np.max(np.abs(c.mean(axis=0))) < 1e-10
     assert abs(sim.state[:, 2].mean()) < 1e-10
+
+
+@pytest.mark.parametrize(("n", "tau"), [(400, 1.0), (10_000, 1.5)])
+def test_prefetching_does_not_change_the_trajectory(monkeypatch, n, tau):
+    """The event loop's prefetch hints (on by default from PREFETCH_MIN_N particles) are
+    hints only: with and without them every particle ends bit for bit the same."""
+    import ringsim.engine as engine
+    from ringsim.kernels.frame import PREFETCH_MIN_N, frame_work
+
+    assert (n >= PREFETCH_MIN_N) == frame_work(n, 4).prefetch
+    cfg = RunConfig(box=BoxConfig(omegaz=3.6, tau=tau, n=n), seed=4, frames_per_orbit=100)
+    runs = {}
+    for on in (False, True):
+        monkeypatch.setattr(
+            engine, "frame_work", lambda *a, on=on, **kw: frame_work(*a, prefetch=on, **kw)
+        )
+        sim = Simulation(cfg)
+        assert sim._work.prefetch is on
+        sim.run_intervals(2 if n > 1000 else 20)
+        runs[on] = sim
+    assert runs[True].n_impacts == runs[False].n_impacts > 0
+    np.testing.assert_array_equal(runs[True].state_by_id(), runs[False].state_by_id())
+
+
+def test_prefetch_row_is_a_hint_that_reads_nothing_wrong():
+    """prefetch_row compiles for 1-D, 2-D and strided rows, in kernels without numba's
+    runtime, and leaves every value as it was."""
+    from ringsim.kernels.jit import no_refcount
+    from ringsim.kernels.prefetch import prefetch_row
+
+    @no_refcount
+    def touch(a2, a1, idx):
+        for i in idx:
+            prefetch_row(a2, i)
+            prefetch_row(a2[:, 5], i)
+            prefetch_row(a1, i)
+        return a2.sum() + a1.sum()
+
+    rng = np.random.default_rng(0)
+    a2 = rng.normal(size=(50, 6))
+    a1 = np.arange(50, dtype=np.int8)
+    before = (a2.copy(), a1.copy())
+    assert touch(a2, a1, rng.permutation(50)) == a2.sum() + a1.sum()
+    np.testing.assert_array_equal(a2, before[0])
+    np.testing.assert_array_equal(a1, before[1])

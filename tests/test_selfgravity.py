@@ -259,7 +259,8 @@ def test_self_gravity_lowers_the_long_wave_frequency():
 
 def test_the_checks_script_prints_valid_commands():
     """scripts/selfgravity-checks.sh (the README's self-gravity checks): every run it
-    would start is a valid ``ringsim selfgravity`` command, with the laptop box."""
+    would start is a valid ``ringsim selfgravity`` command, in the paper's box but for the
+    two box-shape checks."""
     import shlex
     import subprocess
     from pathlib import Path
@@ -274,13 +275,15 @@ def test_the_checks_script_prints_valid_commands():
         check=True,
     )
     lines = res.stdout.strip().splitlines()
-    assert len(lines) == 14, lines
+    assert len(lines) == 16, lines
     parser = build_parser()
     gravity = []
+    boxes = []
     for line in lines:
         argv = shlex.split(line)
         args = parser.parse_args(argv[argv.index("ringsim") + 1 :])
-        assert (args.lx_lambda, args.ly_lambda) == (10.0, 4.0), line
+        boxes.append((args.lx_lambda, args.ly_lambda))
         gravity.append(args.gravity)
-    assert gravity.count("full") == 12 and gravity.count("vertical") == 2
-    assert sum("--snapshots 1" in ln for ln in lines) == 4
+    assert boxes.count((10.0, 4.0)) == 14 and {(5.0, 8.0), (5.0, 4.0)} < set(boxes)
+    assert gravity.count("full") == 14 and gravity.count("vertical") == 2
+    assert sum("--snapshots 1" in ln for ln in lines) == 6

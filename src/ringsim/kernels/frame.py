@@ -75,6 +75,7 @@ from ringsim.kernels.neighbours import (
     search_neighbours,
 )
 from ringsim.kernels.predict import CONTACT_TOLERANCE, contact_time, no_contact_within
+from ringsim.kernels.prefetch import prefetch_row
 from ringsim.kernels.restitution import restitution_coefficient, within_contact_time
 from ringsim.kernels.sampling import sample_local
 
@@ -102,21 +103,33 @@ Queue = namedtuple("Queue", ["time", "id", "where"])
 #: what start_frame sets up: frame-start positions, allowances and their bounds, grid,
 #: first predictions and the queue
 Frame = namedtuple(
-    "Frame", ["r0", "allowance", "radius_max", "max_allowance", "grid", "events", "queue"]
+    "Frame",
+    ["r0", "allowance", "radius_max", "max_allowance", "grid", "events", "queue", "prefetch"],
 )
 #: private best events of each of T threads' ranges of the first predictions
 #: (:func:`predict_all_pairs_split`): time, partner, image, each (T, N)
 Split = namedtuple("Split", ["time", "partner", "img"])
 #: work arrays of a frame, allocated once per particle number and reused by every frame
 #: (:func:`frame_work`): frame-start positions (N, 3), allowances (N,), the per-particle
-#: predictions, the event queue, the build's work arrays and the threads' split
-FrameWork = namedtuple("FrameWork", ["r0", "allowance", "events", "queue", "build", "split"])
+#: predictions, the event queue, the build's work arrays and the threads' split; and
+#: whether the event loop prefetches (a hint to the CPU that does not change results)
+FrameWork = namedtuple(
+    "FrameWork", ["r0", "allowance", "events", "queue", "build", "split", "prefetch"]
+)
+
+#: from this many particles on, the event loop prefetches the next events' data: below it
+#: everything sits in the core's cache and the hints only cost instructions
+PREFETCH_MIN_N = 10_000
 
 
-def frame_work(n: int, capacity: int, threads: int = 1) -> FrameWork:
+def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = None) -> FrameWork:
     """Work arrays of :func:`start_frame` and :func:`advance_frame`: ``n`` particles,
     neighbour lists of ``capacity``, first predictions on ``threads`` threads (1: serial;
-    the trajectories do not depend on it)."""
+    the trajectories do not depend on it), the event loop's prefetching on or off
+    (default: on from ``PREFETCH_MIN_N`` particles; the trajectories do not depend on it
+    either)."""
+    if prefetch is None:
+        prefetch = n >= PREFETCH_MIN_N
     if threads < 1:
         raise ValueError(f"threads must be >= 1, got {threads}")
     rows = threads if threads > 1 else 0
@@ -131,6 +144,7 @@ def frame_work(n: int, capacity: int, threads: int = 1) -> FrameWork:
             np.empty((rows, n), dtype=np.int64),
             np.empty((rows, n), dtype=np.int64),
         ),
+        bool(prefetch),
     )
 
 
@@ -564,7 +578,10 @@ def start_frame(ref, radius, box, h, lists, work, diag):
             r0, radius, allowance, box.lx, box.ly, box.offset0, h, lists.nb, lists.nbimg,
             lists.nbcount, diag, work.build,
         )  # fmt: skip
-    fr = Frame(r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue)
+    fr = Frame(
+        r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue,
+        work.prefetch,
+    )  # fmt: skip
     if status != STATUS_OK:
         return status, fr
     if work.split.time.shape[0] > 1:
@@ -683,12 +700,26 @@ def _run_events(ref, radius, mass, box, h, law_id, law_params, last_impact, list
     predictions = 0
     stale = 0
     status = STATUS_OK
+    n_slots = queue.id.shape[0]
     while True:
         i = queue.id[0]
         s = queue.time[0]
         if not s < h:
             break
         j = ev.partner[i]
+        if fr.prefetch:
+            # the next event is most likely one of the root's four children's: ask for
+            # what it will read first, so that its cache misses overlap with this event
+            for slot in range(1, min(5, n_slots)):
+                q = queue.id[slot]
+                prefetch_row(ref, q)
+                prefetch_row(ref[:, 5], q)  # a 48-byte row may straddle two lines
+                prefetch_row(ev.partner, q)
+                prefetch_row(ev.pcount, q)
+                prefetch_row(lists.nb, q)
+                prefetch_row(lists.nbimg, q)
+                prefetch_row(lists.nbcount, q)
+                prefetch_row(last_impact, q)
         clk = clock_at(s, box.omegaz)
         collided = False
         if ev.count[j] != ev.pcount[i]:
