@@ -171,6 +171,7 @@ def test_exact_restart_is_bit_identical(tmp_path, kw):
     assert np.array_equal(np.array(full.coll), np.array(resumed.coll))
     assert np.array_equal(full.diag, resumed.diag)
     assert np.array_equal(full.last_impact, resumed.last_impact)
+    assert np.array_equal(full.energy, resumed.energy) and len(full.energy) == 30
 
 
 def test_contact_time_model_makes_repeated_impacts_elastic():
@@ -334,3 +335,45 @@ def test_prefetch_row_is_a_hint_that_reads_nothing_wrong():
     assert touch(a2, a1, rng.permutation(50)) == a2.sum() + a1.sum()
     np.testing.assert_array_equal(a2, before[0])
     np.testing.assert_array_equal(a1, before[1])
+
+
+@pytest.mark.parametrize(("tau", "omegaz"), [(0.5, 3.6), (1.0, 3.6), (1.5, 1.0)])
+def test_random_energy_budget_closes(tau, omegaz):
+    """E(b) - E(a-1) = shear work (local + nonlocal) + kick work - dissipation
+    (ringsim.energy) in a layer settling from its hot start, where every term is large:
+    only the sampled local term is not exact, so the residual is tiny; dropping any
+    one term would leave at least 5 % of the dissipation open."""
+    from ringsim.energy import energy_budget
+
+    cfg = RunConfig(box=BoxConfig(omegaz=omegaz, tau=tau, n=400), seed=3, frames_per_orbit=100)
+    sim = Simulation(cfg)
+    sim.run_intervals(40)
+    b = energy_budget(sim, 1)
+    assert b["kick_work"] == 0.0 and b["intervals"] == 39
+    assert abs(b["relative_residual"]) < 5e-3, b
+    for term in ("energy_change", "shear_work_local", "shear_work_nonlocal"):
+        assert abs(b[term]) > 0.05 * b["dissipation"], (term, b)
+    with pytest.raises(ValueError, match="intervals"):
+        energy_budget(sim, 0)
+
+
+def test_kick_work_enters_the_energy_budget_exactly():
+    """An external force (kicks at frame boundaries) changes the random energy by exactly
+    the recorded kick work: a restoring radial and vertical pull with a heating term
+    closes the budget as well as the force-free run does."""
+    from ringsim.energy import energy_budget
+
+    rng = np.random.default_rng(7)
+
+    def acceleration(t, state):
+        push = 8.0 * rng.normal(size=(state.shape[0], 3))  # random heating
+        return push - 0.05 * state[:, :3] * np.array([1.0, 0.0, 1.0])
+
+    cfg = RunConfig(box=BoxConfig(omegaz=3.6, tau=1.0, n=400), seed=5, frames_per_orbit=100)
+    sim = Simulation(cfg, acceleration=acceleration)
+    sim.run_intervals(30)
+    b = energy_budget(sim, 2)
+    assert b["kick_work"] > 0.05 * b["dissipation"], b
+    assert abs(b["relative_residual"]) < 5e-3, b
+    # the kick work is what closes it
+    assert abs((b["residual"] + b["kick_work"]) / b["dissipation"]) > 0.05

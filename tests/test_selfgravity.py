@@ -149,6 +149,20 @@ def test_cli_size_and_cut_options_are_checked(tmp_path, capsys):
     assert not out.exists()
 
 
+def test_energy_budget_of_a_self_gravitating_run_closes(tiny_runs):
+    """The run's energy diagnostic: after the seed, the change of the random energy is
+    the shear's work plus the gravity kicks' work minus the dissipation (ringsim.energy),
+    to a small fraction of the dissipation; the gravity does work on the random motions."""
+    full, _ = tiny_runs
+    dissipated = float(full["energy_dissipated"])
+    assert dissipated > 0 and full["energy_dissipated"].attrs["units"] == "m2 s-2"
+    assert abs(float(full["energy_budget_residual"])) < 5e-3
+    assert float(full["energy_gravity"]) > 0.02 * dissipated  # the layer contracts, heats
+    terms = ["energy_shear_local", "energy_shear_nonlocal", "energy_gravity"]
+    balance = sum(float(full[t]) for t in terms) - dissipated - float(full["energy_change"])
+    assert balance == pytest.approx(-float(full["energy_budget_residual"]) * dissipated)
+
+
 def test_vertical_variant_differs_from_full(tiny_runs):
     full, _ = tiny_runs
     vertical, _ = run_selfgravity(**TINY, orbits=2.0, variant="vertical")
@@ -173,7 +187,7 @@ def test_interrupted_run_resumes_bit_identically(tmp_path, monkeypatch):
     monkeypatch.undo()
     resumed, runner = run_selfgravity(**TINY, orbits=0.5, checkpoint=str(ckpt))
     assert runner.resumed
-    for name in ("vx_zone", "H_zone", "amp_k", "c_r", "x_final", "vx_final"):
+    for name in ("vx_zone", "H_zone", "amp_k", "c_r", "x_final", "vx_final", "energy_gravity"):
         np.testing.assert_array_equal(resumed[name].values, reference[name].values, err_msg=name)
 
 

@@ -49,7 +49,7 @@ from ringsim.kernels.layout import (
 )
 from ringsim.kernels.neighbours import STATUS_FRAME_TOO_LONG, STATUS_OK
 from ringsim.kernels.restitution import law_parameters
-from ringsim.kernels.sampling import sample_local
+from ringsim.kernels.sampling import kick_work, random_energy, sample_local
 
 Acceleration = Callable[[float, np.ndarray], np.ndarray]
 
@@ -246,6 +246,11 @@ class Simulation:
         self.coll: list[np.ndarray] = []  # per finished interval, (n_zones, N_COLL)
         self.samples: list[int] = []  # frame-end samples per finished interval
         self.interval_wall: list[float] = []  # wall seconds spent on each interval
+        # the energy budget (ringsim.energy): random energy at each interval end, and the
+        # work of the external kicks on the random motions, in all and at each interval end
+        self.energy: list[float] = []
+        self.kick_work = 0.0
+        self.kick_work_at: list[float] = []
         self._loc = np.zeros((cfg.n_zones, N_LOC))
         self._coll = np.zeros((cfg.n_zones, N_COLL))
         self._samples = 0
@@ -308,7 +313,9 @@ class Simulation:
     def _kick(self, dt: float) -> None:
         if self.acceleration is not None:
             acc = self.acceleration(self.time, self.state)
-            self.state[:, 3:] += dt * acc
+            dv = dt * acc
+            self.kick_work += kick_work(self.state, np.ascontiguousarray(dv), self.mass)
+            self.state[:, 3:] += dv
 
     def _drift(self, h: float, depth: int = 0) -> None:
         """Event-driven drift over ``h``, split into halves where particles are too fast.
@@ -382,6 +389,8 @@ class Simulation:
             self.loc.append(self._loc)
             self.coll.append(self._coll)
             self.samples.append(self._samples)
+            self.energy.append(random_energy(self.state, self.mass, self.cfg.box.omegaz))
+            self.kick_work_at.append(self.kick_work)
             self._loc = np.zeros_like(self._loc)
             self._coll = np.zeros_like(self._coll)
             self._samples = 0
@@ -487,6 +496,9 @@ class Simulation:
             "interval_wall": np.array(self.interval_wall),
             "ids": self.ids,
             "last_impact": self.last_impact,
+            "energy": np.array(self.energy, dtype=np.float64),
+            "kick_work": np.array(self.kick_work),
+            "kick_work_at": np.array(self.kick_work_at, dtype=np.float64),
         }
 
     @classmethod
@@ -529,6 +541,11 @@ class Simulation:
         # snapshots written before the contact-time model: no impact is recent
         last = snap["last_impact"] if "last_impact" in snap else np.full(n, -np.inf)
         sim.last_impact = np.array(last, dtype=np.float64)
+        # snapshots written before the energy budget: its earlier entries are unknown
+        missing = np.full(len(sim.loc), np.nan)
+        sim.energy = [float(e) for e in snap.get("energy", missing)]
+        sim.kick_work = float(snap.get("kick_work", np.nan))
+        sim.kick_work_at = [float(k) for k in snap.get("kick_work_at", missing)]
         return sim
 
 

@@ -192,4 +192,12 @@ def _main(args: argparse.Namespace) -> int:
         f"rms v_x {rms[0] * 1e3:.3g} -> {rms[-1] * 1e3:.3g} mm/s, dominant k = "
         f"{int(np.argmax(ds['amp_k'].values[-1])) + 1}"
     )
+    dissipated = float(ds["energy_dissipated"])
+    if np.isfinite(dissipated) and dissipated > 0:
+        shear = float(ds["energy_shear_local"]) + float(ds["energy_shear_nonlocal"])
+        summary += (
+            f", energy after the seed: gravity {float(ds['energy_gravity']) / dissipated:.2f}"
+            f" and shear {shear / dissipated:.2f} of the dissipation, residual "
+            f"{float(ds['energy_budget_residual']):.1e}"
+        )
     return publish_and_report(runner, ds, args.out, summary)

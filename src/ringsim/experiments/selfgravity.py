@@ -179,6 +179,41 @@ def gravity_callback(solver: SelfGravity, radius_m: float, rho: float, omega: fl
     return factory
 
 
+#: the energy budget's terms in the dataset: name, :func:`ringsim.energy.energy_budget` key,
+#: long name
+_BUDGET_VARIABLES = (
+    ("energy_change", "energy_change", "change of the random energy E"),
+    ("energy_shear_local", "shear_work_local", "shear work on the local stress (sampled)"),
+    ("energy_shear_nonlocal", "shear_work_nonlocal", "shear work on the collisional stress"),
+    ("energy_gravity", "kick_work", "work of the gravity kicks on the random motions"),
+    ("energy_dissipated", "dissipation", "energy dissipated in impacts"),
+)
+
+
+def _energy_budget_variables(sim, ds, r_omega: float, identical: bool) -> dict:
+    """The random-energy budget (:mod:`ringsim.energy`) from the interval after the seed's
+    to the end, per particle [m^2 s^-2], and its residual as a fraction of the dissipation:
+    the energy diagnostic of a run (NaN for a size distribution, whose local stress is
+    sampled unweighted, or a run without two intervals after the seed)."""
+    from ringsim.energy import energy_budget
+
+    first = int(np.sum(ds["t"].values < 0)) + 1  # the seed changed v at interval n_relax's start
+    ok = identical and first < len(sim.loc)
+    budget = energy_budget(sim, first) if ok else {}
+    unit = r_omega * r_omega
+    out = {}
+    for name, key, long_name in _BUDGET_VARIABLES:
+        value = budget.get(key, math.nan) * unit
+        out[name] = ((), value, "m2 s-2", f"{long_name}, per particle, after the seed")
+    out["energy_budget_residual"] = (
+        (),
+        budget.get("relative_residual", math.nan),
+        "1",
+        "(change - shear works - gravity work + dissipation) / dissipation after the seed",
+    )
+    return out
+
+
 def radial_dispersion(loc: np.ndarray) -> np.ndarray:
     """c_r per interval [r Omega]: zone-local <c_x^2> - <c_x>^2, count-weighted over zones.
 
@@ -404,6 +439,7 @@ def run_selfgravity(
             "max over the gravity evaluations of |sum m a| / sum m |a| (since the last resume)",
         ),
     }
+    variables.update(_energy_budget_variables(sim, ds, r_omega, identical=sizes is None))
     for name, (dims, value, units, long_name) in variables.items():
         ds[name] = (dims, value, {"units": units, "long_name": long_name})
     config = {

@@ -60,3 +60,55 @@ def sample_local(state, radius, mass, lx, loc):
         row[LOC_MASS] += mass[i] / mean_mass
         row[LOC_ZCZ] += state[i, 2] * cz
         row[LOC_Z2CX] += state[i, 2] * state[i, 2] * cx
+
+
+@no_refcount
+def random_energy(state, mass, omegaz):
+    """Energy of the random motions, sum_i (m_i / <m>) (|c_i|^2 + Omega_z^2 z_i^2) / 2.
+
+    c = v - (0, -1.5 Omega x, 0) is the velocity relative to the shear flow. Between
+    impacts and kicks Hill's equations give d/dt of it exactly as 1.5 Omega
+    sum (m_i / <m>) c_x c_y (the work of the shear on the local stress), so it is the
+    quantity whose budget a run can close (:mod:`ringsim.energy`).
+
+    Parameters
+    ----------
+    state : ndarray, shape (N, 6)
+        Synchronised states [r, r Omega].
+    mass : ndarray, shape (N,)
+    omegaz : float
+        Omega_z / Omega.
+
+    Returns
+    -------
+    float
+        [r^2 Omega^2 per mean particle mass, summed over particles]
+    """
+    mean_mass = mass.mean()
+    total = 0.0
+    for i in range(state.shape[0]):
+        cx = state[i, 3]
+        cy = state[i, 4] - shear_velocity(state[i, 0])
+        cz = state[i, 5]
+        z = state[i, 2]
+        total += (
+            (mass[i] / mean_mass) * 0.5 * (cx * cx + cy * cy + cz * cz + omegaz * omegaz * z * z)
+        )
+    return total
+
+
+@no_refcount
+def kick_work(state, dv, mass):
+    """Change of :func:`random_energy` by the velocity kick ``dv`` (N, 3), exactly:
+    sum_i (m_i / <m>) (c_i . dv_i + |dv_i|^2 / 2) [r^2 Omega^2 per mean particle mass]."""
+    mean_mass = mass.mean()
+    total = 0.0
+    for i in range(state.shape[0]):
+        cx = state[i, 3]
+        cy = state[i, 4] - shear_velocity(state[i, 0])
+        cz = state[i, 5]
+        du, dvy, dw = dv[i, 0], dv[i, 1], dv[i, 2]
+        total += (mass[i] / mean_mass) * (
+            cx * du + cy * dvy + cz * dw + 0.5 * (du * du + dvy * dvy + dw * dw)
+        )
+    return total
