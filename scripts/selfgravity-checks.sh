@@ -6,7 +6,7 @@
 # thread), then `ringsim onset`; the wake runs take a snapshot every orbit and are analysed
 # by workflow/scripts/wake_history.py. Runs resume from their checkpoints when restarted.
 #
-#   bash scripts/selfgravity-checks.sh [--print] [onset] [wakes] [boxes]
+#   bash scripts/selfgravity-checks.sh [--print] [onset] [wakes] [boxes] [energy]
 #
 #   onset   rho = 225: tau 1.0, 1.1 (seeds 1, 2), 1.2, 1.6 at v_c/v_B = 1; tau 1.2, 1.4 at
 #           v_c/v_B = 2; tau 1.4 at v_c/v_B = 5 (50 orbits; 2-3 min each on a 2026 core)
@@ -15,6 +15,8 @@
 #   boxes   rho = 450 in other boxes than the paper's 10 x 4 lambda_cr (40 orbits, seed 1,
 #           snapshots): 5 x 8 (same N, azimuthally twice as long, so twice as many wake
 #           pitches allowed) and 5 x 4 (half the paper's box: the radial size alone)
+#   energy  the energy budget's shares (gravity, shear) at rho = 225 and 450 with full gravity
+#           and at 450 with the vertical gravity only (15 orbits, seed 1; 2-6 min each)
 #   --print only print the commands
 #
 # Output: results/checks/ (runs, onset analyses, wake histories as CSV and PNG).
@@ -25,12 +27,12 @@ WHICH=()
 for arg in "$@"; do
   case "$arg" in
     --print) PRINT=1 ;;
-    onset | wakes | boxes) WHICH+=("$arg") ;;
+    onset | wakes | boxes | energy) WHICH+=("$arg") ;;
     -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "unknown argument: $arg (see --help)" >&2; exit 2 ;;
   esac
 done
-[ ${#WHICH[@]} -gt 0 ] || WHICH=(onset wakes boxes)
+[ ${#WHICH[@]} -gt 0 ] || WHICH=(onset wakes boxes energy)
 PY=${PYTHON:-.venv/bin/python}
 OUT=results/checks
 COMMON="--r-rho 450 --relax 5 --frames-per-orbit 100 --threads 1 --law bridges"
@@ -62,6 +64,11 @@ for group in "${WHICH[@]}"; do
                 "1.2 2.0 1" "1.4 2.0 1" "1.4 5.0 1"; do
       set -- $spec
       run 225 "$1" "$2" "$3" 50 0 "onset_rho225_tau$1_vc$2_seed$3"
+    done
+  elif [ "$group" = energy ]; then
+    for spec in "225 full" "450 full" "450 vertical"; do
+      set -- $spec
+      run "$1" 1.4 1.0 1 15 0 "energy_rho$1_$2_seed1" "$2"
     done
   elif [ "$group" = boxes ]; then
     for box in "5 8" "5 4"; do

@@ -289,7 +289,7 @@ def test_the_checks_script_prints_valid_commands():
         check=True,
     )
     lines = res.stdout.strip().splitlines()
-    assert len(lines) == 16, lines
+    assert len(lines) == 19, lines
     parser = build_parser()
     gravity = []
     boxes = []
@@ -298,6 +298,6 @@ def test_the_checks_script_prints_valid_commands():
         args = parser.parse_args(argv[argv.index("ringsim") + 1 :])
         boxes.append((args.lx_lambda, args.ly_lambda))
         gravity.append(args.gravity)
-    assert boxes.count((10.0, 4.0)) == 14 and {(5.0, 8.0), (5.0, 4.0)} < set(boxes)
-    assert gravity.count("full") == 14 and gravity.count("vertical") == 2
+    assert boxes.count((10.0, 4.0)) == 17 and {(5.0, 8.0), (5.0, 4.0)} < set(boxes)
+    assert gravity.count("full") == 16 and gravity.count("vertical") == 3
     assert sum("--snapshots 1" in ln for ln in lines) == 6
