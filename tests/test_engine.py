@@ -377,3 +377,28 @@ def test_kick_work_enters_the_energy_budget_exactly():
     assert abs(b["relative_residual"]) < 5e-3, b
     # the kick work is what closes it
     assert abs((b["residual"] + b["kick_work"]) / b["dissipation"]) > 0.05
+
+
+def test_energy_budget_after_resuming_an_older_checkpoint():
+    """A checkpoint written before the energy budget existed resumes (exactly), with the
+    budget unknown (NaN) over intervals before the resume and exact after it."""
+    from ringsim.energy import energy_budget
+
+    rng = np.random.default_rng(2)
+    cfg = make(tau=1.0, n=200)
+
+    def acceleration(t, state):
+        return 4.0 * rng.normal(size=(state.shape[0], 3))
+
+    sim = Simulation(cfg, acceleration=acceleration)
+    sim.run_intervals(6)
+    snap = {
+        k: v for k, v in sim.snapshot().items() if k not in ("energy", "kick_work", "kick_work_at")
+    }
+    resumed = Simulation.from_snapshot(cfg, snap, acceleration=acceleration)
+    resumed.run_intervals(20)
+    assert np.all(np.isnan(resumed.energy[:6])) and np.all(np.isfinite(resumed.energy[6:]))
+    assert math.isnan(energy_budget(resumed, 3)["relative_residual"])
+    after = energy_budget(resumed, 7)
+    assert after["kick_work"] > 0.05 * after["dissipation"]
+    assert abs(after["relative_residual"]) < 5e-3, after

@@ -541,10 +541,11 @@ class Simulation:
         # snapshots written before the contact-time model: no impact is recent
         last = snap["last_impact"] if "last_impact" in snap else np.full(n, -np.inf)
         sim.last_impact = np.array(last, dtype=np.float64)
-        # snapshots written before the energy budget: its earlier entries are unknown
+        # snapshots written before the energy budget: its earlier entries are unknown, and
+        # the kick work counts from here (budgets over later intervals are still exact)
         missing = np.full(len(sim.loc), np.nan)
         sim.energy = [float(e) for e in snap.get("energy", missing)]
-        sim.kick_work = float(snap.get("kick_work", np.nan))
+        sim.kick_work = float(snap.get("kick_work", 0.0))
         sim.kick_work_at = [float(k) for k in snap.get("kick_work_at", missing)]
         return sim
 
