@@ -313,8 +313,9 @@ class Simulation:
     def _kick(self, dt: float) -> None:
         if self.acceleration is not None:
             acc = self.acceleration(self.time, self.state)
-            dv = dt * acc
-            self.kick_work += kick_work(self.state, np.ascontiguousarray(dv), self.mass)
+            dv = dt * np.asarray(acc, dtype=np.float64)
+            per_particle = np.ascontiguousarray(np.broadcast_to(dv, (self.state.shape[0], 3)))
+            self.kick_work += kick_work(self.state, per_particle, self.mass)
             self.state[:, 3:] += dv
 
     def _drift(self, h: float, depth: int = 0) -> None:

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 from ringsim.kernels.boundary import shear_velocity
 from ringsim.kernels.jit import no_refcount
 from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's old home)
@@ -62,6 +64,12 @@ def sample_local(state, radius, mass, lx, loc):
         row[LOC_Z2CX] += state[i, 2] * state[i, 2] * cx
 
 
+@njit(cache=True, inline="always")
+def random_velocity(state, i):
+    """Particle i's velocity relative to the shear flow, c = v - (0, -1.5 Omega x, 0)."""
+    return state[i, 3], state[i, 4] - shear_velocity(state[i, 0]), state[i, 5]
+
+
 @no_refcount
 def random_energy(state, mass, omegaz):
     """Energy of the random motions, sum_i (m_i / <m>) (|c_i|^2 + Omega_z^2 z_i^2) / 2.
@@ -87,9 +95,7 @@ def random_energy(state, mass, omegaz):
     mean_mass = mass.mean()
     total = 0.0
     for i in range(state.shape[0]):
-        cx = state[i, 3]
-        cy = state[i, 4] - shear_velocity(state[i, 0])
-        cz = state[i, 5]
+        cx, cy, cz = random_velocity(state, i)
         z = state[i, 2]
         total += (
             (mass[i] / mean_mass) * 0.5 * (cx * cx + cy * cy + cz * cz + omegaz * omegaz * z * z)
@@ -104,9 +110,7 @@ def kick_work(state, dv, mass):
     mean_mass = mass.mean()
     total = 0.0
     for i in range(state.shape[0]):
-        cx = state[i, 3]
-        cy = state[i, 4] - shear_velocity(state[i, 0])
-        cz = state[i, 5]
+        cx, cy, cz = random_velocity(state, i)
         du, dvy, dw = dv[i, 0], dv[i, 1], dv[i, 2]
         total += (mass[i] / mean_mass) * (
             cx * du + cy * dvy + cz * dw + 0.5 * (du * du + dvy * dvy + dw * dw)
