@@ -46,6 +46,14 @@ PAPER_PITCH_DEG = 20.0
 #: the CSV's value columns: wake_history's, with the wavelength also in lambda_cr
 VALUES = [HISTORY_KEYS[0], "mode_lambda_over_lambda_cr", *HISTORY_KEYS[1:]]
 COLUMNS = ["rho", "kind", "t_orbit", *VALUES]
+#: the degree sign in the figure's labels (mathtext)
+DEG = r"$^\circ$"
+
+
+def _mean_label(stats, digits: int, unit: str) -> str:
+    """'mean M +- E<unit> (sd S)' of (mean, stderr, sd), with ``digits`` decimals."""
+    mean, err, sd = stats
+    return rf"mean {mean:.{digits}f} $\pm$ {err:.{digits}f}{unit} (sd {sd:.{digits}f})"
 
 
 def histories(runs: list[xr.Dataset]) -> list[dict]:
@@ -103,33 +111,17 @@ def figure(items: list[dict]):
         t = h["t_orbit"]
         tag = rf"$\rho$ = {it['rho']:g}" if len(items) > 1 else ""
         ax_p.plot(
-            t,
-            h["acf_pitch_deg"],
-            "-",
-            color=f"C{2 * i}",
-            lw=1.2,
-            label=f"{tag} autocorrelation ridge: mean {m['acf_pitch_deg'][0]:.1f} "
-            rf"$\pm$ {m['acf_pitch_deg'][1]:.1f}$^\circ$ (sd {m['acf_pitch_deg'][2]:.1f})",
-        )
+            t, h["acf_pitch_deg"], "-", color=f"C{2 * i}", lw=1.2,
+            label=f"{tag} autocorrelation ridge: " + _mean_label(m["acf_pitch_deg"], 1, DEG),
+        )  # fmt: skip
         ax_p.plot(
-            t,
-            h["mode_pitch_deg"],
-            "o",
-            ms=3,
-            color=f"C{2 * i + 1}",
-            label=f"{tag} strongest mode: mean {m['mode_pitch_deg'][0]:.1f} "
-            rf"$\pm$ {m['mode_pitch_deg'][1]:.1f}$^\circ$ (sd {m['mode_pitch_deg'][2]:.1f})",
-        )
+            t, h["mode_pitch_deg"], "o", ms=3, color=f"C{2 * i + 1}",
+            label=f"{tag} strongest mode: " + _mean_label(m["mode_pitch_deg"], 1, DEG),
+        )  # fmt: skip
         ax_l.plot(
-            t,
-            h["mode_lambda_over_lambda_cr"],
-            "o",
-            ms=3,
-            color=f"C{2 * i + 1}",
-            label=f"{tag} strongest mode: mean {m['mode_lambda_over_lambda_cr'][0]:.2f} "
-            rf"$\pm$ {m['mode_lambda_over_lambda_cr'][1]:.2f} (sd "
-            f"{m['mode_lambda_over_lambda_cr'][2]:.2f})",
-        )
+            t, h["mode_lambda_over_lambda_cr"], "o", ms=3, color=f"C{2 * i + 1}",
+            label=f"{tag} strongest mode: " + _mean_label(m["mode_lambda_over_lambda_cr"], 2, ""),
+        )  # fmt: skip
         for ax in axes:
             ax.axvspan(float(t.min()) if t.size else 0.0, it["start"], color="0.92", lw=0)
     ax_p.axhline(PAPER_PITCH_DEG, color="k", ls="--", lw=0.8, label=r"paper: about 20$^\circ$")
