@@ -85,7 +85,7 @@ def energy_budget(sim, first: int, last: int | None = None) -> dict[str, float]:
         - terms["dissipation"]
     )
     n_part = sim.state.shape[0]
-    out = {key: float(value) / n_part for key, value in terms.items()}
+    out = {key: float(terms[key]) / n_part for key in BUDGET_TERMS}
     out["relative_residual"] = (
         terms["residual"] / terms["dissipation"] if terms["dissipation"] > 0 else math.nan
     )

@@ -49,7 +49,7 @@ from ringsim.kernels.layout import (
 )
 from ringsim.kernels.neighbours import STATUS_FRAME_TOO_LONG, STATUS_OK
 from ringsim.kernels.restitution import law_parameters
-from ringsim.kernels.sampling import kick_work, random_energy, sample_local
+from ringsim.kernels.sampling import kick_energy_change, random_energy, sample_local
 
 Acceleration = Callable[[float, np.ndarray], np.ndarray]
 
@@ -315,7 +315,7 @@ class Simulation:
             acc = self.acceleration(self.time, self.state)
             dv = dt * np.asarray(acc, dtype=np.float64)
             per_particle = np.ascontiguousarray(np.broadcast_to(dv, (self.state.shape[0], 3)))
-            self.kick_work += kick_work(self.state, per_particle, self.mass)
+            self.kick_work += kick_energy_change(self.state, per_particle, self.mass)
             self.state[:, 3:] += dv
 
     def _drift(self, h: float, depth: int = 0) -> None:

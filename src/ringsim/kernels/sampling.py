@@ -104,7 +104,7 @@ def random_energy(state, mass, omegaz):
 
 
 @no_refcount
-def kick_work(state, dv, mass):
+def kick_energy_change(state, dv, mass):
     """Change of :func:`random_energy` by the velocity kick ``dv`` (N, 3), exactly:
     sum_i (m_i / <m>) (c_i . dv_i + |dv_i|^2 / 2) [r^2 Omega^2 per mean particle mass]."""
     mean_mass = mass.mean()
