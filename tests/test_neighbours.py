@@ -21,8 +21,13 @@ from ringsim.kernels.neighbours import (
 )
 
 
-def brute_force_pairs(r0, radius, allowance, lx, ly, offset, h):
-    """All (i, j, n), i != j or n != 0, with d0 (1 - 1.5 h) <= sigma + l_i + l_j."""
+def brute_force_pairs(r0, radius, allowance, lx, ly, offset, h, criterion="sheared"):
+    """All (i, j, n), i != j or n != 0, that the shear can bring within sigma + l_i + l_j.
+
+    ``criterion="sheared"`` (the lists'): the separation of the two shear-flow points,
+    (dx, dy - 1.5 dx s, dz), comes within sigma + l_i + l_j at some 0 <= s <= h;
+    ``"shrink"``: the looser d0 (1 - 1.5 h) <= sigma + l_i + l_j (a superset).
+    """
     out = set()
     shrink = pair_shrink(h)
     for n in (-1, 0, 1):
@@ -31,9 +36,16 @@ def brute_force_pairs(r0, radius, allowance, lx, ly, offset, h):
         img[:, 1] -= n * offset
         d = img[None, :, :] - r0[:, None, :]
         d[..., 1] -= ly * np.floor(d[..., 1] / ly + 0.5)
-        dist = np.sqrt((d**2).sum(axis=-1))
         lim = radius[:, None] + radius[None, :] + allowance[:, None] + allowance[None, :]
-        ii, jj = np.nonzero(dist * shrink <= lim)
+        if criterion == "shrink":
+            ok = np.sqrt((d**2).sum(axis=-1)) * shrink <= lim
+        else:
+            # dy at the frame's two ends; it passes zero in between if their signs differ
+            y0 = d[..., 1]
+            y1 = y0 - 1.5 * d[..., 0] * h
+            ymin2 = np.where(y0 * y1 <= 0.0, 0.0, np.minimum(y0**2, y1**2))
+            ok = d[..., 0] ** 2 + ymin2 + d[..., 2] ** 2 <= lim**2
+        ii, jj = np.nonzero(ok)
         out.update((int(i), int(j), n) for i, j in zip(ii, jj, strict=True) if i != j or n != 0)
     return out
 
@@ -117,6 +129,8 @@ def test_lists_hold_every_pair_that_can_touch_and_each_once(tau, n, seed, interv
     needed = brute_force_pairs(state[:, :3], sim.radius, allowance, lx, ly, off, h)
     assert needed <= listed  # complete under the allowance criterion
     assert listed <= needed  # and nothing else
+    loose = brute_force_pairs(state[:, :3], sim.radius, allowance, lx, ly, off, h, "shrink")
+    assert needed <= loose and len(needed) < len(loose)  # the shear criterion is tighter
     touching = touching_in_free_flight(state, lx, ly, off, h, 3.6)
     assert touching <= listed  # every pair touching within the frame is listed
     if intervals:

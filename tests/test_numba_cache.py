@@ -99,3 +99,38 @@ def test_data_is_written_before_the_index_names_it(tmp_path, monkeypatch):
     stale._source_stamp = ("newer source", 2)
     stale.save(("signature 0",), "new code")
     assert stale.load(("signature 0",)) == "new code"
+
+
+def test_a_kernels_cache_entry_goes_stale_when_any_ringsim_kernel_changes(tmp_path):
+    """A kernel's stored code embeds its callees from other modules, so its cache stamp
+    must cover their sources too: editing neighbours.py alone must change the stamp
+    under which frame.py's event loop is cached."""
+    import shutil
+
+    from ringsim.kernels import frame
+
+    locator = caching.InTreeCacheLocator.from_function(frame.advance_frame.py_func, frame.__file__)
+    own, kernels = locator.get_source_stamp()
+    assert own == _numba_cache.NUMBA_STAMP(locator)
+    assert kernels == _numba_cache.kernel_sources_digest(_numba_cache.PACKAGE_DIR)
+
+    copy = tmp_path / "ringsim"
+    shutil.copytree(_numba_cache.PACKAGE_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    before = _numba_cache.kernel_sources_digest(copy)
+    assert before == kernels
+    neighbours = copy / "kernels" / "neighbours.py"
+    neighbours.write_text(neighbours.read_text() + "\n# an edit\n")
+    assert _numba_cache.kernel_sources_digest(copy) != before
+    # modules without kernels do not count
+    changed = _numba_cache.kernel_sources_digest(copy)
+    (copy / "cli_notes.py").write_text("# no kernels here\n")
+    assert _numba_cache.kernel_sources_digest(copy) == changed
+
+
+def test_kernels_of_other_packages_keep_numbas_stamp(tmp_path):
+    source = tmp_path / "elsewhere.py"
+    source.write_text("def f(x):\n    return x\n")
+    namespace: dict = {}
+    exec(compile(source.read_text(), str(source), "exec"), namespace)
+    locator = caching.InTreeCacheLocator.from_function(namespace["f"], str(source))
+    assert locator.get_source_stamp() == _numba_cache.NUMBA_STAMP(locator)

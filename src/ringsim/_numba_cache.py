@@ -18,14 +18,27 @@ picks the data file, writes the data and only then the index that points to it. 
 are serialised and a reader sees an index entry only when its data is complete; loading
 is unchanged (and lock-free). Installed when :mod:`ringsim.kernels` or
 :mod:`ringsim.gravity` is imported, i.e. before any kernel is compiled.
+
+A second fault is that numba keys a cached kernel on its own source file only, while
+the machine code it stores embeds every kernel it calls, from whatever module: after an
+edit of ``kernels/neighbours.py`` alone, ``kernels/frame.py``'s cached event loop would
+go on running the old neighbour build, silently (seen here: a tighter list criterion
+that "changed nothing" until the caches were deleted). :func:`install` therefore also
+extends the source stamp of every ringsim kernel with a digest of all of ringsim's kernel
+sources (:func:`kernel_sources_digest`, every module that uses numba's ``njit``): any
+change to any of them makes every ringsim cache entry stale, and each kernel is
+compiled afresh once. Kernels of other packages keep numba's stamp.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
+import hashlib
 import itertools
 import os
 import warnings
+from pathlib import Path
 
 from numba.core import caching
 
@@ -80,9 +93,52 @@ def _locked_save(self, key, data) -> None:
 
 _locked_save._ringsim_locked = True
 
+#: the ringsim package directory: kernels defined below it get the extended stamp
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def kernel_sources_digest(package_dir: Path = PACKAGE_DIR) -> bytes:
+    """SHA-256 over every module below ``package_dir`` that defines numba kernels.
+
+    A module counts if its text contains ``njit``; the digest covers each such module's
+    path (relative to ``package_dir``) and bytes, in sorted order.
+    """
+    digest = hashlib.sha256()
+    for path in sorted(Path(package_dir).rglob("*.py")):
+        text = path.read_bytes()
+        if b"njit" in text:
+            digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0")
+            digest.update(hashlib.sha256(text).digest())
+    return digest.digest()
+
+
+@functools.lru_cache(maxsize=1)
+def _package_digest() -> bytes:
+    return kernel_sources_digest(PACKAGE_DIR)
+
+
+#: numba's locator of kernels defined in a source file, and its own source stamp (the
+#: file's hash); None in a numba without them
+_LOCATOR = getattr(caching, "_SourceFileBackedLocatorMixin", None)
+NUMBA_STAMP = getattr(_LOCATOR, "get_source_stamp", None)
+
+
+def _stamp_with_kernel_sources(self):
+    """numba's stamp of the kernel's file, with the digest of all of ringsim's kernels."""
+    stamp = NUMBA_STAMP(self)
+    try:
+        inside = Path(self._py_file).resolve().is_relative_to(PACKAGE_DIR)
+    except (OSError, TypeError):
+        inside = False
+    return (stamp, _package_digest()) if inside else stamp
+
+
+_stamp_with_kernel_sources._ringsim_stamp = True
+
 
 def install() -> bool:
-    """Put the locked save in place (once); False if this numba lacks the expected parts."""
+    """Put the locked save and the extended source stamp in place (once); False if this
+    numba lacks the expected parts."""
     cls = caching.IndexDataCacheFile
     if getattr(cls.save, "_ringsim_locked", False):
         return True
@@ -96,4 +152,6 @@ def install() -> bool:
         )
         return False
     cls.save = _locked_save
+    if NUMBA_STAMP is not None and not getattr(_LOCATOR.get_source_stamp, "_ringsim_stamp", False):
+        _LOCATOR.get_source_stamp = _stamp_with_kernel_sources
     return True

@@ -42,6 +42,27 @@ def pair_shrink(h):
 
 
 @njit(cache=True, inline="always")
+def sheared_closest_sq(dx, dy, dz, h):
+    """Smallest squared length, over 0 <= s <= h, of a separation carried by the shear.
+
+    Two guiding centres a separation (dx, dy, dz) apart drift azimuthally at
+    -1.5 Omega dx relative to each other, so the separation of their shear-flow points
+    is (dx, dy - 1.5 dx s, dz) at time s; this is its minimum over the frame.  Never
+    more than the bound (d0 (1 - 1.5 Omega h))^2 of :func:`pair_shrink`, and for a pair
+    that the shear pulls apart it is d0^2 itself.
+    """
+    vy = -SHEAR_RATE * dx
+    closing = -dy * vy  # > 0 while |dy + vy s| shrinks; the minimum is at s = closing / vy^2
+    if closing <= 0.0:
+        ey = dy
+    elif closing >= h * vy * vy:
+        ey = dy + vy * h
+    else:
+        ey = 0.0
+    return dx * dx + ey * ey + dz * dz
+
+
+@njit(cache=True, inline="always")
 def image_y_drift(n, lx, s):
     """Azimuthal displacement -1.5 Omega n Lx s of radial image ``n`` after time s [r]."""
     return -SHEAR_RATE * n * lx * s
