@@ -127,7 +127,9 @@ def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = 
     neighbour lists of ``capacity``, first predictions on ``threads`` threads (1: serial;
     the trajectories do not depend on it), the event loop's prefetching on or off
     (default: on from ``PREFETCH_MIN_N`` particles; the trajectories do not depend on it
-    either)."""
+    either).  The integer fields are 32-bit (the image 8-bit): at large N the event loop
+    waits on memory, and narrower fields keep more of its data in cache (0.9x the time
+    per orbit at N = 1e5, none at 1e3)."""
     if prefetch is None:
         prefetch = n >= PREFETCH_MIN_N
     if threads < 1:
@@ -136,8 +138,14 @@ def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = 
     return FrameWork(
         np.empty((n, 3)),
         np.empty(n),
-        Events(np.empty(n), *(np.empty(n, dtype=np.int64) for _ in range(4))),
-        Queue(np.empty(n), np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)),
+        Events(
+            np.empty(n),
+            np.empty(n, dtype=np.int32),
+            np.empty(n, dtype=np.int8),
+            np.empty(n, dtype=np.int32),
+            np.empty(n, dtype=np.int32),
+        ),
+        Queue(np.empty(n), np.empty(n, dtype=np.int32), np.empty(n, dtype=np.int32)),
         build_work(n, capacity),
         Split(
             np.empty((rows, n)),

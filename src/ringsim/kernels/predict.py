@@ -85,12 +85,51 @@ def no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
     return p * p > 0.25 * amax2 * w2 * w2 * d2
 
 
+@njit(cache=True, inline="always")
+def advance_bound(x, y, z, u, v, w, amax, sigma):
+    """One conservative-advancement step from a pair's relative state now.
+
+    Parameters
+    ----------
+    x, y, z, u, v, w : float
+        Relative state R, R' now [r, r Omega].
+    amax : float
+        Bound of the relative acceleration [r Omega^2].
+    sigma : float
+        Contact distance [r].
+
+    Returns
+    -------
+    (step, lands) : (float, bool)
+        The pair cannot touch before now + step [1/Omega]; ``lands``: it touches then
+        (within CONTACT_TOLERANCE), so that now + step is the contact time itself
+        (step 0: in contact now and approaching).  A touching pair that separates (the
+        partners of an impact just resolved) steps to where it could first return.
+    """
+    d = math.sqrt(x * x + y * y + z * z)
+    ddot = (x * u + y * v + z * w) / d
+    gap = d - sigma
+    if gap <= CONTACT_TOLERANCE:
+        if ddot < 0.0:
+            return 0.0, True
+        if amax <= 0.0:
+            return math.inf, False
+        step = 2.0 * ddot / amax
+        if step <= 0.0:
+            step = 1e-12
+        return step, False
+    step = _advance_step(gap, ddot, amax)
+    return step, _lands_in_contact(step, u, v, w, amax, sigma)
+
+
 @njit(cache=True)
 def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_limit, omegaz):
     """Earliest time in [s_start, s_limit) at which a pair comes into contact.
 
     The kernel of :func:`predict_contact_time` for callers that already hold the
     relative state at ``s_start`` (at frame start it is the reference state itself).
+    The steps are those of :func:`advance_bound`; resuming at the end of the first
+    step (a lower bound the caller kept) takes the same steps as going on from here.
 
     Parameters
     ----------
@@ -114,9 +153,6 @@ def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_lim
     if no_contact_within(x, y, z, u, v, w, amax2, sigma, window):
         return math.inf, 1
     amax = math.sqrt(amax2)
-    d = math.sqrt(x * x + y * y + z * z)
-    ddot = (x * u + y * v + z * w) / d
-    gap = d - sigma
     s = s_start
     for it in range(MAX_ITERATIONS):
         if it > 0:
@@ -125,22 +161,9 @@ def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_lim
             cz = math.cos(omegaz * s)
             sz = math.sin(omegaz * s)
             x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
-            d = math.sqrt(x * x + y * y + z * z)
-            ddot = (x * u + y * v + z * w) / d
-            gap = d - sigma
-        if gap <= CONTACT_TOLERANCE:
-            if ddot < 0.0:
-                return s, it + 1
-            # touching and separating (just collided): step to where it could return
-            if amax <= 0.0:
-                return math.inf, it + 1
-            step = 2.0 * ddot / amax
-            if step <= 0.0:
-                step = 1e-12
-        else:
-            step = _advance_step(gap, ddot, amax)
-            if _lands_in_contact(step, u, v, w, amax, sigma) and s + step < s_limit:
-                return s + step, it + 1
+        step, lands = advance_bound(x, y, z, u, v, w, amax, sigma)
+        if lands and s + step < s_limit:
+            return s + step, it + 1
         s += step
         if s >= s_limit:
             return math.inf, it + 1
