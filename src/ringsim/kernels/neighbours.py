@@ -10,9 +10,11 @@ for 0 <= s <= h (dx: the radial component of R0), so only pairs whose shear-flow
 separation comes within sigma_ij + l_i + l_j during the frame can touch
 (:func:`ringsim.kernels.boundary.sheared_closest_sq`); those are listed.  The looser
 d0 (1 - 1.5 h) bound sizes the cells and filters candidates first; the sheared one
-drops the pairs that the shear pulls apart, 15-18 % of the candidates in a dense layer.  When an impact leaves a particle able to move further than its allowance
-the allowance is enlarged and the particle's list extended (symmetrically), so no
-contact can be missed.  The grid is binned on the frame-start positions; radial
+drops the pairs that the shear pulls apart, 15-18 % of the candidates in a dense layer.
+
+When an impact leaves a particle able to move further than its allowance, the
+allowance is enlarged and the particle's list extended (symmetrically), so no contact
+can be missed.  The grid is binned on the frame-start positions; radial
 images are searched by shifting the query point by one box length and the shear
 offset (:func:`ringsim.kernels.boundary.image_shift`).
 
