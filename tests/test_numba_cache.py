@@ -112,12 +112,12 @@ def test_a_kernels_cache_entry_goes_stale_when_any_ringsim_kernel_changes(tmp_pa
     locator = caching.InTreeCacheLocator.from_function(frame.advance_frame.py_func, frame.__file__)
     own, kernels = locator.get_source_stamp()
     assert own == _numba_cache.NUMBA_STAMP(locator)
-    assert kernels == _numba_cache.kernel_sources_digest(_numba_cache.PACKAGE_DIR)
+    assert kernels == _numba_cache._package_digest()  # as of this process's import
 
     copy = tmp_path / "ringsim"
     shutil.copytree(_numba_cache.PACKAGE_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
     before = _numba_cache.kernel_sources_digest(copy)
-    assert before == kernels
+    assert before == _numba_cache.kernel_sources_digest(_numba_cache.PACKAGE_DIR)
     neighbours = copy / "kernels" / "neighbours.py"
     neighbours.write_text(neighbours.read_text() + "\n# an edit\n")
     assert _numba_cache.kernel_sources_digest(copy) != before
