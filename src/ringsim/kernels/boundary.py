@@ -80,7 +80,10 @@ def advance_offset(offset, lx, ly, dt):
 @njit(cache=True, inline="always")
 def minimal_image(d, length):
     """Periodic difference reduced to [-length/2, length/2)."""
-    return d - length * math.floor(d / length + 0.5)
+    # times the reciprocal (hoisted out of loops) rather than a division per call: the
+    # floor, hence the result, differs only for d within rounding of an odd multiple
+    # of length / 2
+    return d - length * math.floor(d * (1.0 / length) + 0.5)
 
 
 @njit(cache=True, inline="always")
