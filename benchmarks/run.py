@@ -318,9 +318,8 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5, threads=1) -
             t0 = clock()
             allowance = frame_allowance(ref, h, omegaz, ALLOWANCE_GROWTH)
             build_neighbour_lists(
-                ref[:, :3].copy(), sim.radius, allowance, sim.lx, sim.ly, sim.offset, h,
-                sim._nb, sim._nbimg, sim._nbcount, diag, sim._work.build,
-            )  # fmt: skip
+                ref[:, :3].copy(), sim.radius, allowance, box, h, lists, diag, sim._work.build
+            )
             t1 = clock()
             status, _ = start_frame(ref, sim.radius, box, h, lists, sim._work, diag)
             t2 = clock()
@@ -329,9 +328,8 @@ def frame_profile(*, n, tau, omegaz, relax, seed, repeat, frames=5, threads=1) -
             coll = np.zeros((cfg.n_zones, N_COLL))
             t3 = clock()
             status = advance_frame(
-                ref, sim.radius, sim.mass, sim.lx, sim.ly, omegaz, sim.offset, h, sim.law_id,
-                sim.law_params, sim.last_impact.copy(), sim._nb, sim._nbimg, sim._nbcount,
-                coll, diag, sim._work,
+                ref, sim.radius, sim.mass, box, h, sim.law_id, sim.law_params,
+                sim.last_impact.copy(), lists, coll, diag, sim._work,
             )  # fmt: skip
             t4 = clock()
             if status != 0:

@@ -9,7 +9,7 @@ import pytest
 from ringsim.config import BoxConfig, RunConfig
 from ringsim.engine import Simulation, initial_state
 from ringsim.kernels.boundary import wrap_state
-from ringsim.kernels.frame import N_COLL, N_DIAG, advance_frame
+from ringsim.kernels.frame import N_COLL, N_DIAG, Box, Lists, advance_frame
 from ringsim.kernels.layout import COLL_EPS, DIAG_IMPACTS, DIAG_SPLITS, DIAG_TC_ELASTIC
 
 
@@ -62,17 +62,12 @@ def test_frame_conserves_momentum_and_canonical_y_momentum():
         ref,
         sim.radius,
         sim.mass,
-        sim.lx,
-        sim.ly,
-        3.6,
-        sim.offset,
+        Box(sim.lx, sim.ly, sim.offset, 3.6),
         2 * h,
         sim.law_id,
         sim.law_params,
         sim.last_impact.copy(),
-        sim._nb,
-        sim._nbimg,
-        sim._nbcount,
+        Lists(sim._nb, sim._nbimg, sim._nbcount),
         coll,
         diag,
         sim._work,

@@ -8,12 +8,13 @@ import pytest
 
 from ringsim.config import BoxConfig, RunConfig
 from ringsim.engine import Simulation, initial_state
-from ringsim.kernels.boundary import pair_shrink
+from ringsim.kernels.boundary import Box, pair_shrink
 from ringsim.kernels.frame import ALLOWANCE_GROWTH
 from ringsim.kernels.hill import propagate
 from ringsim.kernels.layout import N_DIAG
 from ringsim.kernels.neighbours import (
     OUTLIER_FACTOR,
+    Lists,
     allowance_limit,
     build_neighbour_lists,
     build_work,
@@ -60,20 +61,17 @@ def listed_pairs(state, radius, lx, ly, offset, h, omegaz, allowance=None):
         allowance = frame_allowance(state, h, omegaz, ALLOWANCE_GROWTH)
     assert allowance.max() <= allowance_limit(lx, ly, h, radius.max())
     diag = np.zeros(N_DIAG)
-    status, _, _, ncx, ncy = build_neighbour_lists(
+    status, grid = build_neighbour_lists(
         state[:, :3].copy(),
         radius,
         allowance,
-        lx,
-        ly,
-        offset,
+        Box(lx, ly, offset, omegaz),
         h,
-        nb,
-        nbimg,
-        nbcount,
+        Lists(nb, nbimg, nbcount),
         diag,
         build_work(n, cap),
     )
+    ncx, ncy = grid.ncx, grid.ncy
     assert status == 0
     entries = [(i, int(nb[i, k]), int(nbimg[i, k])) for i in range(n) for k in range(nbcount[i])]
     return entries, allowance, (ncx, ncy)

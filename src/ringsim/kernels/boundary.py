@@ -10,6 +10,7 @@ image's state directly.  Everybody else asks this module for image shifts.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 from numba import njit
 
@@ -17,6 +18,9 @@ from ringsim.kernels.jit import no_refcount
 
 #: Keplerian shear rate q = -dln Omega/dln r: the mean flow is v_y = -q Omega x
 SHEAR_RATE = 1.5
+
+#: geometry of a frame: box sides [r], shear offset at frame start [r], Omega_z/Omega
+Box = namedtuple("Box", ["lx", "ly", "offset0", "omegaz"])
 
 
 @njit(cache=True, inline="always")

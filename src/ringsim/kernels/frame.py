@@ -11,8 +11,10 @@ partner's impact counter.  States are stored as frame-start reference states
 end everybody is brought to time h.
 
 Everything a kernel touches is passed in a few named bundles (numba named tuples,
-free at run time): :class:`Box` (geometry of the frame), :class:`Clock` (a frame
-time with its trigonometric factors), :class:`Lists` (neighbour lists),
+free at run time): :class:`Box` (geometry of the frame, from
+:mod:`ringsim.kernels.boundary`), :class:`Clock` (a frame time with its trigonometric
+factors), :class:`Lists` and :class:`Grid` (neighbour lists and the cell grid, from
+:mod:`ringsim.kernels.neighbours`, whose build and search take the same bundles),
 :class:`Events` (per-particle predictions) and :class:`Frame` (what
 :func:`start_frame` sets up).
 
@@ -29,6 +31,7 @@ import numpy as np
 from numba import njit, prange
 
 from ringsim.kernels.boundary import (
+    Box,
     advance_offset,
     image_shift,
     image_y_drift,
@@ -68,6 +71,8 @@ from ringsim.kernels.layout import (  # noqa: F401  (re-exported: the layout's o
 from ringsim.kernels.neighbours import (
     STATUS_FRAME_TOO_LONG,
     STATUS_OK,
+    Grid,
+    Lists,  # noqa: F401  (re-exported: the bundles' old home)
     allowance_limit,
     build_neighbour_lists,
     build_work,
@@ -87,17 +92,11 @@ ACCEPT_GAP = 4.0 * CONTACT_TOLERANCE
 #: allowance growth factor when an impact exceeds a particle's allowance
 ALLOWANCE_GROWTH = 1.5
 
-#: geometry of a frame: box sides [r], shear offset at frame start [r], Omega_z/Omega
-Box = namedtuple("Box", ["lx", "ly", "offset0", "omegaz"])
 #: a frame time s with cos s, sin s, cos(Omega_z s), sin(Omega_z s)
 Clock = namedtuple("Clock", ["s", "c", "sn", "cz", "sz"])
-#: neighbour lists: partner ids (N, cap), their radial images (N, cap), lengths (N,)
-Lists = namedtuple("Lists", ["nb", "nbimg", "nbcount"])
 #: per particle: predicted event time, partner, partner's image, partner's impact
 #: count at prediction time, and the particle's own impact count in this frame
 Events = namedtuple("Events", ["time", "partner", "img", "pcount", "count"])
-#: the cell grid of the frame-start positions (see neighbours.build_cells)
-Grid = namedtuple("Grid", ["start", "order", "ncx", "ncy"])
 #: the event queue (heap.queue_build): keys and ids in the slots, slot of each id
 Queue = namedtuple("Queue", ["time", "id", "where"])
 #: what start_frame sets up: frame-start positions, allowances and their bounds, grid,
@@ -513,7 +512,6 @@ def _keep_lists_complete(i, j, clk, h, ref, radius, box, lists, fr, allowance_ma
         allowance of the frame.
     """
     allowance = fr.allowance
-    grid = fr.grid
     for p in (i, j):
         bound = _displacement_bound(ref, fr.r0, p, clk, h, box.omegaz)
         if bound > allowance[p]:
@@ -524,9 +522,8 @@ def _keep_lists_complete(i, j, clk, h, ref, radius, box, lists, fr, allowance_ma
             if allowance[p] > allowance_max:
                 allowance_max = allowance[p]
             st = search_neighbours(
-                p, fr.r0, radius, fr.radius_max, allowance, allowance_max, box.lx, box.ly,
-                box.offset0, h, grid.start, grid.order, grid.ncx, grid.ncy, lists.nb,
-                lists.nbimg, lists.nbcount, True, diag,
+                p, fr.r0, radius, fr.radius_max, allowance, allowance_max, box, h, fr.grid,
+                lists, True, diag,
             )  # fmt: skip
             if st != STATUS_OK:
                 return st, allowance_max
@@ -572,24 +569,16 @@ def start_frame(ref, radius, box, h, lists, work, diag):
     _reset_frame(ref, h, box.omegaz, r0, allowance, ev)
     radius_max = radius.max()
     max_allowance = allowance_limit(box.lx, box.ly, h, radius_max)
-    status = STATUS_OK
-    start = np.zeros(2, dtype=np.int64)
-    order = work.build.order
-    ncx = 1
-    ncy = 1
     if allowance.max() > max_allowance:
         status = STATUS_FRAME_TOO_LONG
+        order = work.build.order
         for i in range(n_part):
             order[i] = i
+        grid = Grid(np.zeros(2, dtype=np.int64), order, 1, 1)
     else:
-        status, start, order, ncx, ncy = build_neighbour_lists(
-            r0, radius, allowance, box.lx, box.ly, box.offset0, h, lists.nb, lists.nbimg,
-            lists.nbcount, diag, work.build,
-        )  # fmt: skip
-    fr = Frame(
-        r0, allowance, radius_max, max_allowance, Grid(start, order, ncx, ncy), ev, queue,
-        work.prefetch,
-    )  # fmt: skip
+        status, grid = build_neighbour_lists(r0, radius, allowance, box, h, lists, diag,
+                                             work.build)  # fmt: skip
+    fr = Frame(r0, allowance, radius_max, max_allowance, grid, ev, queue, work.prefetch)
     if status != STATUS_OK:
         return status, fr
     if work.split.time.shape[0] > 1:
@@ -618,10 +607,8 @@ def _reset_frame(ref, h, omegaz, r0, allowance, ev):
 
 
 @njit(cache=True)
-def advance_frame(
-    ref, radius, mass, lx, ly, omegaz, offset0, h, law_id, law_params, last_impact, nb, nbimg,
-    nbcount, coll, diag, work,
-):  # fmt: skip
+def advance_frame(ref, radius, mass, box, h, law_id, law_params, last_impact, lists, coll, diag,
+                  work):  # fmt: skip
     """Advance all particles by one frame of length ``h`` with every impact in time order.
 
     Parameters
@@ -631,12 +618,8 @@ def advance_frame(
         state at frame time h (not yet wrapped into the box).
     radius, mass : ndarray, shape (N,)
         Radii [r] and masses (any unit).
-    lx, ly : float
-        Box size [r].
-    omegaz : float
-        Omega_z / Omega.
-    offset0 : float
-        Shear offset at frame start, in [0, Ly) [r].
+    box : Box
+        Box size [r], shear offset at frame start in [0, Ly) [r], Omega_z / Omega.
     h : float
         Frame length [1/Omega].
     law_id, law_params
@@ -645,7 +628,7 @@ def advance_frame(
         Time of each particle's last impact relative to the frame start [1/Omega]
         (-inf: none yet), for the contact-time model; updated, and shifted by -h on
         return so that it refers to the next frame's start.
-    nb, nbimg, nbcount : ndarrays
+    lists : Lists
         Neighbour-list work arrays, shapes (N, cap), (N, cap), (N,).
     coll : ndarray, shape (n_zones, N_COLL)
         Collisional zone sums, accumulated.
@@ -663,8 +646,6 @@ def advance_frame(
         ``diag`` are undefined and the caller must redo the frame from a saved copy
         (with larger lists, or as two half frames).
     """
-    box = Box(lx, ly, offset0, omegaz)
-    lists = Lists(nb, nbimg, nbcount)
     status, fr = start_frame(ref, radius, box, h, lists, work, diag)
     if status != STATUS_OK:
         return status
@@ -673,7 +654,7 @@ def advance_frame(
     )
     if status != STATUS_OK:
         return status
-    _finish_frame(ref, last_impact, h, omegaz)
+    _finish_frame(ref, last_impact, h, box.omegaz)
     return STATUS_OK
 
 
@@ -805,8 +786,8 @@ def run_frames(n_frames, ref, radius, mass, box, h, law_id, law_params, last_imp
     for k in range(n_frames):
         _copy_into(ref, sums.coll, sums.diag, last_impact, backup)
         status = advance_frame(
-            ref, radius, mass, lx, ly, omegaz, offset, h, law_id, law_params, last_impact,
-            lists.nb, lists.nbimg, lists.nbcount, sums.coll, sums.diag, work,
+            ref, radius, mass, Box(lx, ly, offset, omegaz), h, law_id, law_params, last_impact,
+            lists, sums.coll, sums.diag, work,
         )  # fmt: skip
         if status != STATUS_OK:
             _copy_back(ref, sums.coll, sums.diag, last_impact, backup)

@@ -46,6 +46,12 @@ OVERLAP_TOLERANCE = 1e-9
 #: particles whose allowance exceeds this multiple of the mean are searched alone
 OUTLIER_FACTOR = 2.0
 
+#: neighbour lists: partner ids (N, cap), their radial images (N, cap), lengths (N,)
+Lists = namedtuple("Lists", ["nb", "nbimg", "nbcount"])
+#: the cell grid of the frame-start positions (:func:`build_cells`): particles of cell
+#: c are ``order[start[c]:start[c + 1]]``, on ncx x ncy cells
+Grid = namedtuple("Grid", ["start", "order", "ncx", "ncy"])
+
 #: work arrays of the frame build, allocated once per particle number (:func:`build_work`):
 #: cell of each particle and particle ids sorted by cell (N,), the cell-sorted copy
 #: of positions and b = r + l (N,) each
@@ -162,7 +168,8 @@ def _count_into_cells(r0, lx, ly, ncx, ncy, cell_of, order, start):
 
 
 @no_refcount
-def _has_entry(nb, nbimg, nbcount, i, j, n):
+def _has_entry(lists, i, j, n):
+    nb, nbimg, nbcount = lists
     for k in range(nbcount[i]):
         if nb[i, k] == j and nbimg[i, k] == n:
             return True
@@ -170,11 +177,12 @@ def _has_entry(nb, nbimg, nbcount, i, j, n):
 
 
 @njit(cache=True, inline="always")
-def _list_pair(nb, nbimg, nbcount, i, j, n):
+def _list_pair(lists, i, j, n):
     """Append the pair (i, image n of j) to both lists; False if one of them is full.
 
     The pair (i, j, n) is the pair (j, i, -n): j's list gets the opposite image.
     """
+    nb, nbimg, nbcount = lists
     cap = nb.shape[1]
     if nbcount[i] >= cap or nbcount[j] >= cap:
         return False
@@ -189,27 +197,9 @@ def _list_pair(nb, nbimg, nbcount, i, j, n):
 
 @no_refcount
 def search_neighbours(
-    i,
-    r0,
-    radius,
-    radius_max,
-    allowance,
-    allowance_max,
-    lx,
-    ly,
-    offset,
-    h,
-    start,
-    order,
-    ncx,
-    ncy,
-    nb,
-    nbimg,
-    nbcount,
-    extend,
-    diag,
+    i, r0, radius, radius_max, allowance, allowance_max, box, h, grid, lists, extend, diag,
     ordinary_max=-1.0,
-):
+):  # fmt: skip
     """Find every partner (j, image n) that particle i could touch during the frame.
 
     With ``extend`` False (the frame build) a partner j is taken if it is an
@@ -226,6 +216,8 @@ def search_neighbours(
     int
         STATUS_OK, or STATUS_LIST_FULL if a list ran out of capacity.
     """
+    lx, ly, offset = box.lx, box.ly, box.offset0
+    start, order, ncx, ncy = grid
     inv_shrink = 1.0 / pair_shrink(h)
     reach = (radius[i] + radius_max + allowance[i] + allowance_max) * inv_shrink
     base = radius[i] + allowance[i]
@@ -279,12 +271,12 @@ def search_neighbours(
                         continue  # the shear keeps them apart
                     sigma = radius[i] + radius[j]
                     if not extend:
-                        if not _list_pair(nb, nbimg, nbcount, i, j, n):
+                        if not _list_pair(lists, i, j, n):
                             return STATUS_LIST_FULL
                         if d2 < sigma * sigma:
                             _record_overlap(sigma - math.sqrt(d2), diag)
-                    elif not _has_entry(nb, nbimg, nbcount, i, j, n):
-                        if not _list_pair(nb, nbimg, nbcount, i, j, n):
+                    elif not _has_entry(lists, i, j, n):
+                        if not _list_pair(lists, i, j, n):
                             return STATUS_LIST_FULL
     return STATUS_OK
 
@@ -350,20 +342,22 @@ def fill_allowance(state, h, omegaz, growth, out):
 
 
 @no_refcount
-def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shrink, h, radius,
-                  nb, nbimg, nbcount, diag, work):  # fmt: skip
+def _half_stencil(work, grid, box, inv_shrink, h, radius, lists, diag):
     """Pass 1 of the build: all ordinary pairs, each met once (module docstring).
 
-    ``xs, ys, zs, bs, ids`` is the cell-sorted copy: positions, b = r + l (NaN for an
-    outlier) and particle id.  For cell (ix, iy) the partners are the later entries
-    of the same cell, cell (ix, iy + 1) and the three cells (ix + 1, iy - 1 .. iy + 1).
+    The cell-sorted copy is ``work``'s ``xs, ys, zs, bs`` and ``order``: positions,
+    b = r + l (NaN for an outlier) and particle id.  For cell (ix, iy) the partners
+    are the later entries of the same cell, cell (ix, iy + 1) and the three cells
+    (ix + 1, iy - 1 .. iy + 1).
     Away from the box edges these are two runs of consecutive entries (cells of one
     column follow each other in memory), scanned as such.  Past the radial edge
     column ix + 1 is column 0 seen as its image n = +1, shifted azimuthally by the
     shear offset, so it is not cell-aligned: four cells cover the window there.
     Needs ncx >= 3 and ncy >= 3 (distinct neighbour cells).
-    Plain array arguments only: the loop runs without reference counting.
     """
+    start, _, ncx, ncy = grid
+    lx, ly, offset = box.lx, box.ly, box.offset0
+    bs = work.bs
     cwy = ly / ncy
     shift_cells = int(math.floor(offset / cwy))
     edge_dx, edge_dy, _ = image_shift(1, lx, offset)
@@ -384,12 +378,12 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
                 for k in range(c0, c1):
                     if math.isnan(bs[k]):
                         continue  # outlier: pass 2
-                    st = _scan_run(k, k + 1, a1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink, h,
-                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    st = _scan_run(k, k + 1, a1, 0, 0.0, 0.0, work, inv_shrink, h, radius, lists,
+                                   diag)  # fmt: skip
                     if st != STATUS_OK:
                         return st
-                    st = _scan_run(k, b0, b1, 0, 0.0, 0.0, xs, ys, zs, bs, ids, inv_shrink, h,
-                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    st = _scan_run(k, b0, b1, 0, 0.0, 0.0, work, inv_shrink, h, radius, lists,
+                                   diag)  # fmt: skip
                     if st != STATUS_OK:
                         return st
                 continue
@@ -426,20 +420,20 @@ def _half_stencil(xs, ys, zs, bs, ids, start, ncx, ncy, lx, ly, offset, inv_shri
                     if math.isnan(bs[k]):
                         continue  # outlier: pass 2
                     kk0 = k + 1 if q == 0 else k0
-                    st = _scan_run(k, kk0, k1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, h,
-                                   radius, nb, nbimg, nbcount, diag, work)  # fmt: skip
+                    st = _scan_run(k, kk0, k1, n, dxs, dys, work, inv_shrink, h, radius, lists,
+                                   diag)  # fmt: skip
                     if st != STATUS_OK:
                         return st
     return STATUS_OK
 
 
 @no_refcount
-def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, h, radius,
-              nb, nbimg, nbcount, diag, work):  # fmt: skip
+def _scan_run(k, kk0, kk1, n, dxs, dys, work, inv_shrink, h, radius, lists, diag):
     """List every partner kk in kk0 .. kk1 - 1 of sorted entry k that can touch.
 
     The partners are seen as image ``n``, i.e. entry k is shifted by (-dxs, -dys).
     """
+    xs, ys, zs, bs, ids = work.xs, work.ys, work.zs, work.bs, work.order
     bi = bs[k]
     i = ids[k]
     xi = xs[k] - dxs
@@ -457,18 +451,18 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, xs, ys, zs, bs, ids, inv_shrink, h, radi
         b = bi + bs[kk]
         if sheared_closest_sq(dx, dy, dz, h) > b * b:
             continue  # the shear keeps them apart
-        if not _enter_pair(i, ids[kk], n, d2, radius, nb, nbimg, nbcount, diag, work):
+        if not _enter_pair(i, ids[kk], n, d2, radius, lists, diag, work):
             return STATUS_LIST_FULL
     return STATUS_OK
 
 
 @no_refcount
-def _enter_pair(i, j, n, d2, radius, nb, nbimg, nbcount, diag, work):
+def _enter_pair(i, j, n, d2, radius, lists, diag, work):
     """:func:`_list_pair` of the build: also into the pair record, with an overlap check.
 
     ``d2`` is the pair's squared distance at frame start.  False if a list is full.
     """
-    if not _list_pair(nb, nbimg, nbcount, i, j, n):
+    if not _list_pair(lists, i, j, n):
         return False
     _record_pair(work, i, j, n)
     sigma = radius[i] + radius[j]
@@ -478,8 +472,7 @@ def _enter_pair(i, j, n, d2, radius, nb, nbimg, nbcount, diag, work):
 
 
 @no_refcount
-def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset, inv_shrink,
-                   h, b_max, radius, nb, nbimg, nbcount, diag, work):  # fmt: skip
+def _outlier_pairs(work, grid, box, inv_shrink, h, b_max, radius, lists, diag):
     """Pass 2 of the build: every pair with an outlier, searched from the outlier.
 
     Each outlier (NaN in ``bs``) is searched with its own reach against the whole
@@ -487,6 +480,9 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
     three radial images.  A pair of two outliers is listed from the one with the
     smaller id.
     """
+    xs, ys, zs, bs, full_b, ids = work.xs, work.ys, work.zs, work.bs, work.full_b, work.order
+    start, _, ncx, ncy = grid
+    lx, ly, offset = box.lx, box.ly, box.offset0
     n_part = xs.shape[0]
     cwx = lx / ncx
     cwy = ly / ncy
@@ -531,28 +527,37 @@ def _outlier_pairs(xs, ys, zs, bs, full_b, ids, start, ncx, ncy, lx, ly, offset,
                         b = bi + full_b[kk]
                         if sheared_closest_sq(dx, dy, dz, h) > b * b:
                             continue  # the shear keeps them apart
-                        if not _enter_pair(i, j, n, d2, radius, nb, nbimg, nbcount, diag, work):
+                        if not _enter_pair(i, j, n, d2, radius, lists, diag, work):
                             return STATUS_LIST_FULL
     return STATUS_OK
 
 
 @njit(cache=True)
-def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, nbcount, diag, work):
+def build_neighbour_lists(r0, radius, allowance, box, h, lists, diag, work):
     """Neighbour lists of all particles for one frame; also checks all pairs for overlap.
 
     Parameters
     ----------
     r0 : ndarray, shape (N, 3)
         Frame-start positions, inside the box [r].
-    nb, nbimg, nbcount : ndarrays, shapes (N, cap), (N, cap), (N,)
+    radius, allowance : ndarray, shape (N,)
+        Radii and displacement allowances [r].
+    box : Box
+        Box sides and the shear offset at frame start.
+    h : float
+        Frame length [1/Omega].
+    lists : Lists
         Output: partner ids, their radial image index n, list lengths.
+    diag : ndarray, shape (N_DIAG,)
+        Overlapping pairs found are counted, the deepest overlap kept.
     work : BuildWork
         Work arrays (:func:`build_work`); ``work.order`` is the grid's id order.
 
     Returns
     -------
-    (status, start, order, ncx, ncy)
-        The grid (:func:`build_cells`) stays valid for list extensions in the frame.
+    (status, grid)
+        STATUS_OK or STATUS_LIST_FULL; the :class:`Grid` (:func:`build_cells`) stays
+        valid for list extensions in the frame.
     """
     shrink = pair_shrink(h)
     amax = allowance.max()
@@ -560,29 +565,29 @@ def build_neighbour_lists(r0, radius, allowance, lx, ly, offset, h, nb, nbimg, n
     ordinary_max = min(amax, OUTLIER_FACTOR * allowance.mean())
     cell = (2.0 * rmax + 2.0 * ordinary_max) / shrink
     order = work.order
-    start, ncx, ncy = sort_into_cells(r0, lx, ly, cell, work.cell_of, order)
-    st = _build_lists(
-        r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset, h, start, order, ncx,
-        ncy, nb, nbimg, nbcount, diag, work,
-    )  # fmt: skip
-    return st, start, order, ncx, ncy
+    start, ncx, ncy = sort_into_cells(r0, box.lx, box.ly, cell, work.cell_of, order)
+    grid = Grid(start, order, ncx, ncy)
+    st = _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, box, h, grid, lists, diag,
+                      work)  # fmt: skip
+    return st, grid
 
 
 @no_refcount
-def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset, h, start,
-                 order, ncx, ncy, nb, nbimg, nbcount, diag, work):  # fmt: skip
+def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, box, h, grid, lists, diag,
+                 work):  # fmt: skip
     n_part = r0.shape[0]
+    nb, nbimg, nbcount = lists
+    order = grid.order
     inv_shrink = 1.0 / pair_shrink(h)
     for i in range(n_part):
         nbcount[i] = 0
     work.pair_count[0] = 0
-    if ncx < 3 or ncy < 3:
+    if grid.ncx < 3 or grid.ncy < 3:
         # tiny box: no distinct neighbour cells, every particle searches on its own
         for i in range(n_part):
             st = search_neighbours(
-                i, r0, radius, rmax, allowance, amax, lx, ly, offset, h, start, order,
-                ncx, ncy, nb, nbimg, nbcount, False, diag,
-            )  # fmt: skip
+                i, r0, radius, rmax, allowance, amax, box, h, grid, lists, False, diag
+            )
             if st != STATUS_OK:
                 return st
         for i in range(n_part):
@@ -606,13 +611,7 @@ def _build_lists(r0, radius, allowance, amax, rmax, ordinary_max, lx, ly, offset
         else:
             bs[k] = math.nan
             n_out += 1
-    st = _half_stencil(
-        xs, ys, zs, bs, order, start, ncx, ncy, lx, ly, offset, inv_shrink, h, radius, nb, nbimg,
-        nbcount, diag, work,
-    )  # fmt: skip
+    st = _half_stencil(work, grid, box, inv_shrink, h, radius, lists, diag)
     if st == STATUS_OK and n_out > 0:
-        st = _outlier_pairs(
-            xs, ys, zs, bs, full_b, order, start, ncx, ncy, lx, ly, offset, inv_shrink,
-            h, b_max, radius, nb, nbimg, nbcount, diag, work,
-        )  # fmt: skip
+        st = _outlier_pairs(work, grid, box, inv_shrink, h, b_max, radius, lists, diag)
     return st
