@@ -267,7 +267,7 @@ def search_neighbours(
                     if d2 > lim * lim:
                         continue
                     b = base + radius[j] + allowance[j]
-                    if sheared_closest_sq(dx, dy, dz, h) > b * b:
+                    if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
                         continue  # the shear keeps them apart
                     sigma = radius[i] + radius[j]
                     if not extend:
@@ -449,7 +449,7 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, work, inv_shrink, h, radius, lists, diag
         if not d2 <= lim * lim:
             continue
         b = bi + bs[kk]
-        if sheared_closest_sq(dx, dy, dz, h) > b * b:
+        if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
             continue  # the shear keeps them apart
         if not _enter_pair(i, ids[kk], n, d2, radius, lists, diag, work):
             return STATUS_LIST_FULL
@@ -525,7 +525,7 @@ def _outlier_pairs(work, grid, box, inv_shrink, h, b_max, radius, lists, diag):
                         if not d2 <= lim * lim:
                             continue
                         b = bi + full_b[kk]
-                        if sheared_closest_sq(dx, dy, dz, h) > b * b:
+                        if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
                             continue  # the shear keeps them apart
                         if not _enter_pair(i, j, n, d2, radius, lists, diag, work):
                             return STATUS_LIST_FULL
