@@ -42,6 +42,7 @@ from ringsim.kernels.boundary import (
 from ringsim.kernels.heap import queue_build, queue_update
 from ringsim.kernels.hill import (
     acceleration_bound,
+    cos_sin,
     kick_reference_shift_trig,
     propagate_trig,
     relative_acceleration_bound_sq,
@@ -158,7 +159,9 @@ def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = 
 @njit(cache=True, inline="always")
 def clock_at(s, omegaz):
     """The :class:`Clock` of frame time s."""
-    return Clock(s, math.cos(s), math.sin(s), math.cos(omegaz * s), math.sin(omegaz * s))
+    c, sn = cos_sin(s)
+    cz, sz = cos_sin(omegaz * s)
+    return Clock(s, c, sn, cz, sz)
 
 
 @njit(cache=True, inline="always")
