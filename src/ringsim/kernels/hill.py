@@ -87,7 +87,7 @@ def propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz):
     b = 6.0 * x0 + 4.0 * v0
     x = x0 + u0 * sn + a * omc
     y = y0 - 2.0 * u0 * omc + b * sn - (6.0 * x0 + 3.0 * v0) * s
-    z = z0 * cz + (w0 / omegaz) * sz
+    z = z0 * cz + w0 * (1.0 / omegaz) * sz  # the reciprocal is hoisted out of loops
     u = u0 * c + a * sn
     v = -2.0 * u0 * sn - b * omc + v0
     w = -z0 * omegaz * sz + w0 * cz
@@ -109,7 +109,7 @@ def kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz):
     return (
         -du * sn + 2.0 * dv * omc,
         -2.0 * du * omc - 4.0 * dv * sn + 3.0 * dv * s,
-        -dw * sz / omegaz,
+        -dw * sz * (1.0 / omegaz),
         du * c - 2.0 * dv * sn,
         2.0 * du * sn - 4.0 * dv * omc + dv,
         dw * cz,
