@@ -8,13 +8,7 @@ from scipy.integrate import solve_ivp
 
 from ringsim.kernels.boundary import advance_offset, image_shift, minimal_image, wrap_state
 from ringsim.kernels.heap import heap_build, heap_update
-from ringsim.kernels.hill import (
-    SERIES_MAX,
-    acceleration_bound,
-    cos_sin,
-    kick_reference_shift,
-    propagate,
-)
+from ringsim.kernels.hill import acceleration_bound, kick_reference_shift, propagate
 from ringsim.kernels.impact import resolve_impact
 from ringsim.kernels.predict import predict_contact_time
 from ringsim.kernels.restitution import V_BRIDGES, law_parameters, restitution_coefficient
@@ -26,19 +20,6 @@ def hill_rhs(omegaz):
         return [u, v, w, 2 * v + 3 * x, -2 * u, -(omegaz**2) * z]
 
     return rhs
-
-
-def test_series_cos_sin_agrees_with_the_library_to_rounding():
-    """The series of the frame's angles is within an ulp or two of the C library; beyond
-    SERIES_MAX the library's values themselves are returned."""
-    x = np.concatenate([np.linspace(-SERIES_MAX, SERIES_MAX, 20001), [1e-300, -1e-12, 1e-8]])
-    for xi in x:
-        c, sn = cos_sin(xi)
-        assert abs(c - math.cos(xi)) <= 2.0 * np.spacing(1.0)
-        assert abs(sn - math.sin(xi)) <= 2.0 * np.spacing(max(abs(math.sin(xi)), 1e-300))
-    for xi in (0.6, -2.0, 40.0):
-        assert cos_sin(xi) == (math.cos(xi), math.sin(xi))
-    assert cos_sin(0.0) == (1.0, 0.0)
 
 
 @pytest.mark.parametrize("omegaz", [1.0, 2.0, 3.6])

@@ -42,7 +42,6 @@ from ringsim.kernels.boundary import (
 from ringsim.kernels.heap import queue_build, queue_update
 from ringsim.kernels.hill import (
     acceleration_bound,
-    cos_sin,
     kick_reference_shift_trig,
     propagate_trig,
     relative_acceleration_bound_sq,
@@ -159,9 +158,7 @@ def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = 
 @njit(cache=True, inline="always")
 def clock_at(s, omegaz):
     """The :class:`Clock` of frame time s."""
-    c, sn = cos_sin(s)
-    cz, sz = cos_sin(omegaz * s)
-    return Clock(s, c, sn, cz, sz)
+    return Clock(s, math.cos(s), math.sin(s), math.cos(omegaz * s), math.sin(omegaz * s))
 
 
 @njit(cache=True, inline="always")

@@ -25,34 +25,6 @@ import math
 
 from numba import njit
 
-#: |x| up to which :func:`cos_sin` sums its series instead of calling the C library
-SERIES_MAX = 0.5
-
-
-@njit(cache=True, inline="always")
-def cos_sin(x):
-    """(cos x, sin x), by their Taylor series (Horner) for |x| <= SERIES_MAX.
-
-    A frame is at most 2 pi / 20 long and Omega_z s stays small, so nearly every angle
-    the engine needs is below 0.5: there the series to x^14 and x^15 is exact to
-    within a rounding error (the first omitted terms are below 1e-18), and costs half
-    of the library's sin and cos; larger angles go to the library.
-    """
-    if not abs(x) <= SERIES_MAX:
-        return math.cos(x), math.sin(x)
-    x2 = x * x
-    c = 1.0 + x2 * (
-        -1.0 / 2.0
-        + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 + x2 * (
-            -1.0 / 3628800.0 + x2 * (1.0 / 479001600.0 - x2 / 87178291200.0)))))
-    )  # fmt: skip
-    sn = x * (1.0 + x2 * (
-        -1.0 / 6.0
-        + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 + x2 * (
-            -1.0 / 39916800.0 + x2 * (1.0 / 6227020800.0 - x2 / 1307674368000.0))))))
-    )  # fmt: skip
-    return c, sn
-
 
 @njit(cache=True, inline="always")
 def one_minus_cos(c: float, sn: float) -> float:
@@ -87,7 +59,7 @@ def propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz):
     b = 6.0 * x0 + 4.0 * v0
     x = x0 + u0 * sn + a * omc
     y = y0 - 2.0 * u0 * omc + b * sn - (6.0 * x0 + 3.0 * v0) * s
-    z = z0 * cz + w0 * (1.0 / omegaz) * sz  # the reciprocal is hoisted out of loops
+    z = z0 * cz + (w0 / omegaz) * sz
     u = u0 * c + a * sn
     v = -2.0 * u0 * sn - b * omc + v0
     w = -z0 * omegaz * sz + w0 * cz
@@ -97,9 +69,20 @@ def propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz):
 @njit(cache=True)
 def propagate(x0, y0, z0, u0, v0, w0, s, omegaz):
     """Hill free flight over time ``s`` (see :func:`propagate_trig`)."""
-    c, sn = cos_sin(s)
-    cz, sz = cos_sin(omegaz * s)
-    return propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
+    return propagate_trig(
+        x0,
+        y0,
+        z0,
+        u0,
+        v0,
+        w0,
+        s,
+        math.cos(s),
+        math.sin(s),
+        math.cos(omegaz * s),
+        math.sin(omegaz * s),
+        omegaz,
+    )
 
 
 @njit(cache=True, inline="always")
@@ -109,7 +92,7 @@ def kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz):
     return (
         -du * sn + 2.0 * dv * omc,
         -2.0 * du * omc - 4.0 * dv * sn + 3.0 * dv * s,
-        -dw * sz * (1.0 / omegaz),
+        -dw * sz / omegaz,
         du * c - 2.0 * dv * sn,
         2.0 * du * sn - 4.0 * dv * omc + dv,
         dw * cz,
@@ -127,9 +110,9 @@ def kick_reference_shift(du, dv, dw, s, omegaz):
     tuple of 6 floats
         (dx, dy, dz, du, dv, dw) to add to the reference state.
     """
-    c, sn = cos_sin(s)
-    cz, sz = cos_sin(omegaz * s)
-    return kick_reference_shift_trig(du, dv, dw, s, c, sn, cz, sz, omegaz)
+    return kick_reference_shift_trig(
+        du, dv, dw, s, math.cos(s), math.sin(s), math.cos(omegaz * s), math.sin(omegaz * s), omegaz
+    )
 
 
 @njit(cache=True, inline="always")

@@ -19,7 +19,7 @@ import math
 
 from numba import njit
 
-from ringsim.kernels.hill import cos_sin, propagate_trig, relative_acceleration_bound_sq
+from ringsim.kernels.hill import propagate_trig, relative_acceleration_bound_sq
 from ringsim.kernels.layout import DIAG_ROOT_ITER
 
 #: a pair closer than this to contact [r] counts as touching
@@ -156,8 +156,10 @@ def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_lim
     s = s_start
     for it in range(MAX_ITERATIONS):
         if it > 0:
-            c, sn = cos_sin(s)
-            cz, sz = cos_sin(omegaz * s)
+            c = math.cos(s)
+            sn = math.sin(s)
+            cz = math.cos(omegaz * s)
+            sz = math.sin(omegaz * s)
             x, y, z, u, v, w = propagate_trig(x0, y0, z0, u0, v0, w0, s, c, sn, cz, sz, omegaz)
         step, lands = advance_bound(x, y, z, u, v, w, amax, sigma)
         if lands and s + step < s_limit:
