@@ -127,8 +127,8 @@ def frame_work(n: int, capacity: int, threads: int = 1, prefetch: bool | None = 
     the trajectories do not depend on it), the event loop's prefetching on or off
     (default: on from ``PREFETCH_MIN_N`` particles; the trajectories do not depend on it
     either).  The integer fields are 32-bit (the image 8-bit): at large N the event loop
-    waits on memory, and narrower fields keep more of its data in cache (0.9x the time
-    per orbit at N = 1e5, none at 1e3)."""
+    waits on memory, and narrower fields keep more of its data in cache (0.90-0.92 of the
+    time per orbit at N = 1e5 in two paired runs, no change at 1e3)."""
     if prefetch is None:
         prefetch = n >= PREFETCH_MIN_N
     if threads < 1:

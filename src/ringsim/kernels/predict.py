@@ -128,8 +128,7 @@ def contact_time(x0, y0, z0, u0, v0, w0, x, y, z, u, v, w, sigma, s_start, s_lim
 
     The kernel of :func:`predict_contact_time` for callers that already hold the
     relative state at ``s_start`` (at frame start it is the reference state itself).
-    The steps are those of :func:`advance_bound`; resuming at the end of the first
-    step (a lower bound the caller kept) takes the same steps as going on from here.
+    Each step is one :func:`advance_bound` from the pair's state at the current time.
 
     Parameters
     ----------
