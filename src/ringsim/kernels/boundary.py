@@ -52,7 +52,7 @@ def sheared_closest_sq(dx, dy, dz, h):
     Two guiding centres a separation (dx, dy, dz) apart drift azimuthally at
     -1.5 Omega dx relative to each other, so the separation of their shear-flow points
     is (dx, dy - 1.5 dx s, dz) at time s; this is its minimum over the frame.  Never
-    more than the bound (d0 (1 - 1.5 Omega h))^2 of :func:`pair_shrink`, and for a pair
+    less than the bound (d0 (1 - 1.5 Omega h))^2 of :func:`pair_shrink`, and for a pair
     that the shear pulls apart it is d0^2 itself.
     """
     vy = -SHEAR_RATE * dx
@@ -64,6 +64,14 @@ def sheared_closest_sq(dx, dy, dz, h):
     else:
         ey = 0.0
     return dx * dx + ey * ey + dz * dz
+
+
+@njit(cache=True, inline="always")
+def sheared_out_of_reach(dx, dy, dz, d2, reach, h):
+    """True if the shear keeps a pair's shear-flow points farther than ``reach`` apart
+    for the whole frame; ``d2`` = dx^2 + dy^2 + dz^2.  A pair within reach at frame start
+    is in reach (no need for the minimum)."""
+    return d2 > reach * reach and sheared_closest_sq(dx, dy, dz, h) > reach * reach
 
 
 @njit(cache=True, inline="always")

@@ -37,7 +37,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ringsim.kernels.boundary import image_shift, pair_shrink, shear_velocity, sheared_closest_sq
+from ringsim.kernels.boundary import image_shift, pair_shrink, shear_velocity, sheared_out_of_reach
 from ringsim.kernels.jit import no_refcount
 from ringsim.kernels.layout import DIAG_MAX_OVERLAP, DIAG_OVERLAP_PAIRS
 
@@ -267,7 +267,7 @@ def search_neighbours(
                     if d2 > lim * lim:
                         continue
                     b = base + radius[j] + allowance[j]
-                    if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
+                    if sheared_out_of_reach(dx, dy, dz, d2, b, h):
                         continue  # the shear keeps them apart
                     sigma = radius[i] + radius[j]
                     if not extend:
@@ -449,7 +449,7 @@ def _scan_run(k, kk0, kk1, n, dxs, dys, work, inv_shrink, h, radius, lists, diag
         if not d2 <= lim * lim:
             continue
         b = bi + bs[kk]
-        if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
+        if sheared_out_of_reach(dx, dy, dz, d2, b, h):
             continue  # the shear keeps them apart
         if not _enter_pair(i, ids[kk], n, d2, radius, lists, diag, work):
             return STATUS_LIST_FULL
@@ -525,7 +525,7 @@ def _outlier_pairs(work, grid, box, inv_shrink, h, b_max, radius, lists, diag):
                         if not d2 <= lim * lim:
                             continue
                         b = bi + full_b[kk]
-                        if d2 > b * b and sheared_closest_sq(dx, dy, dz, h) > b * b:
+                        if sheared_out_of_reach(dx, dy, dz, d2, b, h):
                             continue  # the shear keeps them apart
                         if not _enter_pair(i, j, n, d2, radius, lists, diag, work):
                             return STATUS_LIST_FULL
